@@ -1,0 +1,565 @@
+//! One FMU instance: a model, its FMI state, its logger and snapshots, and the functions
+//! common to Model Exchange and Co-Simulation (FMI 2.0 section 2.1: creation, debug logging,
+//! initialization, getting and setting values, FMU states).
+//!
+//! Every call goes through [`Instance::run`], which checks the state machine, traces the
+//! call and turns a refused argument into `fmi2Error` with a log line. A refused call leaves
+//! the instance in the state it was in, with its previous values, so the importer may correct
+//! the call and go on; only a failed computation moves it to the `Error` state.
+
+use super::logger::Logger;
+use super::model::Model;
+use super::snapshot::{self, Snapshot, SnapshotStore};
+use super::state::{ModelState, States, allowed};
+use super::types::{Fmi2Boolean, Interface, Status};
+use super::variables::{Kind, ModelDescription, VariableInfo};
+use crate::solver::Rk4;
+use std::ffi::CStr;
+
+/// What a call body returns: the status to hand back, or why the call is refused.
+pub type CallResult = Result<Status, String>;
+
+/// An instance of model `M`.
+pub struct Instance<M: Model> {
+    pub(super) interface: Interface,
+    pub(super) log: Logger,
+    pub(super) state: ModelState,
+    pub(super) time: f64,
+    pub(super) model: M,
+    /// States and inputs changed since the model last computed its outputs.
+    pub(super) dirty: bool,
+    pub(super) last_successful_time: f64,
+    pub(super) solver: Rk4,
+    /// Work vector for the continuous states.
+    pub(super) x: Vec<f64>,
+    snapshots: SnapshotStore<M>,
+}
+
+impl<M: Model> Instance<M> {
+    /// Creates an instance for `interface`, or explains why the model cannot serve it.
+    pub fn new(interface: Interface, log: Logger) -> Result<Self, String> {
+        let description = M::DESCRIPTION;
+        let supported = match interface {
+            Interface::ModelExchange => description.model_exchange,
+            Interface::CoSimulation => description.co_simulation,
+        };
+        if !supported {
+            return Err(format!(
+                "{} does not support {interface:?}",
+                description.identifier
+            ));
+        }
+        let n = description.states.len();
+        Ok(Self {
+            interface,
+            log,
+            state: ModelState::Instantiated,
+            time: 0.0,
+            model: M::new(),
+            dirty: true,
+            last_successful_time: 0.0,
+            solver: Rk4::new(n),
+            x: vec![0.0; n],
+            snapshots: SnapshotStore::default(),
+        })
+    }
+
+    pub(super) fn description() -> &'static ModelDescription {
+        M::DESCRIPTION
+    }
+
+    /// Runs `body` if `function` is allowed in the current state, logging the call and any
+    /// refusal. `fmi2Error` from a refusal leaves the state unchanged.
+    pub(super) fn run(
+        &mut self,
+        function: &str,
+        states: States,
+        body: impl FnOnce(&mut Self) -> CallResult,
+    ) -> Status {
+        self.log.call(|| format!("{function}"));
+        if !states.contains(self.state) {
+            self.log.error(&format!(
+                "{function}: illegal call sequence: not allowed in state {:?}",
+                self.state
+            ));
+            return Status::Error;
+        }
+        match body(self) {
+            Ok(status) => status,
+            Err(message) => {
+                self.log.error(&format!("{function}: {message}"));
+                Status::Error
+            }
+        }
+    }
+
+    /// Like [`Instance::run`], for functions of one interface only.
+    pub(super) fn run_for(
+        &mut self,
+        interface: Interface,
+        function: &str,
+        states: States,
+        body: impl FnOnce(&mut Self) -> CallResult,
+    ) -> Status {
+        if self.interface != interface {
+            self.log.error(&format!(
+                "{function}: not available: the instance was created for {:?}",
+                self.interface
+            ));
+            return Status::Error;
+        }
+        self.run(function, states, body)
+    }
+
+    /// Lets the model recompute what depends on states and inputs, once per change.
+    pub(super) fn refresh(&mut self) {
+        if self.dirty {
+            self.model.update(self.time);
+            self.dirty = false;
+        }
+    }
+
+    fn variable(vr: u32, kinds: &[Kind]) -> Result<&'static VariableInfo, String> {
+        let v = M::DESCRIPTION
+            .variable(vr)
+            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+        if !kinds.contains(&v.kind) {
+            return Err(format!(
+                "value reference {vr} ({}) is a {:?}, not a {:?}",
+                v.name, v.kind, kinds[0]
+            ));
+        }
+        Ok(v)
+    }
+
+    fn settable(&self, v: &VariableInfo) -> Result<(), String> {
+        if v.settable_in(self.state) {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} ({:?} {:?}) may not be set in state {:?}",
+                v.name, v.causality, v.variability, self.state
+            ))
+        }
+    }
+
+    /// The common checks of every setter: the value reference, the state, the range.
+    fn check_value(&self, vr: u32, kinds: &[Kind], value: f64) -> Result<(), String> {
+        let v = Self::variable(vr, kinds)?;
+        self.settable(v)?;
+        if !value.is_finite() {
+            return Err(format!("{} = {value} refused: not a finite number", v.name));
+        }
+        if value < v.min {
+            return Err(format!("{} = {value} refused: below its minimum {}", v.name, v.min));
+        }
+        if value > v.max {
+            return Err(format!("{} = {value} refused: above its maximum {}", v.name, v.max));
+        }
+        Ok(())
+    }
+
+    /// Logs the creation of the instance (category `logEvents`).
+    pub fn log_event_instantiated(&self) {
+        self.log.event(&format!(
+            "fmi2Instantiate: {} {} as {:?}",
+            M::DESCRIPTION.identifier,
+            M::DESCRIPTION.guid,
+            self.interface
+        ));
+    }
+
+    fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            model: self.model.clone(),
+            time: self.time,
+            state_code: self.state.code(),
+            last_successful_time: self.last_successful_time,
+        }
+    }
+
+    fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), String> {
+        let state = ModelState::from_code(snapshot.state_code)
+            .ok_or_else(|| format!("unknown state code {}", snapshot.state_code))?;
+        self.model = snapshot.model.clone();
+        self.time = snapshot.time;
+        self.state = state;
+        self.last_successful_time = snapshot.last_successful_time;
+        self.dirty = true;
+        Ok(())
+    }
+}
+
+/// The two arrays of a get/set call: present whenever `n > 0`.
+fn arrays<'a, A: ?Sized, B>(
+    vrs: Option<&'a A>,
+    values: Option<B>,
+) -> Result<(&'a A, B), String> {
+    match (vrs, values) {
+        (Some(v), Some(x)) => Ok((v, x)),
+        (None, _) => Err("vr is NULL".into()),
+        (_, None) => Err("value is NULL".into()),
+    }
+}
+
+/// The FMI functions common to both interfaces, on safe arguments. `None` stands for a NULL
+/// pointer where the importer passed a non-zero count.
+pub trait Common {
+    fn set_debug_logging(&mut self, on: bool, categories: &[Option<&CStr>]) -> Status;
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Status;
+    fn enter_initialization_mode(&mut self) -> Status;
+    fn exit_initialization_mode(&mut self) -> Status;
+    fn terminate(&mut self) -> Status;
+    fn reset(&mut self) -> Status;
+    fn get_real(&mut self, vrs: Option<&[u32]>, values: Option<&mut [f64]>) -> Status;
+    fn get_integer(&mut self, vrs: Option<&[u32]>, values: Option<&mut [i32]>) -> Status;
+    fn get_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&mut [Fmi2Boolean]>) -> Status;
+    /// No model of this crate has String variables: any value reference is refused.
+    fn get_string(&mut self, vrs: Option<&[u32]>) -> Status;
+    fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Status;
+    fn set_integer(&mut self, vrs: Option<&[u32]>, values: Option<&[i32]>) -> Status;
+    fn set_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&[Fmi2Boolean]>) -> Status;
+    fn set_string(&mut self, vrs: Option<&[u32]>) -> Status;
+    /// `token` is 0 for a new snapshot, or the token of one to overwrite.
+    fn get_fmu_state(&mut self, token: Option<&mut usize>) -> Status;
+    fn set_fmu_state(&mut self, token: usize) -> Status;
+    fn free_fmu_state(&mut self, token: Option<&mut usize>) -> Status;
+    fn serialized_fmu_state_size(&mut self, token: usize, size: Option<&mut usize>) -> Status;
+    fn serialize_fmu_state(&mut self, token: usize, bytes: Option<&mut [u8]>) -> Status;
+    fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, token: Option<&mut usize>)
+    -> Status;
+    fn get_directional_derivative(&mut self) -> Status;
+    /// Number of live FMU-state snapshots (for tests and diagnostics).
+    fn snapshot_count(&self) -> usize;
+    /// Logs a message in the instance's name.
+    fn log_error(&self, message: &str);
+}
+
+impl<M: Model> Common for Instance<M> {
+    fn set_debug_logging(&mut self, on: bool, categories: &[Option<&CStr>]) -> Status {
+        self.run("fmi2SetDebugLogging", allowed::SET_DEBUG_LOGGING, |s| {
+            let mut names = Vec::with_capacity(categories.len());
+            for (i, c) in categories.iter().enumerate() {
+                let c = c.ok_or_else(|| format!("categories[{i}] is NULL"))?;
+                names.push(
+                    c.to_str()
+                        .map_err(|_| format!("categories[{i}] is not UTF-8"))?,
+                );
+            }
+            s.log.set_debug_logging(on, &names)?;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Status {
+        self.run("fmi2SetupExperiment", allowed::SETUP_EXPERIMENT, |s| {
+            if !start_time.is_finite() {
+                return Err(format!("startTime = {start_time} is not finite"));
+            }
+            if let Some(stop) = stop_time
+                && !(stop >= start_time)
+            {
+                return Err(format!("stopTime = {stop} is before startTime = {start_time}"));
+            }
+            if let Some(tol) = tolerance
+                && !(tol > 0.0)
+            {
+                return Err(format!("tolerance = {tol} must be > 0"));
+            }
+            s.time = start_time;
+            s.last_successful_time = start_time;
+            s.dirty = true;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn enter_initialization_mode(&mut self) -> Status {
+        self.run(
+            "fmi2EnterInitializationMode",
+            allowed::ENTER_INITIALIZATION_MODE,
+            |s| {
+                s.state = ModelState::InitializationMode;
+                s.log.event("entered initialization mode");
+                Ok(Status::Ok)
+            },
+        )
+    }
+
+    fn exit_initialization_mode(&mut self) -> Status {
+        self.run(
+            "fmi2ExitInitializationMode",
+            allowed::EXIT_INITIALIZATION_MODE,
+            |s| {
+                s.model.exit_initialization()?;
+                s.dirty = true;
+                s.last_successful_time = s.time;
+                s.state = match s.interface {
+                    Interface::ModelExchange => ModelState::EventMode,
+                    Interface::CoSimulation => ModelState::StepComplete,
+                };
+                s.log.event(&format!("initialized, now in {:?}", s.state));
+                Ok(Status::Ok)
+            },
+        )
+    }
+
+    fn terminate(&mut self) -> Status {
+        self.run("fmi2Terminate", allowed::TERMINATE, |s| {
+            s.state = ModelState::Terminated;
+            s.log.event("terminated");
+            Ok(Status::Ok)
+        })
+    }
+
+    fn reset(&mut self) -> Status {
+        self.run("fmi2Reset", allowed::RESET, |s| {
+            s.model = M::new();
+            s.state = ModelState::Instantiated;
+            s.time = 0.0;
+            s.last_successful_time = 0.0;
+            s.dirty = true;
+            s.log.event("reset to the state after fmi2Instantiate");
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_real(&mut self, vrs: Option<&[u32]>, values: Option<&mut [f64]>) -> Status {
+        self.run("fmi2GetReal", allowed::GET_VALUES, |s| {
+            let (vrs, values) = arrays(vrs, values)?;
+            s.refresh();
+            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+                Self::variable(vr, &[Kind::Real])?;
+                *out = s.model.get_real(vr);
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_integer(&mut self, vrs: Option<&[u32]>, values: Option<&mut [i32]>) -> Status {
+        self.run("fmi2GetInteger", allowed::GET_VALUES, |s| {
+            let (vrs, values) = arrays(vrs, values)?;
+            s.refresh();
+            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+                Self::variable(vr, &[Kind::Integer, Kind::Enumeration])?;
+                *out = s.model.get_integer(vr);
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&mut [Fmi2Boolean]>) -> Status {
+        self.run("fmi2GetBoolean", allowed::GET_VALUES, |s| {
+            let (vrs, values) = arrays(vrs, values)?;
+            s.refresh();
+            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+                Self::variable(vr, &[Kind::Boolean])?;
+                *out = Fmi2Boolean::from(s.model.get_boolean(vr));
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_string(&mut self, vrs: Option<&[u32]>) -> Status {
+        self.run("fmi2GetString", allowed::GET_VALUES, |_| {
+            let vrs = vrs.ok_or("vr is NULL")?;
+            for &vr in vrs {
+                Self::variable(vr, &[Kind::String])?;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Status {
+        self.run("fmi2SetReal", allowed::SET_REAL, |s| {
+            let (vrs, values) = arrays(vrs, values)?;
+            for (&vr, &value) in vrs.iter().zip(values) {
+                s.check_value(vr, &[Kind::Real], value)?;
+                s.model.check_real(vr, value).map_err(|why| {
+                    let name = M::DESCRIPTION.variables[vr as usize].name;
+                    format!("{name} = {value} refused: {why}")
+                })?;
+            }
+            for (&vr, &value) in vrs.iter().zip(values) {
+                s.model.set_real(vr, value);
+            }
+            s.dirty = true;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_integer(&mut self, vrs: Option<&[u32]>, values: Option<&[i32]>) -> Status {
+        self.run("fmi2SetInteger", allowed::SET_DISCRETE, |s| {
+            let (vrs, values) = arrays(vrs, values)?;
+            for (&vr, &value) in vrs.iter().zip(values) {
+                s.check_value(vr, &[Kind::Integer, Kind::Enumeration], f64::from(value))?;
+                let v = &M::DESCRIPTION.variables[vr as usize];
+                if v.kind == Kind::Enumeration && !v.items.iter().any(|i| i.value == value) {
+                    let names: Vec<String> =
+                        v.items.iter().map(|i| format!("{}={}", i.name, i.value)).collect();
+                    return Err(format!(
+                        "{} = {value} refused: not one of {}",
+                        v.name,
+                        names.join(", ")
+                    ));
+                }
+                s.model
+                    .check_integer(vr, value)
+                    .map_err(|why| format!("{} = {value} refused: {why}", v.name))?;
+            }
+            for (&vr, &value) in vrs.iter().zip(values) {
+                s.model.set_integer(vr, value);
+            }
+            s.dirty = true;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&[Fmi2Boolean]>) -> Status {
+        self.run("fmi2SetBoolean", allowed::SET_DISCRETE, |s| {
+            let (vrs, values) = arrays(vrs, values)?;
+            for &vr in vrs {
+                let v = Self::variable(vr, &[Kind::Boolean])?;
+                s.settable(v)?;
+            }
+            for (&vr, &value) in vrs.iter().zip(values) {
+                s.model.set_boolean(vr, value != 0);
+            }
+            s.dirty = true;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_string(&mut self, vrs: Option<&[u32]>) -> Status {
+        self.run("fmi2SetString", allowed::SET_DISCRETE, |_| {
+            let vrs = vrs.ok_or("vr is NULL")?;
+            for &vr in vrs {
+                Self::variable(vr, &[Kind::String])?;
+            }
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_fmu_state(&mut self, token: Option<&mut usize>) -> Status {
+        self.run("fmi2GetFMUstate", allowed::FMU_STATE, |s| {
+            let token = token.ok_or("FMUstate is NULL")?;
+            let snapshot = s.snapshot();
+            if *token == 0 {
+                *token = s.snapshots.insert(snapshot);
+            } else if !s.snapshots.replace(*token, snapshot) {
+                return Err(format!("FMUstate {token:#x} is not a state of this instance"));
+            }
+            s.log.event(&format!("stored FMU state {token:#x} at t = {}", s.time));
+            Ok(Status::Ok)
+        })
+    }
+
+    fn set_fmu_state(&mut self, token: usize) -> Status {
+        self.run("fmi2SetFMUstate", allowed::FMU_STATE, |s| {
+            let snapshot = s
+                .snapshots
+                .get(token)
+                .cloned()
+                .ok_or_else(|| format!("FMUstate {token:#x} is not a state of this instance"))?;
+            s.restore(&snapshot)?;
+            s.log.event(&format!("restored FMU state {token:#x}, t = {}", s.time));
+            Ok(Status::Ok)
+        })
+    }
+
+    fn free_fmu_state(&mut self, token: Option<&mut usize>) -> Status {
+        self.run("fmi2FreeFMUstate", allowed::FMU_STATE, |s| {
+            let token = token.ok_or("FMUstate is NULL")?;
+            if *token == 0 {
+                return Ok(Status::Ok);
+            }
+            if !s.snapshots.remove(*token) {
+                return Err(format!("FMUstate {token:#x} is not a state of this instance"));
+            }
+            *token = 0;
+            Ok(Status::Ok)
+        })
+    }
+
+    fn serialized_fmu_state_size(&mut self, token: usize, size: Option<&mut usize>) -> Status {
+        self.run("fmi2SerializedFMUstateSize", allowed::FMU_STATE, |s| {
+            let size = size.ok_or("size is NULL")?;
+            *size = s.serialized(token)?.len();
+            Ok(Status::Ok)
+        })
+    }
+
+    fn serialize_fmu_state(&mut self, token: usize, bytes: Option<&mut [u8]>) -> Status {
+        self.run("fmi2SerializeFMUstate", allowed::FMU_STATE, |s| {
+            let bytes = bytes.ok_or("serializedState is NULL")?;
+            let data = s.serialized(token)?;
+            if bytes.len() < data.len() {
+                return Err(format!(
+                    "size {} is smaller than the {} bytes of the state",
+                    bytes.len(),
+                    data.len()
+                ));
+            }
+            bytes[..data.len()].copy_from_slice(&data);
+            Ok(Status::Ok)
+        })
+    }
+
+    fn deserialize_fmu_state(
+        &mut self,
+        bytes: Option<&[u8]>,
+        token: Option<&mut usize>,
+    ) -> Status {
+        self.run("fmi2DeSerializeFMUstate", allowed::FMU_STATE, |s| {
+            let bytes = bytes.ok_or("serializedState is NULL")?;
+            let token = token.ok_or("FMUstate is NULL")?;
+            let snapshot = snapshot::deserialize(M::DESCRIPTION.guid, bytes, M::new(), |m, v| {
+                m.visit_state(v)
+            })?;
+            ModelState::from_code(snapshot.state_code)
+                .ok_or_else(|| format!("unknown state code {}", snapshot.state_code))?;
+            if *token != 0 && s.snapshots.replace(*token, snapshot.clone()) {
+                return Ok(Status::Ok);
+            }
+            *token = s.snapshots.insert(snapshot);
+            Ok(Status::Ok)
+        })
+    }
+
+    fn get_directional_derivative(&mut self) -> Status {
+        self.run(
+            "fmi2GetDirectionalDerivative",
+            allowed::DIRECTIONAL_DERIVATIVE,
+            |_| Err("not provided (providesDirectionalDerivative=\"false\")".into()),
+        )
+    }
+
+    fn snapshot_count(&self) -> usize {
+        self.snapshots.len()
+    }
+
+    fn log_error(&self, message: &str) {
+        self.log.error(message);
+    }
+}
+
+impl<M: Model> Instance<M> {
+    fn serialized(&self, token: usize) -> Result<Vec<u8>, String> {
+        let snapshot = self
+            .snapshots
+            .get(token)
+            .ok_or_else(|| format!("FMUstate {token:#x} is not a state of this instance"))?;
+        Ok(snapshot::serialize(M::DESCRIPTION.guid, snapshot, |m, v| {
+            m.visit_state(v)
+        }))
+    }
+}

@@ -1,0 +1,88 @@
+//! The one trait an FMU implements: its face towards the FMI layer.
+//!
+//! In the split of the Reference-FMUs this is the per-model `model.c` (`setStartValues`,
+//! `calculateValues`, `getFloat64`/`setFloat64`, `getContinuousStates`, `getDerivatives`),
+//! while the state machine, argument checks, logging, FMU-state snapshots and the
+//! Co-Simulation loop live once in `fmi/`. An implementation knows its variables (by the value
+//! references `build.rs` generated from its XML), parameters, states and derivatives, and
+//! nothing of C pointers.
+//!
+//! The FMI layer guarantees, before it calls in: the value reference exists and has the
+//! method's type; a value to set is finite and inside the XML's `[min, max]`; the variable may
+//! be set in the current state; slices of states have length `DESCRIPTION.states.len()`.
+
+use super::variables::ModelDescription;
+
+/// Reads or writes every piece of state that an FMU snapshot must capture. The same
+/// `visit_state` walk serves serialization and deserialization, so the two cannot drift.
+pub trait StateVisitor {
+    fn real(&mut self, value: &mut f64);
+    fn integer(&mut self, value: &mut i32);
+    fn boolean(&mut self, value: &mut bool);
+    fn word(&mut self, value: &mut u64);
+}
+
+/// An FMU model as the FMI layer drives it.
+pub trait Model: Clone + Send + 'static {
+    /// The generated description of the model's XML.
+    const DESCRIPTION: &'static ModelDescription;
+
+    /// A model at its start values, as after `fmi2Instantiate`.
+    fn new() -> Self;
+
+    /// Value of a Real variable.
+    fn get_real(&self, vr: u32) -> f64;
+    /// Model-specific check of a Real about to be set (e.g. an inertia must be > 0). The
+    /// message says what is wrong; the variable name and value are added by the caller.
+    fn check_real(&self, _vr: u32, _value: f64) -> Result<(), String> {
+        Ok(())
+    }
+    /// Writes a Real that passed all checks.
+    fn set_real(&mut self, vr: u32, value: f64);
+
+    /// Value of an Integer or Enumeration variable.
+    fn get_integer(&self, _vr: u32) -> i32 {
+        0
+    }
+    /// Model-specific check of an Integer about to be set.
+    fn check_integer(&self, _vr: u32, _value: i32) -> Result<(), String> {
+        Ok(())
+    }
+    /// Writes an Integer or Enumeration that passed all checks.
+    fn set_integer(&mut self, _vr: u32, _value: i32) {}
+
+    /// Value of a Boolean variable.
+    fn get_boolean(&self, _vr: u32) -> bool {
+        false
+    }
+    /// Writes a Boolean.
+    fn set_boolean(&mut self, _vr: u32, _value: bool) {}
+
+    /// Recomputes the values that depend on states and inputs (the Reference-FMUs'
+    /// `calculateValues`), called once before values are read after a change.
+    fn update(&mut self, _time: f64) {}
+
+    /// Called by `fmi2ExitInitializationMode`: a last consistency check of all parameters
+    /// together, and any design work (e.g. a controller's gains).
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Current continuous states.
+    fn continuous_states(&self, x: &mut [f64]);
+    /// Overwrites the continuous states.
+    fn set_continuous_states(&mut self, x: &[f64]);
+    /// State derivatives at `time` for the current states and inputs.
+    fn derivatives(&mut self, time: f64, dx: &mut [f64]);
+    /// Nominal magnitudes of the states (for the importer's error control).
+    fn nominals(&self, nominal: &mut [f64]) {
+        nominal.fill(1.0);
+    }
+
+    /// Largest internal sub-step of the Co-Simulation solver.
+    fn solver_step(&self) -> f64;
+
+    /// Visits every field that defines the model's state (parameters, inputs, states,
+    /// internal memory) in a fixed order.
+    fn visit_state(&mut self, visitor: &mut dyn StateVisitor);
+}

@@ -1,0 +1,42 @@
+//! One small binding per FMU and the registry that `fmi2Instantiate` consults by GUID.
+//! Adding an FMU: its XML in `modelDescription/`, its model in `models/`, a binding file here
+//! and one line in [`REGISTRY`].
+
+pub mod steer_by_wire;
+
+use crate::fmi::variables::ModelDescription;
+use crate::fmi::{Component, InstantiateArgs, Model, instantiate};
+
+/// One FMU this library serves.
+pub struct Registration {
+    pub description: &'static ModelDescription,
+    /// Creates an instance, or `None` after logging why not.
+    pub instantiate: fn(&InstantiateArgs) -> Option<Box<dyn Component>>,
+    /// HTML fragment with the model in short and its equations, for `documentation/index.html`.
+    pub documentation: &'static str,
+}
+
+const fn register<M: Model>(documentation: &'static str) -> Registration {
+    Registration {
+        description: M::DESCRIPTION,
+        instantiate: instantiate::<M>,
+        documentation,
+    }
+}
+
+/// Every FMU of the library.
+pub static REGISTRY: &[Registration] = &[register::<steer_by_wire::SteerByWireFmu>(
+    include_str!("../../docs/fmu/SteerByWire.html"),
+)];
+
+/// The registration whose GUID is `guid`.
+pub fn find(guid: &str) -> Option<&'static Registration> {
+    REGISTRY.iter().find(|r| r.description.guid == guid)
+}
+
+/// The registration whose model identifier is `identifier`.
+pub fn find_by_identifier(identifier: &str) -> Option<&'static Registration> {
+    REGISTRY
+        .iter()
+        .find(|r| r.description.identifier == identifier)
+}

@@ -1,0 +1,3 @@
+//! Pure-Rust physics of the sbw4ws models, free of FMI.
+
+pub mod steer_by_wire;

@@ -1,0 +1,345 @@
+//! The steer-by-wire column/motor plant of the thesis (chapter 3, figures 3.2–3.5; Table 4.1).
+//!
+//! Hand-wheel side: inertia `J1` driven by the driver torque `T_hum`, with damping `B1` and
+//! stiffness `K1` to ground (the thesis draws both as about zero; `K1` also serves as the
+//! driver's grip when a test holds the wheel). Road-wheel side: the actuator (pinion) inertia
+//! `J2` with damping `B2` and centring stiffness `K2`; the front road-wheel angle is
+//! `delta_f = theta2 / n`, and the kingpin torque of the vehicle acts at the actuator as
+//! `T_ext / Q`. `T_ext` is positive when it turns the wheels to the left (ISO 8855), so in a
+//! steady left turn it is negative and pulls the wheel back.
+//!
+//! `Mechanical`: a column of stiffness `K_col` and damping `B_col` joins the two sides,
+//!
+//! ```text
+//! T_col = K_col (theta1 - theta2) + B_col (omega1 - omega2)
+//! J1 domega1/dt = T_hum - B1 omega1 - K1 theta1 - T_col
+//! J2 domega2/dt = T_col - B2 omega2 - K2 theta2 + T_ext / Q
+//! ```
+//!
+//! and the motors are absent: no torque, and any current decays, `L di/dt = -R i`.
+//!
+//! `SteerByWire`: no column; two DC motors with armature `L di/dt = u - R i - Ke omega` and
+//! torque `T_m = Kt i`, the voltages clipped to `|u| <= u_max`,
+//!
+//! ```text
+//! J1 domega1/dt = T_hum + Kt1 i1 - B1 omega1 - K1 theta1
+//! J2 domega2/dt = Kt2 i2 - B2 omega2 - K2 theta2 + T_ext / Q
+//! ```
+//!
+//! The model is linear apart from the voltage clip; [`SteerByWire::linear_system`] gives its
+//! matrices for analysis and controller design.
+
+use crate::solver::Ode;
+use nalgebra::{SMatrix, SVector};
+
+/// Which steering system is modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Architecture {
+    Mechanical,
+    SteerByWire,
+}
+
+/// Parameters, SI units. The defaults are Table 4.1 of the thesis where it survived the text
+/// extraction; see `docs/parameters.md` for the rest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SbwParams {
+    pub architecture: Architecture,
+    pub j1: f64,
+    pub b1: f64,
+    pub k1: f64,
+    pub l1: f64,
+    pub r1: f64,
+    pub ke1: f64,
+    pub kt1: f64,
+    pub j2: f64,
+    pub b2: f64,
+    pub k2: f64,
+    pub l2: f64,
+    pub r2: f64,
+    pub ke2: f64,
+    pub kt2: f64,
+    pub k_col: f64,
+    pub b_col: f64,
+    pub n: f64,
+    pub q: f64,
+    pub u_max: f64,
+}
+
+impl Default for SbwParams {
+    fn default() -> Self {
+        Self {
+            architecture: Architecture::SteerByWire,
+            j1: 0.04,
+            b1: 0.0,
+            k1: 0.0,
+            l1: 9.06e-5,
+            r1: 0.0345,
+            ke1: 0.0345,
+            kt1: 0.0345,
+            j2: 0.002048,
+            b2: 0.25,
+            k2: 6.0,
+            l2: 9.06e-5,
+            r2: 0.0345,
+            ke2: 0.0345,
+            kt2: 0.0345,
+            k_col: 172.0,
+            b_col: 2.25,
+            n: 20.0,
+            q: 10.0,
+            u_max: 12.0,
+        }
+    }
+}
+
+impl SbwParams {
+    /// Checks the physical ranges; the message names the first bad parameter.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("J1", self.j1),
+            ("J2", self.j2),
+            ("L1", self.l1),
+            ("L2", self.l2),
+            ("R1", self.r1),
+            ("R2", self.r2),
+            ("n", self.n),
+            ("Q", self.q),
+            ("u_max", self.u_max),
+        ];
+        let non_negative = [
+            ("B1", self.b1),
+            ("K1", self.k1),
+            ("Ke1", self.ke1),
+            ("Kt1", self.kt1),
+            ("B2", self.b2),
+            ("K2", self.k2),
+            ("Ke2", self.ke2),
+            ("Kt2", self.kt2),
+            ("K_col", self.k_col),
+            ("B_col", self.b_col),
+        ];
+        for (name, v) in positive {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(format!("{name} = {v} must be > 0"));
+            }
+        }
+        for (name, v) in non_negative {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(format!("{name} = {v} must be >= 0"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SbwInputs {
+    /// Driver torque on the hand wheel [N m].
+    pub t_hum: f64,
+    /// Feedback motor voltage [V].
+    pub u1: f64,
+    /// Road-wheel motor voltage [V].
+    pub u2: f64,
+    /// Kingpin torque from the vehicle, positive to the left [N m].
+    pub t_ext: f64,
+}
+
+/// State indices.
+pub const THETA1: usize = 0;
+pub const OMEGA1: usize = 1;
+pub const THETA2: usize = 2;
+pub const OMEGA2: usize = 3;
+pub const I1: usize = 4;
+pub const I2: usize = 5;
+/// Number of states: `theta1, omega1, theta2, omega2, i1, i2`.
+pub const N_STATES: usize = 6;
+
+/// State matrix, input matrix (inputs `T_hum, u1, u2, T_ext`).
+pub type LinearSystem = (SMatrix<f64, N_STATES, N_STATES>, SMatrix<f64, N_STATES, 4>);
+
+/// The plant: parameters and the inputs held over a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SteerByWire {
+    pub params: SbwParams,
+    pub inputs: SbwInputs,
+}
+
+impl SteerByWire {
+    /// The motor voltages after the supply limit.
+    pub fn applied_voltages(&self) -> (f64, f64) {
+        let clip = |u: f64| u.clamp(-self.params.u_max, self.params.u_max);
+        (clip(self.inputs.u1), clip(self.inputs.u2))
+    }
+
+    /// Motor torques `(T_m1, T_m2)`; zero in the mechanical architecture.
+    pub fn motor_torques(&self, x: &[f64]) -> (f64, f64) {
+        match self.params.architecture {
+            Architecture::Mechanical => (0.0, 0.0),
+            Architecture::SteerByWire => (self.params.kt1 * x[I1], self.params.kt2 * x[I2]),
+        }
+    }
+
+    /// Front road-wheel angle `theta2 / n`.
+    pub fn road_wheel_angle(&self, x: &[f64]) -> f64 {
+        x[THETA2] / self.params.n
+    }
+
+    /// Writes `dx/dt` for state `x`.
+    pub fn state_derivatives(&self, x: &[f64], dx: &mut [f64]) {
+        let p = &self.params;
+        let inp = &self.inputs;
+        let (t_m1, t_m2) = self.motor_torques(x);
+        let t_col = match p.architecture {
+            Architecture::Mechanical => {
+                p.k_col * (x[THETA1] - x[THETA2]) + p.b_col * (x[OMEGA1] - x[OMEGA2])
+            }
+            Architecture::SteerByWire => 0.0,
+        };
+        let (u1, u2) = match p.architecture {
+            Architecture::Mechanical => (0.0, 0.0),
+            Architecture::SteerByWire => self.applied_voltages(),
+        };
+        let (e1, e2) = match p.architecture {
+            Architecture::Mechanical => (0.0, 0.0),
+            Architecture::SteerByWire => (p.ke1 * x[OMEGA1], p.ke2 * x[OMEGA2]),
+        };
+        dx[THETA1] = x[OMEGA1];
+        dx[OMEGA1] = (inp.t_hum + t_m1 - p.b1 * x[OMEGA1] - p.k1 * x[THETA1] - t_col) / p.j1;
+        dx[THETA2] = x[OMEGA2];
+        dx[OMEGA2] =
+            (t_col + t_m2 - p.b2 * x[OMEGA2] - p.k2 * x[THETA2] + inp.t_ext / p.q) / p.j2;
+        dx[I1] = (u1 - p.r1 * x[I1] - e1) / p.l1;
+        dx[I2] = (u2 - p.r2 * x[I2] - e2) / p.l2;
+    }
+
+    /// `(A, B)` of `dx/dt = A x + B [T_hum, u1, u2, T_ext]` without the voltage clip.
+    pub fn linear_system(&self) -> LinearSystem {
+        let mut a = SMatrix::<f64, N_STATES, N_STATES>::zeros();
+        let mut b = SMatrix::<f64, N_STATES, 4>::zeros();
+        let mut probe = *self;
+        probe.params.u_max = f64::INFINITY;
+        let mut column = [0.0; N_STATES];
+        for j in 0..N_STATES {
+            let mut x = [0.0; N_STATES];
+            x[j] = 1.0;
+            probe.inputs = SbwInputs::default();
+            probe.state_derivatives(&x, &mut column);
+            a.set_column(j, &SVector::from(column));
+        }
+        let unit_inputs = [
+            SbwInputs { t_hum: 1.0, ..Default::default() },
+            SbwInputs { u1: 1.0, ..Default::default() },
+            SbwInputs { u2: 1.0, ..Default::default() },
+            SbwInputs { t_ext: 1.0, ..Default::default() },
+        ];
+        for (j, input) in unit_inputs.into_iter().enumerate() {
+            probe.inputs = input;
+            probe.state_derivatives(&[0.0; N_STATES], &mut column);
+            b.set_column(j, &SVector::from(column));
+        }
+        (a, b)
+    }
+}
+
+impl Ode for SteerByWire {
+    fn dimension(&self) -> usize {
+        N_STATES
+    }
+    fn derivatives(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        self.state_derivatives(x, dx);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::Rk4;
+
+    fn simulate(plant: &mut SteerByWire, seconds: f64) -> [f64; N_STATES] {
+        let mut x = [0.0; N_STATES];
+        Rk4::new(N_STATES)
+            .integrate(plant, 0.0, seconds, 1e-4, &mut x)
+            .unwrap();
+        x
+    }
+
+    #[test]
+    fn mechanical_step_matches_matrix_exponential() {
+        let mut plant = SteerByWire::default();
+        plant.params.architecture = Architecture::Mechanical;
+        plant.inputs.t_hum = 2.0;
+        let (a, b) = plant.linear_system();
+        let u = SVector::<f64, 4>::new(2.0, 0.0, 0.0, 0.0);
+        for t in [0.01, 0.1, 0.5] {
+            let x = simulate(&mut plant, t);
+            // x(t) = integral_0^t exp(A s) ds B u, from the augmented matrix [[A, Bu], [0, 0]].
+            let mut m = SMatrix::<f64, 7, 7>::zeros();
+            m.fixed_view_mut::<6, 6>(0, 0).copy_from(&(a * t));
+            m.fixed_view_mut::<6, 1>(0, 6).copy_from(&(b * u * t));
+            let exact = m.exp().fixed_view::<6, 1>(0, 6).into_owned();
+            for i in 0..4 {
+                assert!(
+                    (x[i] - exact[i]).abs() <= 1e-9 * (1.0 + exact[i].abs()),
+                    "state {i} at {t}: {} vs {}",
+                    x[i],
+                    exact[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn mechanical_static_deflection() {
+        let mut plant = SteerByWire::default();
+        plant.params.architecture = Architecture::Mechanical;
+        plant.inputs.t_hum = 3.0;
+        let x = simulate(&mut plant, 5.0);
+        let p = plant.params;
+        assert!((x[THETA2] - 3.0 / p.k2).abs() < 1e-6);
+        assert!((x[THETA1] - x[THETA2] - 3.0 / p.k_col).abs() < 1e-6);
+        assert_eq!(plant.motor_torques(&x), (0.0, 0.0));
+    }
+
+    #[test]
+    fn sbw_motor_current_settles_at_u_over_r_when_held() {
+        let mut plant = SteerByWire::default();
+        plant.params.k1 = 50.0;
+        plant.params.b1 = 1.0;
+        plant.inputs.u1 = 0.01;
+        plant.inputs.u2 = -0.02;
+        let x = simulate(&mut plant, 20.0);
+        let p = plant.params;
+        assert!((x[I1] - 0.01 / p.r1).abs() < 1e-6 * 0.01 / p.r1 + 1e-9);
+        assert!((x[I2] + 0.02 / p.r2).abs() < 1e-6 * 0.02 / p.r2 + 1e-9);
+        let (t1, t2) = plant.motor_torques(&x);
+        assert!((t1 - p.kt1 * 0.01 / p.r1).abs() < 1e-6);
+        assert!((t2 + p.kt2 * 0.02 / p.r2).abs() < 1e-6);
+    }
+
+    #[test]
+    fn voltage_is_clipped_to_the_supply() {
+        let mut plant = SteerByWire::default();
+        plant.inputs.u1 = 100.0;
+        plant.inputs.u2 = -100.0;
+        assert_eq!(plant.applied_voltages(), (12.0, -12.0));
+    }
+
+    #[test]
+    fn reaction_torque_pushes_the_wheels_its_way() {
+        let mut plant = SteerByWire::default();
+        plant.inputs.t_ext = -5.0;
+        let x = simulate(&mut plant, 5.0);
+        assert!(plant.road_wheel_angle(&x) < 0.0);
+    }
+
+    #[test]
+    fn validate_names_the_parameter() {
+        let p = SbwParams {
+            j1: 0.0,
+            ..Default::default()
+        };
+        assert!(p.validate().unwrap_err().starts_with("J1"));
+        assert!(SbwParams::default().validate().is_ok());
+    }
+}
