@@ -151,7 +151,11 @@ fn parse(file: &Path, text: &str) -> ModelDescription {
                 let id = get("modelIdentifier")
                     .unwrap_or_else(|| fail(file, line, &format!("{name} has no modelIdentifier")));
                 if !md.identifier.is_empty() && md.identifier != id {
-                    fail(file, line, "ModelExchange and CoSimulation modelIdentifiers differ");
+                    fail(
+                        file,
+                        line,
+                        "ModelExchange and CoSimulation modelIdentifiers differ",
+                    );
                 }
                 md.identifier = id;
                 if name == "ModelExchange" {
@@ -199,7 +203,10 @@ fn parse(file: &Path, text: &str) -> ModelDescription {
                     ..Variable::default()
                 });
             }
-            ("ScalarVariable", kind @ ("Real" | "Integer" | "Boolean" | "String" | "Enumeration")) => {
+            (
+                "ScalarVariable",
+                kind @ ("Real" | "Integer" | "Boolean" | "String" | "Enumeration"),
+            ) => {
                 let v = md
                     .variables
                     .last_mut()
@@ -246,7 +253,11 @@ fn parse(file: &Path, text: &str) -> ModelDescription {
         }
     }
     if md.identifier.is_empty() {
-        fail(file, 0, "neither ModelExchange nor CoSimulation is declared");
+        fail(
+            file,
+            0,
+            "neither ModelExchange nor CoSimulation is declared",
+        );
     }
     md
 }
@@ -267,7 +278,11 @@ fn effective_initial(v: &Variable) -> Option<String> {
 fn check(file: &Path, md: &ModelDescription) {
     let stem = file.file_stem().and_then(|s| s.to_str()).unwrap_or("");
     if stem != md.identifier {
-        fail(file, 0, &format!("the file must be named {}.xml", md.identifier));
+        fail(
+            file,
+            0,
+            &format!("the file must be named {}.xml", md.identifier),
+        );
     }
     if !md.guid.starts_with('{') || !md.guid.ends_with('}') {
         fail(file, 0, "the guid must be written {xxxxxxxx-...}");
@@ -328,27 +343,40 @@ fn check(file: &Path, md: &ModelDescription) {
 fn check_start(md: &ModelDescription, v: &Variable, start: &str) -> Result<(), String> {
     match v.kind.as_str() {
         "Real" => {
-            let s: f64 = start.parse().map_err(|_| format!("start {start:?} is not a number"))?;
-            let min = v.min.as_deref().map_or(Ok(f64::NEG_INFINITY), str::parse::<f64>);
-            let max = v.max.as_deref().map_or(Ok(f64::INFINITY), str::parse::<f64>);
+            let s: f64 = start
+                .parse()
+                .map_err(|_| format!("start {start:?} is not a number"))?;
+            let min = v
+                .min
+                .as_deref()
+                .map_or(Ok(f64::NEG_INFINITY), str::parse::<f64>);
+            let max = v
+                .max
+                .as_deref()
+                .map_or(Ok(f64::INFINITY), str::parse::<f64>);
             let (min, max) = (min.map_err(|_| "bad min")?, max.map_err(|_| "bad max")?);
             if !(min..=max).contains(&s) {
                 return Err(format!("start {s} lies outside [{min}, {max}]"));
             }
         }
         "Integer" => {
-            start.parse::<i32>().map_err(|_| format!("start {start:?} is not an integer"))?;
+            start
+                .parse::<i32>()
+                .map_err(|_| format!("start {start:?} is not an integer"))?;
         }
         "Enumeration" => {
-            let s: i64 = start.parse().map_err(|_| format!("start {start:?} is not an integer"))?;
-            if !md.enumerations[&v.declared_type].iter().any(|(_, value, _)| *value == s) {
+            let s: i64 = start
+                .parse()
+                .map_err(|_| format!("start {start:?} is not an integer"))?;
+            if !md.enumerations[&v.declared_type]
+                .iter()
+                .any(|(_, value, _)| *value == s)
+            {
                 return Err(format!("start {s} is not an item of {}", v.declared_type));
             }
         }
-        "Boolean" => {
-            if !matches!(start, "true" | "false" | "1" | "0") {
-                return Err(format!("start {start:?} is not a Boolean"));
-            }
+        "Boolean" if !matches!(start, "true" | "false" | "1" | "0") => {
+            return Err(format!("start {start:?} is not a Boolean"));
         }
         _ => {}
     }
@@ -366,9 +394,9 @@ fn check_model_structure(file: &Path, md: &ModelDescription) {
         .derivatives
         .iter()
         .map(|u| {
-            var(u)
-                .derivative
-                .unwrap_or_else(|| fail(file, u.line, "a Derivatives entry needs derivative=\"...\""))
+            var(u).derivative.unwrap_or_else(|| {
+                fail(file, u.line, "a Derivatives entry needs derivative=\"...\"")
+            })
         })
         .collect();
     let is_input = |i: usize| md.variables[i - 1].causality == "input";
@@ -386,7 +414,10 @@ fn check_model_structure(file: &Path, md: &ModelDescription) {
                 fail(
                     file,
                     u.line,
-                    &format!("dependency {d} ({}) is not {what}", md.variables[d - 1].name),
+                    &format!(
+                        "dependency {d} ({}) is not {what}",
+                        md.variables[d - 1].name
+                    ),
                 );
             }
         }
@@ -396,7 +427,11 @@ fn check_model_structure(file: &Path, md: &ModelDescription) {
         .filter(|&i| md.variables[i - 1].causality == "output")
         .collect();
     if outputs != expected_outputs || outputs.len() != md.outputs.len() {
-        fail(file, 0, "ModelStructure/Outputs must list each output exactly once");
+        fail(
+            file,
+            0,
+            "ModelStructure/Outputs must list each output exactly once",
+        );
     }
     for u in &md.outputs {
         var(u);
@@ -407,7 +442,10 @@ fn check_model_structure(file: &Path, md: &ModelDescription) {
     }
     let mut expected_initial = BTreeSet::new();
     for (position, v) in md.variables.iter().enumerate() {
-        let calculated = matches!(effective_initial(v).as_deref(), Some("approx" | "calculated"));
+        let calculated = matches!(
+            effective_initial(v).as_deref(),
+            Some("approx" | "calculated")
+        );
         if (v.causality == "output" && calculated) || v.causality == "calculatedParameter" {
             expected_initial.insert(position + 1);
         }
@@ -436,7 +474,11 @@ fn check_model_structure(file: &Path, md: &ModelDescription) {
         );
     }
     for u in &md.initial_unknowns {
-        check_deps(u, &is_initial_known, "an input or a variable with initial=\"exact\"");
+        check_deps(
+            u,
+            &is_initial_known,
+            "an input or a variable with initial=\"exact\"",
+        );
     }
 }
 
@@ -459,7 +501,12 @@ fn constant_name(name: &str) -> String {
 fn rust_f64(value: &str) -> String {
     let v: f64 = value.parse().unwrap_or(f64::NAN);
     if v.is_infinite() {
-        return if v > 0.0 { "f64::INFINITY" } else { "f64::NEG_INFINITY" }.into();
+        return if v > 0.0 {
+            "f64::INFINITY"
+        } else {
+            "f64::NEG_INFINITY"
+        }
+        .into();
     }
     format!("{v:?}")
 }
@@ -474,17 +521,34 @@ fn camel(s: &str) -> String {
 fn generate(file: &Path, md: &ModelDescription) -> String {
     let mut code = String::new();
     let w = &mut code;
-    let _ = writeln!(w, "// Generated by build.rs from {}. Do not edit.", file.display());
+    let _ = writeln!(
+        w,
+        "// Generated by build.rs from {}. Do not edit.",
+        file.display()
+    );
     let _ = writeln!(w, "use crate::fmi::variables::*;");
     let _ = writeln!(w, "pub const MODEL_IDENTIFIER: &str = {:?};", md.identifier);
     let _ = writeln!(w, "pub const MODEL_NAME: &str = {:?};", md.model_name);
     let _ = writeln!(w, "pub const GUID: &str = {:?};", md.guid);
-    let _ = writeln!(w, "pub const XML: &str = include_str!({:?});", file.display().to_string());
-    let _ = writeln!(w, "pub const NUMBER_OF_STATES: usize = {};", md.derivatives.len());
+    let _ = writeln!(
+        w,
+        "pub const XML: &str = include_str!({:?});",
+        file.display().to_string()
+    );
+    let _ = writeln!(
+        w,
+        "pub const NUMBER_OF_STATES: usize = {};",
+        md.derivatives.len()
+    );
     let _ = writeln!(w, "/// Value references.");
     let _ = writeln!(w, "pub mod vr {{");
     for v in &md.variables {
-        let _ = writeln!(w, "    pub const {}: u32 = {};", constant_name(&v.name), v.value_reference);
+        let _ = writeln!(
+            w,
+            "    pub const {}: u32 = {};",
+            constant_name(&v.name),
+            v.value_reference
+        );
     }
     let _ = writeln!(w, "}}");
     let _ = writeln!(w, "/// Start values from the XML.");
@@ -498,11 +562,20 @@ fn generate(file: &Path, md: &ModelDescription) -> String {
             "Boolean" => ("bool", (s == "true" || s == "1").to_string()),
             _ => ("&str", format!("{s:?}")),
         };
-        let _ = writeln!(w, "    pub const {}: {ty} = {value};", constant_name(&v.name));
+        let _ = writeln!(
+            w,
+            "    pub const {}: {ty} = {value};",
+            constant_name(&v.name)
+        );
     }
     let _ = writeln!(w, "}}");
     for (type_name, items) in &md.enumerations {
-        let _ = writeln!(w, "pub static ENUM_{}: [EnumItem; {}] = [", constant_name(type_name), items.len());
+        let _ = writeln!(
+            w,
+            "pub static ENUM_{}: [EnumItem; {}] = [",
+            constant_name(type_name),
+            items.len()
+        );
         for (name, value, description) in items {
             let _ = writeln!(
                 w,
@@ -516,10 +589,28 @@ fn generate(file: &Path, md: &ModelDescription) -> String {
         .iter()
         .map(|u| (md.variables[u.index - 1].derivative.unwrap_or(1) - 1).to_string())
         .collect();
-    let derivatives: Vec<String> = md.derivatives.iter().map(|u| (u.index - 1).to_string()).collect();
-    let _ = writeln!(w, "pub static STATE_VRS: [u32; {}] = [{}];", states.len(), states.join(", "));
-    let _ = writeln!(w, "pub static DERIVATIVE_VRS: [u32; {}] = [{}];", derivatives.len(), derivatives.join(", "));
-    let _ = writeln!(w, "pub static VARIABLES: [VariableInfo; {}] = [", md.variables.len());
+    let derivatives: Vec<String> = md
+        .derivatives
+        .iter()
+        .map(|u| (u.index - 1).to_string())
+        .collect();
+    let _ = writeln!(
+        w,
+        "pub static STATE_VRS: [u32; {}] = [{}];",
+        states.len(),
+        states.join(", ")
+    );
+    let _ = writeln!(
+        w,
+        "pub static DERIVATIVE_VRS: [u32; {}] = [{}];",
+        derivatives.len(),
+        derivatives.join(", ")
+    );
+    let _ = writeln!(
+        w,
+        "pub static VARIABLES: [VariableInfo; {}] = [",
+        md.variables.len()
+    );
     for v in &md.variables {
         let kind = camel(&v.kind);
         let start = match (&v.start, v.kind.as_str()) {
@@ -566,7 +657,12 @@ fn generate(file: &Path, md: &ModelDescription) -> String {
     }
     let _ = writeln!(w, "];");
     let categories: Vec<String> = md.log_categories.iter().map(|c| format!("{c:?}")).collect();
-    let _ = writeln!(w, "pub static LOG_CATEGORIES: [&str; {}] = [{}];", categories.len(), categories.join(", "));
+    let _ = writeln!(
+        w,
+        "pub static LOG_CATEGORIES: [&str; {}] = [{}];",
+        categories.len(),
+        categories.join(", ")
+    );
     let _ = writeln!(
         w,
         "pub static DESCRIPTION: ModelDescription = ModelDescription {{ identifier: MODEL_IDENTIFIER, model_name: MODEL_NAME, guid: GUID, description: {:?}, xml: XML, model_exchange: {}, co_simulation: {}, variables: &VARIABLES, states: &STATE_VRS, derivatives: &DERIVATIVE_VRS, log_categories: &LOG_CATEGORIES }};",

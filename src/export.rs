@@ -133,7 +133,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         // SAFETY: NULL or NUL-terminated strings valid for the call (FMI 2.0 2.1.5).
         let (name, guid) = unsafe { (c_str(instance_name), c_str(fmu_guid)) };
         let refuse = |name: &str, message: String| {
-            Logger::new(callbacks.as_ref(), name, true).error(&format!("fmi2Instantiate: {message}"));
+            Logger::new(callbacks.as_ref(), name, true)
+                .error(&format!("fmi2Instantiate: {message}"));
             std::ptr::null_mut()
         };
         let name = match required_str(name, "instanceName") {
@@ -145,14 +146,25 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Err(m) => return refuse(name, m),
         };
         let Some(interface) = Interface::from_c(fmu_type) else {
-            return refuse(name, format!("fmuType {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
+            return refuse(
+                name,
+                format!(
+                    "fmuType {fmu_type} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                ),
+            );
         };
         let Some(registration) = fmus::find(guid) else {
             let known: Vec<String> = fmus::REGISTRY
                 .iter()
                 .map(|r| format!("{} {}", r.description.identifier, r.description.guid))
                 .collect();
-            return refuse(name, format!("unknown GUID {guid}; this library serves {}", known.join(", ")));
+            return refuse(
+                name,
+                format!(
+                    "unknown GUID {guid}; this library serves {}",
+                    known.join(", ")
+                ),
+            );
         };
         let args = InstantiateArgs {
             instance_name: name,
@@ -254,7 +266,9 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut f64,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe { i.get_real(slice(vr, nvr), slice_mut(value, nvr)) })
+    with(c, |i| unsafe {
+        i.get_real(slice(vr, nvr), slice_mut(value, nvr))
+    })
 }
 
 /// # Safety
@@ -267,7 +281,9 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut c_int,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe { i.get_integer(slice(vr, nvr), slice_mut(value, nvr)) })
+    with(c, |i| unsafe {
+        i.get_integer(slice(vr, nvr), slice_mut(value, nvr))
+    })
 }
 
 /// # Safety
@@ -280,7 +296,9 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut Fmi2Boolean,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe { i.get_boolean(slice(vr, nvr), slice_mut(value, nvr)) })
+    with(c, |i| unsafe {
+        i.get_boolean(slice(vr, nvr), slice_mut(value, nvr))
+    })
 }
 
 /// # Safety
@@ -306,7 +324,9 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const f64,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe { i.set_real(slice(vr, nvr), slice(value, nvr)) })
+    with(c, |i| unsafe {
+        i.set_real(slice(vr, nvr), slice(value, nvr))
+    })
 }
 
 /// # Safety
@@ -319,7 +339,9 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const c_int,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe { i.set_integer(slice(vr, nvr), slice(value, nvr)) })
+    with(c, |i| unsafe {
+        i.set_integer(slice(vr, nvr), slice(value, nvr))
+    })
 }
 
 /// # Safety
@@ -332,7 +354,9 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const Fmi2Boolean,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe { i.set_boolean(slice(vr, nvr), slice(value, nvr)) })
+    with(c, |i| unsafe {
+        i.set_boolean(slice(vr, nvr), slice(value, nvr))
+    })
 }
 
 /// # Safety
@@ -396,7 +420,9 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> Status {
     // SAFETY: NULL or a valid size_t the importer owns.
-    with(c, |i| i.serialized_fmu_state_size(state as usize, unsafe { out(size) }))
+    with(c, |i| {
+        i.serialized_fmu_state_size(state as usize, unsafe { out(size) })
+    })
 }
 
 /// # Safety
@@ -409,7 +435,11 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> Status {
     // SAFETY: the importer passes a buffer of `size` bytes (FMI 2.0 2.1.8).
-    with(c, |i| i.serialize_fmu_state(state as usize, unsafe { slice_mut(bytes.cast::<u8>(), size) }))
+    with(c, |i| {
+        i.serialize_fmu_state(state as usize, unsafe {
+            slice_mut(bytes.cast::<u8>(), size)
+        })
+    })
 }
 
 /// # Safety
@@ -476,7 +506,9 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     terminate_simulation: *mut Fmi2Boolean,
 ) -> Status {
     // SAFETY: NULL or the importer's fmi2Boolean flags.
-    with(c, |i| unsafe { i.completed_integrator_step(out(enter_event_mode), out(terminate_simulation)) })
+    with(c, |i| unsafe {
+        i.completed_integrator_step(out(enter_event_mode), out(terminate_simulation))
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -487,7 +519,11 @@ pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: f64) -> Status {
 /// # Safety
 /// `x` points to `nx` elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetContinuousStates(c: Fmi2Component, x: *const f64, nx: usize) -> Status {
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: Fmi2Component,
+    x: *const f64,
+    nx: usize,
+) -> Status {
     // SAFETY: the importer passes nx elements (FMI 2.0 3.2.2).
     with(c, |i| i.set_continuous_states(unsafe { slice(x, nx) }))
 }
@@ -503,15 +539,25 @@ pub unsafe extern "C" fn fmi2GetDerivatives(c: Fmi2Component, dx: *mut f64, nx: 
 /// # Safety
 /// `indicators` points to `ni` writable elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetEventIndicators(c: Fmi2Component, indicators: *mut f64, ni: usize) -> Status {
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: Fmi2Component,
+    indicators: *mut f64,
+    ni: usize,
+) -> Status {
     // SAFETY: the importer passes ni elements (FMI 2.0 3.2.2).
-    with(c, |i| i.get_event_indicators(unsafe { slice_mut(indicators, ni) }))
+    with(c, |i| {
+        i.get_event_indicators(unsafe { slice_mut(indicators, ni) })
+    })
 }
 
 /// # Safety
 /// `x` points to `nx` writable elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetContinuousStates(c: Fmi2Component, x: *mut f64, nx: usize) -> Status {
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: Fmi2Component,
+    x: *mut f64,
+    nx: usize,
+) -> Status {
     // SAFETY: the importer passes nx elements (FMI 2.0 3.2.2).
     with(c, |i| i.get_continuous_states(unsafe { slice_mut(x, nx) }))
 }
@@ -525,7 +571,9 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     nx: usize,
 ) -> Status {
     // SAFETY: the importer passes nx elements (FMI 2.0 3.2.2).
-    with(c, |i| i.get_nominals_of_continuous_states(unsafe { slice_mut(nominal, nx) }))
+    with(c, |i| {
+        i.get_nominals_of_continuous_states(unsafe { slice_mut(nominal, nx) })
+    })
 }
 
 // ---------------------------------------------------------------- Co-Simulation
@@ -559,7 +607,9 @@ pub extern "C" fn fmi2DoStep(
     communication_step_size: f64,
     _no_set_fmu_state_prior: Fmi2Boolean,
 ) -> Status {
-    with(c, |i| i.do_step(current_communication_point, communication_step_size))
+    with(c, |i| {
+        i.do_step(current_communication_point, communication_step_size)
+    })
 }
 
 #[unsafe(no_mangle)]
@@ -570,21 +620,37 @@ pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Status {
 /// # Safety
 /// `value` is NULL or valid for writes.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Status) -> Status {
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut Status,
+) -> Status {
     // SAFETY: NULL or the importer's fmi2Status.
-    with(c, |i| i.get_status(StatusKind::from_c(kind), unsafe { out(value) }))
+    with(c, |i| {
+        i.get_status(StatusKind::from_c(kind), unsafe { out(value) })
+    })
 }
 
 /// # Safety
 /// `value` is NULL or valid for writes.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut f64) -> Status {
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut f64,
+) -> Status {
     // SAFETY: NULL or the importer's fmi2Real.
-    with(c, |i| i.get_real_status(StatusKind::from_c(kind), unsafe { out(value) }))
+    with(c, |i| {
+        i.get_real_status(StatusKind::from_c(kind), unsafe { out(value) })
+    })
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, _value: *mut c_int) -> Status {
+pub extern "C" fn fmi2GetIntegerStatus(
+    c: Fmi2Component,
+    kind: c_int,
+    _value: *mut c_int,
+) -> Status {
     with(c, |i| i.get_integer_status(StatusKind::from_c(kind)))
 }
 
@@ -597,10 +663,16 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     value: *mut Fmi2Boolean,
 ) -> Status {
     // SAFETY: NULL or the importer's fmi2Boolean.
-    with(c, |i| i.get_boolean_status(StatusKind::from_c(kind), unsafe { out(value) }))
+    with(c, |i| {
+        i.get_boolean_status(StatusKind::from_c(kind), unsafe { out(value) })
+    })
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, _value: *mut Fmi2String) -> Status {
+pub extern "C" fn fmi2GetStringStatus(
+    c: Fmi2Component,
+    kind: c_int,
+    _value: *mut Fmi2String,
+) -> Status {
     with(c, |i| i.get_string_status(StatusKind::from_c(kind)))
 }

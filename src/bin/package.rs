@@ -145,7 +145,14 @@ fn variable_table(md: &ModelDescription) -> String {
             let items: Vec<String> = v
                 .items
                 .iter()
-                .map(|i| format!("{} = {}: {}", i.value, escape(i.name), escape(i.description)))
+                .map(|i| {
+                    format!(
+                        "{} = {}: {}",
+                        i.value,
+                        escape(i.name),
+                        escape(i.description)
+                    )
+                })
                 .collect();
             description.push_str(&format!("<br>{}", items.join("<br>")));
         }

@@ -70,8 +70,10 @@ impl<M: Model> CoSimulation for Instance<M> {
             "fmi2DoStep",
             allowed::DO_STEP,
             |s| {
-                if !(step > 0.0) || !step.is_finite() {
-                    return Err(format!("communicationStepSize = {step} must be > 0 and finite"));
+                if step.is_nan() || step <= 0.0 || step.is_infinite() {
+                    return Err(format!(
+                        "communicationStepSize = {step} must be > 0 and finite"
+                    ));
                 }
                 let t = current_communication_point;
                 if !t.is_finite() || (t - s.time).abs() > time_tolerance(s.time, step) {
@@ -84,7 +86,8 @@ impl<M: Model> CoSimulation for Instance<M> {
                 let max_step = s.model.solver_step();
                 let result = {
                     let mut ode = ModelOde(&mut s.model);
-                    s.solver.integrate(&mut ode, s.time, step, max_step, &mut s.x)
+                    s.solver
+                        .integrate(&mut ode, s.time, step, max_step, &mut s.x)
                 };
                 s.model.set_continuous_states(&s.x);
                 s.dirty = true;
@@ -127,9 +130,10 @@ impl<M: Model> CoSimulation for Instance<M> {
             "fmi2GetStatus",
             allowed::GET_STATUS,
             |_| match kind {
-                Some(StatusKind::DoStepStatus) => {
-                    Err("fmi2DoStepStatus is only defined after fmi2Pending; steps are synchronous".into())
-                }
+                Some(StatusKind::DoStepStatus) => Err(
+                    "fmi2DoStepStatus is only defined after fmi2Pending; steps are synchronous"
+                        .into(),
+                ),
                 _ => {
                     let _ = value;
                     Err(format!("status kind {kind:?} has no fmi2Status value"))
@@ -174,7 +178,8 @@ impl<M: Model> CoSimulation for Instance<M> {
             |s| match kind {
                 Some(StatusKind::Terminated) => {
                     let terminated = s.state == ModelState::Terminated;
-                    *value.ok_or("value is NULL")? = if terminated { FMI2_TRUE } else { FMI2_FALSE };
+                    *value.ok_or("value is NULL")? =
+                        if terminated { FMI2_TRUE } else { FMI2_FALSE };
                     Ok(Status::Ok)
                 }
                 _ => Err(format!("status kind {kind:?} has no Boolean value")),
@@ -187,7 +192,11 @@ impl<M: Model> CoSimulation for Instance<M> {
             Interface::CoSimulation,
             "fmi2GetStringStatus",
             allowed::GET_STATUS,
-            |_| Err(format!("status kind {kind:?} has no String value; steps are synchronous")),
+            |_| {
+                Err(format!(
+                    "status kind {kind:?} has no String value; steps are synchronous"
+                ))
+            },
         )
     }
 }

@@ -76,7 +76,7 @@ impl<M: Model> Instance<M> {
         states: States,
         body: impl FnOnce(&mut Self) -> CallResult,
     ) -> Status {
-        self.log.call(|| format!("{function}"));
+        self.log.call(|| function.to_string());
         if !states.contains(self.state) {
             self.log.error(&format!(
                 "{function}: illegal call sequence: not allowed in state {:?}",
@@ -151,10 +151,16 @@ impl<M: Model> Instance<M> {
             return Err(format!("{} = {value} refused: not a finite number", v.name));
         }
         if value < v.min {
-            return Err(format!("{} = {value} refused: below its minimum {}", v.name, v.min));
+            return Err(format!(
+                "{} = {value} refused: below its minimum {}",
+                v.name, v.min
+            ));
         }
         if value > v.max {
-            return Err(format!("{} = {value} refused: above its maximum {}", v.name, v.max));
+            return Err(format!(
+                "{} = {value} refused: above its maximum {}",
+                v.name, v.max
+            ));
         }
         Ok(())
     }
@@ -191,10 +197,7 @@ impl<M: Model> Instance<M> {
 }
 
 /// The two arrays of a get/set call: present whenever `n > 0`.
-fn arrays<'a, A: ?Sized, B>(
-    vrs: Option<&'a A>,
-    values: Option<B>,
-) -> Result<(&'a A, B), String> {
+fn arrays<A: ?Sized, B>(vrs: Option<&A>, values: Option<B>) -> Result<(&A, B), String> {
     match (vrs, values) {
         (Some(v), Some(x)) => Ok((v, x)),
         (None, _) => Err("vr is NULL".into()),
@@ -231,8 +234,7 @@ pub trait Common {
     fn free_fmu_state(&mut self, token: Option<&mut usize>) -> Status;
     fn serialized_fmu_state_size(&mut self, token: usize, size: Option<&mut usize>) -> Status;
     fn serialize_fmu_state(&mut self, token: usize, bytes: Option<&mut [u8]>) -> Status;
-    fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, token: Option<&mut usize>)
-    -> Status;
+    fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, token: Option<&mut usize>) -> Status;
     fn get_directional_derivative(&mut self) -> Status;
     /// Number of live FMU-state snapshots (for tests and diagnostics).
     fn snapshot_count(&self) -> usize;
@@ -267,12 +269,14 @@ impl<M: Model> Common for Instance<M> {
                 return Err(format!("startTime = {start_time} is not finite"));
             }
             if let Some(stop) = stop_time
-                && !(stop >= start_time)
+                && (stop.is_nan() || stop < start_time)
             {
-                return Err(format!("stopTime = {stop} is before startTime = {start_time}"));
+                return Err(format!(
+                    "stopTime = {stop} is before startTime = {start_time}"
+                ));
             }
             if let Some(tol) = tolerance
-                && !(tol > 0.0)
+                && (tol.is_nan() || tol <= 0.0)
             {
                 return Err(format!("tolerance = {tol} must be > 0"));
             }
@@ -401,11 +405,17 @@ impl<M: Model> Common for Instance<M> {
         self.run("fmi2SetInteger", allowed::SET_DISCRETE, |s| {
             let (vrs, values) = arrays(vrs, values)?;
             for (&vr, &value) in vrs.iter().zip(values) {
-                s.check_value(vr, &[Kind::Integer, Kind::Enumeration], f64::from(value))?;
-                let v = &M::DESCRIPTION.variables[vr as usize];
+                let v = Self::variable(vr, &[Kind::Integer, Kind::Enumeration])?;
+                if v.kind == Kind::Integer {
+                    s.check_value(vr, &[Kind::Integer], f64::from(value))?;
+                }
+                s.settable(v)?;
                 if v.kind == Kind::Enumeration && !v.items.iter().any(|i| i.value == value) {
-                    let names: Vec<String> =
-                        v.items.iter().map(|i| format!("{}={}", i.name, i.value)).collect();
+                    let names: Vec<String> = v
+                        .items
+                        .iter()
+                        .map(|i| format!("{}={}", i.name, i.value))
+                        .collect();
                     return Err(format!(
                         "{} = {value} refused: not one of {}",
                         v.name,
@@ -456,22 +466,25 @@ impl<M: Model> Common for Instance<M> {
             if *token == 0 {
                 *token = s.snapshots.insert(snapshot);
             } else if !s.snapshots.replace(*token, snapshot) {
-                return Err(format!("FMUstate {token:#x} is not a state of this instance"));
+                return Err(format!(
+                    "FMUstate {token:#x} is not a state of this instance"
+                ));
             }
-            s.log.event(&format!("stored FMU state {token:#x} at t = {}", s.time));
+            s.log
+                .event(&format!("stored FMU state {token:#x} at t = {}", s.time));
             Ok(Status::Ok)
         })
     }
 
     fn set_fmu_state(&mut self, token: usize) -> Status {
         self.run("fmi2SetFMUstate", allowed::FMU_STATE, |s| {
-            let snapshot = s
-                .snapshots
-                .get(token)
-                .cloned()
-                .ok_or_else(|| format!("FMUstate {token:#x} is not a state of this instance"))?;
+            let snapshot =
+                s.snapshots.get(token).cloned().ok_or_else(|| {
+                    format!("FMUstate {token:#x} is not a state of this instance")
+                })?;
             s.restore(&snapshot)?;
-            s.log.event(&format!("restored FMU state {token:#x}, t = {}", s.time));
+            s.log
+                .event(&format!("restored FMU state {token:#x}, t = {}", s.time));
             Ok(Status::Ok)
         })
     }
@@ -483,7 +496,9 @@ impl<M: Model> Common for Instance<M> {
                 return Ok(Status::Ok);
             }
             if !s.snapshots.remove(*token) {
-                return Err(format!("FMUstate {token:#x} is not a state of this instance"));
+                return Err(format!(
+                    "FMUstate {token:#x} is not a state of this instance"
+                ));
             }
             *token = 0;
             Ok(Status::Ok)
@@ -514,11 +529,7 @@ impl<M: Model> Common for Instance<M> {
         })
     }
 
-    fn deserialize_fmu_state(
-        &mut self,
-        bytes: Option<&[u8]>,
-        token: Option<&mut usize>,
-    ) -> Status {
+    fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, token: Option<&mut usize>) -> Status {
         self.run("fmi2DeSerializeFMUstate", allowed::FMU_STATE, |s| {
             let bytes = bytes.ok_or("serializedState is NULL")?;
             let token = token.ok_or("FMUstate is NULL")?;
@@ -558,8 +569,10 @@ impl<M: Model> Instance<M> {
             .snapshots
             .get(token)
             .ok_or_else(|| format!("FMUstate {token:#x} is not a state of this instance"))?;
-        Ok(snapshot::serialize(M::DESCRIPTION.guid, snapshot, |m, v| {
-            m.visit_state(v)
-        }))
+        Ok(snapshot::serialize(
+            M::DESCRIPTION.guid,
+            snapshot,
+            |m, v| m.visit_state(v),
+        ))
     }
 }

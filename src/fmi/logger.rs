@@ -32,7 +32,11 @@ pub struct Logger {
 impl Logger {
     /// A logger for `instance_name`. Errors and warnings are reported from the start, the
     /// debug categories only when `logging_on`.
-    pub fn new(callbacks: Option<&CallbackFunctions>, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new(
+        callbacks: Option<&CallbackFunctions>,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         Self {
             callback: callbacks.and_then(|c| c.logger),
             environment: callbacks.map_or(std::ptr::null_mut(), |c| c.component_environment),

@@ -28,7 +28,9 @@ pub trait ModelExchange {
 /// Checks that the importer's array has exactly the model's number of states.
 fn state_array<T>(array: Option<T>, len: usize, expected: usize, what: &str) -> Result<T, String> {
     if len != expected {
-        return Err(format!("{what} has {len} elements, the model has {expected} states"));
+        return Err(format!(
+            "{what} has {len} elements, the model has {expected} states"
+        ));
     }
     array.ok_or_else(|| format!("{what} is NULL"))
 }
@@ -114,7 +116,8 @@ impl<M: Model> ModelExchange for Instance<M> {
                 let n = Self::description().states.len();
                 let x = state_array(x, len, n, "x")?;
                 if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-                    let name = Self::description().variables[Self::description().states[i] as usize].name;
+                    let name =
+                        Self::description().variables[Self::description().states[i] as usize].name;
                     return Err(format!("x[{i}] ({name}) = {} refused: not finite", x[i]));
                 }
                 s.model.set_continuous_states(x);
@@ -138,7 +141,10 @@ impl<M: Model> ModelExchange for Instance<M> {
                 if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
                     s.log.warning(
                         Status::Discard,
-                        &format!("fmi2GetDerivatives: derivative {i} is {} at t = {}", dx[i], s.time),
+                        &format!(
+                            "fmi2GetDerivatives: derivative {i} is {} at t = {}",
+                            dx[i], s.time
+                        ),
                     );
                     return Ok(Status::Discard);
                 }

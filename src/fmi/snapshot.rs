@@ -67,7 +67,10 @@ impl<M> SnapshotStore<M> {
     }
 
     pub fn get(&self, token: usize) -> Option<&Snapshot<M>> {
-        self.entries.iter().find(|(t, _)| *t == token).map(|(_, s)| s)
+        self.entries
+            .iter()
+            .find(|(t, _)| *t == token)
+            .map(|(_, s)| s)
     }
 
     fn get_mut(&mut self, token: usize) -> Option<&mut Snapshot<M>> {
@@ -304,14 +307,19 @@ mod tests {
         for i in 0..bytes.len() * 8 {
             let mut b = bytes.clone();
             b[i / 8] ^= 1 << (i % 8);
-            assert!(deserialize("{g}", &b, Toy::default(), visit).is_err(), "bit {i}");
+            assert!(
+                deserialize("{g}", &b, Toy::default(), visit).is_err(),
+                "bit {i}"
+            );
         }
     }
 
     #[test]
     fn foreign_guid_is_refused() {
         let bytes = serialize("{a}", &sample(), visit);
-        let err = deserialize("{b}", &bytes, Toy::default(), visit).err().unwrap();
+        let err = deserialize("{b}", &bytes, Toy::default(), visit)
+            .err()
+            .unwrap();
         assert!(err.contains("belongs to model {a}"), "{err}");
     }
 

@@ -119,13 +119,23 @@ pub mod allowed {
     pub const COMPLETED_INTEGRATOR_STEP: States = States::of(&[ContinuousTimeMode]);
     pub const SET_TIME: States = States::of(&[EventMode, ContinuousTimeMode]);
     pub const SET_CONTINUOUS_STATES: States = States::of(&[ContinuousTimeMode]);
-    pub const GET_EVENT_INDICATORS: States =
-        States::of(&[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
+    pub const GET_EVENT_INDICATORS: States = States::of(&[
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ]);
     pub const GET_CONTINUOUS_STATES: States = GET_EVENT_INDICATORS;
     pub const GET_DERIVATIVES: States =
         States::of(&[EventMode, ContinuousTimeMode, Terminated, Error]);
-    pub const GET_NOMINALS: States =
-        States::of(&[Instantiated, EventMode, ContinuousTimeMode, Terminated, Error]);
+    pub const GET_NOMINALS: States = States::of(&[
+        Instantiated,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ]);
 
     pub const SET_REAL_INPUT_DERIVATIVES: States =
         States::of(&[Instantiated, InitializationMode, StepComplete]);

@@ -124,9 +124,7 @@ impl VariableInfo {
                     || (self.causality == Causality::Parameter
                         && self.variability == Variability::Tunable)
             }
-            ModelState::ContinuousTimeMode => {
-                input && self.variability == Variability::Continuous
-            }
+            ModelState::ContinuousTimeMode => input && self.variability == Variability::Continuous,
             _ => false,
         }
     }

@@ -25,9 +25,9 @@ const fn register<M: Model>(documentation: &'static str) -> Registration {
 }
 
 /// Every FMU of the library.
-pub static REGISTRY: &[Registration] = &[register::<steer_by_wire::SteerByWireFmu>(
-    include_str!("../../docs/fmu/SteerByWire.html"),
-)];
+pub static REGISTRY: &[Registration] = &[register::<steer_by_wire::SteerByWireFmu>(include_str!(
+    "../../docs/fmu/SteerByWire.html"
+))];
 
 /// The registration whose GUID is `guid`.
 pub fn find(guid: &str) -> Option<&'static Registration> {

@@ -118,7 +118,8 @@ impl Model for SteerByWireFmu {
         let (t_m1, t_m2) = plant.motor_torques(&x);
         let mut dx = [0.0; N_STATES];
         plant.state_derivatives(&x, &mut dx);
-        self.values.set_real(vr::DELTA_F, plant.road_wheel_angle(&x));
+        self.values
+            .set_real(vr::DELTA_F, plant.road_wheel_angle(&x));
         self.values.set_real(vr::T_M1, t_m1);
         self.values.set_real(vr::T_M2, t_m2);
         self.values.scatter(&md::DERIVATIVE_VRS, &dx);

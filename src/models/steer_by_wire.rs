@@ -207,8 +207,7 @@ impl SteerByWire {
         dx[THETA1] = x[OMEGA1];
         dx[OMEGA1] = (inp.t_hum + t_m1 - p.b1 * x[OMEGA1] - p.k1 * x[THETA1] - t_col) / p.j1;
         dx[THETA2] = x[OMEGA2];
-        dx[OMEGA2] =
-            (t_col + t_m2 - p.b2 * x[OMEGA2] - p.k2 * x[THETA2] + inp.t_ext / p.q) / p.j2;
+        dx[OMEGA2] = (t_col + t_m2 - p.b2 * x[OMEGA2] - p.k2 * x[THETA2] + inp.t_ext / p.q) / p.j2;
         dx[I1] = (u1 - p.r1 * x[I1] - e1) / p.l1;
         dx[I2] = (u2 - p.r2 * x[I2] - e2) / p.l2;
     }
@@ -228,10 +227,22 @@ impl SteerByWire {
             a.set_column(j, &SVector::from(column));
         }
         let unit_inputs = [
-            SbwInputs { t_hum: 1.0, ..Default::default() },
-            SbwInputs { u1: 1.0, ..Default::default() },
-            SbwInputs { u2: 1.0, ..Default::default() },
-            SbwInputs { t_ext: 1.0, ..Default::default() },
+            SbwInputs {
+                t_hum: 1.0,
+                ..Default::default()
+            },
+            SbwInputs {
+                u1: 1.0,
+                ..Default::default()
+            },
+            SbwInputs {
+                u2: 1.0,
+                ..Default::default()
+            },
+            SbwInputs {
+                t_ext: 1.0,
+                ..Default::default()
+            },
         ];
         for (j, input) in unit_inputs.into_iter().enumerate() {
             probe.inputs = input;

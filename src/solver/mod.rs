@@ -63,9 +63,8 @@ impl Rk4 {
         ode.derivatives(t + 0.5 * h, &self.stage, &mut self.k3);
         axpy(&mut self.stage, x, h, &self.k3);
         ode.derivatives(t + h, &self.stage, &mut self.k4);
-        for i in 0..n {
-            self.stage[i] =
-                x[i] + h / 6.0 * (self.k1[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
+        for (i, s) in self.stage.iter_mut().enumerate() {
+            *s = x[i] + h / 6.0 * (self.k1[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
         }
         if self.stage.iter().any(|v| !v.is_finite()) {
             return Err(StepError::NonFinite);

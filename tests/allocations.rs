@@ -1,0 +1,122 @@
+//! Hot paths allocate nothing: a counting global allocator around `fmi2DoStep`, `fmi2GetReal`,
+//! `fmi2SetReal` and the Model Exchange state/derivative calls of every plant FMU.
+
+mod linked;
+
+use linked::*;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    /// Whether this thread's allocations are being counted.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(Cell::get) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+// SAFETY: forwards to the system allocator unchanged, only counting calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, size: usize) -> *mut u8 {
+        count();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by `work` on this thread. The tests of this file run one at a time (a
+/// mutex), so the count is not shared.
+fn allocations(work: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
+    work();
+    COUNTING.with(|c| c.set(false));
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+const PLANTS: [&str; 1] = ["SteerByWire"];
+
+#[test]
+fn co_simulation_step_get_and_set_allocate_nothing() {
+    let _guard = SERIAL.lock().unwrap();
+    for id in PLANTS {
+        let c = initialized(id, 1);
+        let outputs = output_vrs(id);
+        let inputs = input_vrs(id);
+        let mut values = vec![0.0; outputs.len()];
+        let input_values = vec![0.01; inputs.len()];
+        let mut t = 0.0;
+        let count = allocations(|| {
+            for _ in 0..1000 {
+                // SAFETY: a live instance and arrays of the given lengths.
+                unsafe {
+                    assert_eq!(
+                        fmi2SetReal(c, inputs.as_ptr(), inputs.len(), input_values.as_ptr()),
+                        0
+                    );
+                    assert_eq!(fmi2DoStep(c, t, 1e-3, 1), 0);
+                    assert_eq!(
+                        fmi2GetReal(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr()),
+                        0
+                    );
+                }
+                t += 1e-3;
+            }
+        });
+        assert_eq!(count, 0, "{id}: {count} allocations in 1000 steps");
+        // SAFETY: freed once.
+        unsafe { fmi2FreeInstance(c) };
+    }
+}
+
+#[test]
+fn model_exchange_states_and_derivatives_allocate_nothing() {
+    let _guard = SERIAL.lock().unwrap();
+    for id in PLANTS {
+        let c = initialized(id, 0);
+        let n = sbw4ws::fmus::find_by_identifier(id)
+            .unwrap()
+            .description
+            .states
+            .len();
+        let x = vec![0.001; n];
+        let mut dx = vec![0.0; n];
+        // SAFETY: a live ME instance in event mode.
+        unsafe { assert_eq!(fmi2EnterContinuousTimeMode(c), 0) };
+        let count = allocations(|| {
+            for k in 0..1000 {
+                // SAFETY: arrays of n elements.
+                unsafe {
+                    assert_eq!(fmi2SetTime(c, k as f64 * 1e-3), 0);
+                    assert_eq!(fmi2SetContinuousStates(c, x.as_ptr(), n), 0);
+                    assert_eq!(fmi2GetDerivatives(c, dx.as_mut_ptr(), n), 0);
+                }
+            }
+        });
+        assert_eq!(count, 0, "{id}: {count} allocations");
+        // SAFETY: freed once.
+        unsafe { fmi2FreeInstance(c) };
+    }
+}
