@@ -1,0 +1,139 @@
+//! The dependencies declared in each XML's ModelStructure are sound: perturbing a known
+//! (an input or a state for Outputs and Derivatives; also a parameter or an exact start value
+//! for InitialUnknowns) changes only unknowns that declare it. Measured on the models
+//! themselves through the `Model` trait, at an operating point with every input and state
+//! away from zero.
+
+use sbw4ws::fmi::Model;
+use sbw4ws::fmi::variables::{Causality, Initial, Kind, ModelDescription};
+use sbw4ws::fmus::steer_by_wire::SteerByWireFmu;
+
+/// `(index, dependencies)` of the `<Unknown>` elements under `section`.
+fn unknowns(xml: &str, section: &str) -> Vec<(usize, Vec<usize>)> {
+    let start = xml.find(&format!("<{section}>")).expect(section);
+    let end = xml.find(&format!("</{section}>")).expect(section);
+    xml[start..end]
+        .split("<Unknown")
+        .skip(1)
+        .map(|u| {
+            let attr = |name: &str| {
+                u.find(&format!("{name}=\"")).map(|p| {
+                    let s = &u[p + name.len() + 2..];
+                    s[..s.find('"').unwrap()].to_string()
+                })
+            };
+            let index = attr("index").unwrap().parse().unwrap();
+            let deps = attr("dependencies")
+                .expect("explicit dependencies")
+                .split_whitespace()
+                .map(|d| d.parse().unwrap())
+                .collect();
+            (index, deps)
+        })
+        .collect()
+}
+
+/// Values of all unknowns (outputs and derivatives) after `update`.
+fn evaluate<M: Model>(m: &mut M, time: f64) -> Vec<f64> {
+    m.update(time);
+    let md = M::DESCRIPTION;
+    md.variables
+        .iter()
+        .map(|v| {
+            if v.kind == Kind::Real {
+                m.get_real(v.value_reference)
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+/// A model at an operating point where no input or state is zero.
+fn operating_point<M: Model>(md: &ModelDescription) -> M {
+    let mut m = M::new();
+    for (k, v) in md.variables.iter().enumerate() {
+        let is_state = md.states.contains(&v.value_reference);
+        if v.kind == Kind::Real && (v.causality == Causality::Input || is_state) {
+            m.set_real(v.value_reference, 0.01 * (k as f64 + 1.0).sqrt());
+        }
+    }
+    m
+}
+
+fn perturb<M: Model>(m: &mut M, md: &ModelDescription, index: usize) {
+    let v = &md.variables[index - 1];
+    match v.kind {
+        Kind::Real => {
+            let x = m.get_real(v.value_reference);
+            m.set_real(v.value_reference, x + 1e-3 * (1.0 + x.abs()));
+        }
+        Kind::Enumeration | Kind::Integer => {
+            let x = m.get_integer(v.value_reference);
+            let other = v
+                .items
+                .iter()
+                .map(|i| i.value)
+                .find(|&i| i != x)
+                .unwrap_or(x + 1);
+            m.set_integer(v.value_reference, other);
+        }
+        Kind::Boolean => {
+            let b = m.get_boolean(v.value_reference);
+            m.set_boolean(v.value_reference, !b);
+        }
+        Kind::String => {}
+    }
+}
+
+/// Asserts that no unknown of `section` changes with a known it does not declare.
+fn check_section<M: Model>(section: &str, knowns: &[usize]) {
+    let md = M::DESCRIPTION;
+    let declared = unknowns(md.xml, section);
+    assert!(!declared.is_empty(), "{section} is empty");
+    let mut base_model: M = operating_point(md);
+    let base = evaluate(&mut base_model, 0.0);
+    for &k in knowns {
+        let mut m = operating_point::<M>(md);
+        perturb(&mut m, md, k);
+        let changed = evaluate(&mut m, 0.0);
+        for (index, deps) in &declared {
+            let i = index - 1;
+            if changed[i].to_bits() != base[i].to_bits() && !deps.contains(&k) {
+                panic!(
+                    "{}: {section} {} changes with {} but does not declare it",
+                    md.identifier,
+                    md.variables[i].name,
+                    md.variables[k - 1].name
+                );
+            }
+        }
+    }
+}
+
+fn check<M: Model>() {
+    let md = M::DESCRIPTION;
+    let index_of = |vr: u32| vr as usize + 1;
+    let inputs: Vec<usize> = md
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+        .map(|v| index_of(v.value_reference))
+        .collect();
+    let states: Vec<usize> = md.states.iter().map(|&vr| index_of(vr)).collect();
+    let continuous: Vec<usize> = inputs.iter().chain(&states).copied().collect();
+    check_section::<M>("Outputs", &continuous);
+    check_section::<M>("Derivatives", &continuous);
+    let initial_knowns: Vec<usize> = md
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Input || v.initial == Initial::Exact)
+        .map(|v| index_of(v.value_reference))
+        .collect();
+    check_section::<M>("InitialUnknowns", &initial_knowns);
+}
+
+#[test]
+fn steer_by_wire_dependencies_are_sound() {
+    check::<SteerByWireFmu>();
+}
