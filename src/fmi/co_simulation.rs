@@ -45,6 +45,49 @@ fn time_tolerance(time: f64, step: f64) -> f64 {
     1e-6 * step + 8.0 * f64::EPSILON * time.abs()
 }
 
+impl<M: Model> Instance<M> {
+    /// Time of the next sample of a sampled model.
+    fn next_sample(&self) -> Option<f64> {
+        let period = self.model.sample_period()?;
+        Some(self.clock.sample_origin + self.clock.samples_taken as f64 * period)
+    }
+
+    /// Integrates the continuous states from the instance time to `target`. When a state
+    /// turns non-finite, stops at the last good sub-step, enters `StepFailed` and returns
+    /// the `fmi2Discard` to report.
+    fn advance(&mut self, target: f64) -> Result<(), Status> {
+        let start = self.clock.time;
+        let duration = target - start;
+        if !self.x.is_empty() && duration > 0.0 {
+            self.model.continuous_states(&mut self.x);
+            let max_step = self.model.solver_step();
+            let result = {
+                let mut ode = ModelOde(&mut self.model);
+                self.solver
+                    .integrate(&mut ode, start, duration, max_step, &mut self.x)
+            };
+            self.model.set_continuous_states(&self.x);
+            self.dirty = true;
+            if let Err((reached, _)) = result {
+                self.clock.time = reached;
+                self.clock.last_successful_time = reached;
+                self.state = ModelState::StepFailed;
+                self.log.warning(
+                    Status::Discard,
+                    &format!(
+                        "fmi2DoStep: a state became non-finite after t = {reached}; \
+                         the step stops there instead of at {target}"
+                    ),
+                );
+                return Err(Status::Discard);
+            }
+        }
+        self.clock.time = target;
+        self.clock.last_successful_time = target;
+        Ok(())
+    }
+}
+
 impl<M: Model> CoSimulation for Instance<M> {
     fn set_real_input_derivatives(&mut self) -> Status {
         self.run_for(
@@ -76,40 +119,25 @@ impl<M: Model> CoSimulation for Instance<M> {
                     ));
                 }
                 let t = current_communication_point;
-                if !t.is_finite() || (t - s.time).abs() > time_tolerance(s.time, step) {
+                if !t.is_finite() || (t - s.clock.time).abs() > time_tolerance(s.clock.time, step) {
                     return Err(format!(
                         "currentCommunicationPoint = {t} does not match the instance time {}",
-                        s.time
+                        s.clock.time
                     ));
                 }
-                s.model.continuous_states(&mut s.x);
-                let max_step = s.model.solver_step();
-                let result = {
-                    let mut ode = ModelOde(&mut s.model);
-                    s.solver
-                        .integrate(&mut ode, s.time, step, max_step, &mut s.x)
-                };
-                s.model.set_continuous_states(&s.x);
-                s.dirty = true;
-                match result {
-                    Ok(_) => {
-                        s.time = t + step;
-                        s.last_successful_time = s.time;
-                        Ok(Status::Ok)
+                let end = t + step;
+                let tolerance = time_tolerance(end, step);
+                while let Some(sample_time) = s.next_sample().filter(|&ts| ts <= end + tolerance) {
+                    if let Err(status) = s.advance(sample_time.max(s.clock.time)) {
+                        return Ok(status);
                     }
-                    Err((reached, _)) => {
-                        s.time = reached;
-                        s.last_successful_time = reached;
-                        s.state = ModelState::StepFailed;
-                        s.log.warning(
-                            Status::Discard,
-                            &format!(
-                                "fmi2DoStep: a state became non-finite after t = {reached}; \
-                                 the step from {t} over {step} stops there"
-                            ),
-                        );
-                        Ok(Status::Discard)
-                    }
+                    s.model.sample(sample_time);
+                    s.clock.samples_taken += 1;
+                    s.dirty = true;
+                }
+                match s.advance(end) {
+                    Ok(()) => Ok(Status::Ok),
+                    Err(status) => Ok(status),
                 }
             },
         )
@@ -149,7 +177,7 @@ impl<M: Model> CoSimulation for Instance<M> {
             allowed::GET_STATUS,
             |s| match kind {
                 Some(StatusKind::LastSuccessfulTime) => {
-                    *value.ok_or("value is NULL")? = s.last_successful_time;
+                    *value.ok_or("value is NULL")? = s.clock.last_successful_time;
                     Ok(Status::Ok)
                 }
                 _ => Err(format!("status kind {kind:?} has no Real value")),

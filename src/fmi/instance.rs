@@ -9,7 +9,7 @@
 
 use super::logger::Logger;
 use super::model::Model;
-use super::snapshot::{self, Snapshot, SnapshotStore};
+use super::snapshot::{self, Clock, Snapshot, SnapshotStore};
 use super::state::{ModelState, States, allowed};
 use super::types::{Fmi2Boolean, Interface, Status};
 use super::variables::{Kind, ModelDescription, VariableInfo};
@@ -24,11 +24,10 @@ pub struct Instance<M: Model> {
     pub(super) interface: Interface,
     pub(super) log: Logger,
     pub(super) state: ModelState,
-    pub(super) time: f64,
+    pub(super) clock: Clock,
     pub(super) model: M,
     /// States and inputs changed since the model last computed its outputs.
     pub(super) dirty: bool,
-    pub(super) last_successful_time: f64,
     pub(super) solver: Rk4,
     /// Work vector for the continuous states.
     pub(super) x: Vec<f64>,
@@ -54,10 +53,9 @@ impl<M: Model> Instance<M> {
             interface,
             log,
             state: ModelState::Instantiated,
-            time: 0.0,
+            clock: Clock::default(),
             model: M::new(),
             dirty: true,
-            last_successful_time: 0.0,
             solver: Rk4::new(n),
             x: vec![0.0; n],
             snapshots: SnapshotStore::default(),
@@ -114,7 +112,7 @@ impl<M: Model> Instance<M> {
     /// Lets the model recompute what depends on states and inputs, once per change.
     pub(super) fn refresh(&mut self) {
         if self.dirty {
-            self.model.update(self.time);
+            self.model.update(self.clock.time);
             self.dirty = false;
         }
     }
@@ -178,9 +176,8 @@ impl<M: Model> Instance<M> {
     fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
             model: self.model.clone(),
-            time: self.time,
+            clock: self.clock,
             state_code: self.state.code(),
-            last_successful_time: self.last_successful_time,
         }
     }
 
@@ -188,9 +185,8 @@ impl<M: Model> Instance<M> {
         let state = ModelState::from_code(snapshot.state_code)
             .ok_or_else(|| format!("unknown state code {}", snapshot.state_code))?;
         self.model = snapshot.model.clone();
-        self.time = snapshot.time;
+        self.clock = snapshot.clock;
         self.state = state;
-        self.last_successful_time = snapshot.last_successful_time;
         self.dirty = true;
         Ok(())
     }
@@ -280,8 +276,11 @@ impl<M: Model> Common for Instance<M> {
             {
                 return Err(format!("tolerance = {tol} must be > 0"));
             }
-            s.time = start_time;
-            s.last_successful_time = start_time;
+            s.clock = Clock {
+                time: start_time,
+                last_successful_time: start_time,
+                ..Clock::default()
+            };
             s.dirty = true;
             Ok(Status::Ok)
         })
@@ -306,7 +305,13 @@ impl<M: Model> Common for Instance<M> {
             |s| {
                 s.model.exit_initialization()?;
                 s.dirty = true;
-                s.last_successful_time = s.time;
+                s.clock.last_successful_time = s.clock.time;
+                s.clock.sample_origin = s.clock.time;
+                s.clock.samples_taken = 0;
+                if s.model.sample_period().is_some() {
+                    s.model.sample(s.clock.time);
+                    s.clock.samples_taken = 1;
+                }
                 s.state = match s.interface {
                     Interface::ModelExchange => ModelState::EventMode,
                     Interface::CoSimulation => ModelState::StepComplete,
@@ -329,8 +334,7 @@ impl<M: Model> Common for Instance<M> {
         self.run("fmi2Reset", allowed::RESET, |s| {
             s.model = M::new();
             s.state = ModelState::Instantiated;
-            s.time = 0.0;
-            s.last_successful_time = 0.0;
+            s.clock = Clock::default();
             s.dirty = true;
             s.log.event("reset to the state after fmi2Instantiate");
             Ok(Status::Ok)
@@ -470,8 +474,10 @@ impl<M: Model> Common for Instance<M> {
                     "FMUstate {token:#x} is not a state of this instance"
                 ));
             }
-            s.log
-                .event(&format!("stored FMU state {token:#x} at t = {}", s.time));
+            s.log.event(&format!(
+                "stored FMU state {token:#x} at t = {}",
+                s.clock.time
+            ));
             Ok(Status::Ok)
         })
     }
@@ -483,8 +489,10 @@ impl<M: Model> Common for Instance<M> {
                     format!("FMUstate {token:#x} is not a state of this instance")
                 })?;
             s.restore(&snapshot)?;
-            s.log
-                .event(&format!("restored FMU state {token:#x}, t = {}", s.time));
+            s.log.event(&format!(
+                "restored FMU state {token:#x}, t = {}",
+                s.clock.time
+            ));
             Ok(Status::Ok)
         })
     }

@@ -79,6 +79,14 @@ pub trait Model: Clone + Send + 'static {
         nominal.fill(1.0);
     }
 
+    /// Period of the model's discrete update (a sampled controller), if it has one. Samples
+    /// fall at `t0 + k * period` from the end of initialization `t0`.
+    fn sample_period(&self) -> Option<f64> {
+        None
+    }
+    /// The discrete update at the sample instant `time`, with the inputs set for it.
+    fn sample(&mut self, _time: f64) {}
+
     /// Largest internal sub-step of the Co-Simulation solver.
     fn solver_step(&self) -> f64;
 

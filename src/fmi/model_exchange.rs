@@ -99,7 +99,7 @@ impl<M: Model> ModelExchange for Instance<M> {
                 if !time.is_finite() {
                     return Err(format!("time = {time} is not finite"));
                 }
-                s.time = time;
+                s.clock.time = time;
                 s.dirty = true;
                 Ok(Status::Ok)
             },
@@ -137,13 +137,13 @@ impl<M: Model> ModelExchange for Instance<M> {
                 let n = Self::description().states.len();
                 let dx = state_array(dx, len, n, "derivatives")?;
                 s.refresh();
-                s.model.derivatives(s.time, dx);
+                s.model.derivatives(s.clock.time, dx);
                 if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
                     s.log.warning(
                         Status::Discard,
                         &format!(
                             "fmi2GetDerivatives: derivative {i} is {} at t = {}",
-                            dx[i], s.time
+                            dx[i], s.clock.time
                         ),
                     );
                     return Ok(Status::Discard);

@@ -10,7 +10,7 @@
 //! | 2 | length `g` of the GUID |
 //! | g | model GUID (UTF-8) |
 //! | 8 | length `p` of the payload |
-//! | p | payload: instance time, state code, last successful time, then the model's fields in `Model::visit_state` order (f64 as IEEE bits, i32, bool as one byte, u64) |
+//! | p | payload: instance time, state code, last successful time, sample origin, samples taken, then the model's fields in `Model::visit_state` order (f64 as IEEE bits, i32, bool as one byte, u64) |
 //! | 8 | FNV-1a 64 checksum of everything before it |
 //!
 //! A buffer that is truncated, carries another magic, version or GUID, has a wrong checksum
@@ -21,13 +21,25 @@ use super::model::StateVisitor;
 const MAGIC: &[u8; 8] = b"SBW4WSST";
 const FORMAT_VERSION: u16 = 1;
 
+/// The instance's time keeping.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Clock {
+    /// Current time of the instance.
+    pub time: f64,
+    /// End of the last completed (sub-)step, for `fmi2LastSuccessfulTime`.
+    pub last_successful_time: f64,
+    /// Time of sample 0 of a sampled model (the end of initialization).
+    pub sample_origin: f64,
+    /// Samples taken so far; the next is at `sample_origin + samples_taken * period`.
+    pub samples_taken: u64,
+}
+
 /// A copy of everything an instance needs to continue from a point in time.
 #[derive(Clone)]
 pub struct Snapshot<M> {
     pub model: M,
-    pub time: f64,
+    pub clock: Clock,
     pub state_code: u8,
-    pub last_successful_time: f64,
 }
 
 /// The snapshots of one instance, addressed by non-zero tokens that are never reused, so a
@@ -174,12 +186,9 @@ pub fn serialize<M: Clone>(
 ) -> Vec<u8> {
     let mut payload = Vec::new();
     let mut writer = Writer(&mut payload);
-    let mut time = snapshot.time;
-    let mut last = snapshot.last_successful_time;
+    let mut clock = snapshot.clock;
     let mut code = u64::from(snapshot.state_code);
-    writer.real(&mut time);
-    writer.word(&mut code);
-    writer.real(&mut last);
+    visit_header(&mut writer, &mut clock, &mut code);
     let mut model = snapshot.model.clone();
     visit(&mut model, &mut writer);
 
@@ -243,20 +252,26 @@ pub fn deserialize<M>(
         bytes: payload,
         failed: false,
     };
-    let (mut time, mut code, mut last) = (0.0, 0u64, 0.0);
-    reader.real(&mut time);
-    reader.word(&mut code);
-    reader.real(&mut last);
+    let (mut clock, mut code) = (Clock::default(), 0u64);
+    visit_header(&mut reader, &mut clock, &mut code);
     visit(&mut template, &mut reader);
     if reader.failed || !reader.bytes.is_empty() {
         return Err("payload does not match this model's layout".into());
     }
     Ok(Snapshot {
         model: template,
-        time,
+        clock,
         state_code: u8::try_from(code).map_err(|_| "bad state code")?,
-        last_successful_time: last,
     })
+}
+
+/// The instance-level fields that precede the model's.
+fn visit_header(v: &mut dyn StateVisitor, clock: &mut Clock, code: &mut u64) {
+    v.real(&mut clock.time);
+    v.word(code);
+    v.real(&mut clock.last_successful_time);
+    v.real(&mut clock.sample_origin);
+    v.word(&mut clock.samples_taken);
 }
 
 #[cfg(test)]
@@ -283,9 +298,13 @@ mod tests {
                 b: -3,
                 c: true,
             },
-            time: 0.25,
+            clock: Clock {
+                time: 0.25,
+                last_successful_time: 0.25,
+                sample_origin: 0.0,
+                samples_taken: 3,
+            },
             state_code: 4,
-            last_successful_time: 0.25,
         }
     }
 
@@ -294,7 +313,7 @@ mod tests {
         let bytes = serialize("{g}", &sample(), visit);
         let back = deserialize("{g}", &bytes, Toy::default(), visit).unwrap();
         assert_eq!(back.model, sample().model);
-        assert_eq!(back.time.to_bits(), 0.25f64.to_bits());
+        assert_eq!(back.clock, sample().clock);
         assert_eq!(back.state_code, 4);
     }
 

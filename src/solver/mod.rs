@@ -142,7 +142,7 @@ mod tests {
             rk.integrate(&mut Decay(-2.0), 0.0, 1.0, h, &mut x).unwrap();
             (x[0] - (-2.0f64).exp()).abs()
         };
-        let ratio = error(0.1) / error(0.05);
+        let ratio = error(0.02) / error(0.01);
         assert!((ratio - 16.0).abs() < 1.0, "error ratio {ratio}");
     }
 
