@@ -8,7 +8,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use linked::*;
 use std::hint::black_box;
 
-const PLANTS: [&str; 1] = ["SteerByWire"];
+const PLANTS: [&str; 2] = ["SteerByWire", "Vehicle4WS"];
 
 fn do_step(c: &mut Criterion) {
     for id in PLANTS {

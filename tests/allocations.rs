@@ -56,7 +56,7 @@ fn allocations(work: impl FnOnce()) -> usize {
 
 static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-const PLANTS: [&str; 1] = ["SteerByWire"];
+const PLANTS: [&str; 2] = ["SteerByWire", "Vehicle4WS"];
 
 #[test]
 fn co_simulation_step_get_and_set_allocate_nothing() {

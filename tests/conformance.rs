@@ -511,10 +511,10 @@ fn non_finite_and_out_of_range_values_are_refused_and_old_values_kept() {
     );
     assert_eq!(i.set_real("T_hum", f64::INFINITY), ERROR);
     assert_eq!(i.real("T_hum"), 1.5);
-    for (value, why) in [(0.0, "must be > 0"), (-1.0, "below its minimum")] {
+    for value in [0.0, -1.0] {
         assert_eq!(i.set_real("J1", value), ERROR);
         let m = i.last_message();
-        assert!(m.contains("J1") && m.contains(why), "{m}");
+        assert!(m.contains("J1") && m.contains("below its minimum"), "{m}");
     }
     assert_eq!(i.real("J1"), 0.04);
     let fresh = in_state(Instantiated);

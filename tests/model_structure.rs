@@ -7,6 +7,7 @@
 use sbw4ws::fmi::Model;
 use sbw4ws::fmi::variables::{Causality, Initial, Kind, ModelDescription};
 use sbw4ws::fmus::steer_by_wire::SteerByWireFmu;
+use sbw4ws::fmus::vehicle_4ws::Vehicle4WsFmu;
 
 /// `(index, dependencies)` of the `<Unknown>` elements under `section`.
 fn unknowns(xml: &str, section: &str) -> Vec<(usize, Vec<usize>)> {
@@ -49,13 +50,16 @@ fn evaluate<M: Model>(m: &mut M, time: f64) -> Vec<f64> {
         .collect()
 }
 
-/// A model at an operating point where no input or state is zero.
+/// A model near its start, with every input and state moved off its start value (so that
+/// no product of them vanishes): `x = x_start + 0.01 sqrt(k) (1 + |x_start|)`.
 fn operating_point<M: Model>(md: &ModelDescription) -> M {
     let mut m = M::new();
     for (k, v) in md.variables.iter().enumerate() {
         let is_state = md.states.contains(&v.value_reference);
         if v.kind == Kind::Real && (v.causality == Causality::Input || is_state) {
-            m.set_real(v.value_reference, 0.01 * (k as f64 + 1.0).sqrt());
+            let start = m.get_real(v.value_reference);
+            let offset = 0.01 * (k as f64 + 1.0).sqrt() * (1.0 + start.abs());
+            m.set_real(v.value_reference, start + offset);
         }
     }
     m
@@ -136,4 +140,9 @@ fn check<M: Model>() {
 #[test]
 fn steer_by_wire_dependencies_are_sound() {
     check::<SteerByWireFmu>();
+}
+
+#[test]
+fn vehicle_dependencies_are_sound() {
+    check::<Vehicle4WsFmu>();
 }

@@ -3,6 +3,7 @@
 //! and one line in [`REGISTRY`].
 
 pub mod steer_by_wire;
+pub mod vehicle_4ws;
 
 use crate::fmi::variables::ModelDescription;
 use crate::fmi::{Component, InstantiateArgs, Model, instantiate};
@@ -25,9 +26,10 @@ const fn register<M: Model>(documentation: &'static str) -> Registration {
 }
 
 /// Every FMU of the library.
-pub static REGISTRY: &[Registration] = &[register::<steer_by_wire::SteerByWireFmu>(include_str!(
-    "../../docs/fmu/SteerByWire.html"
-))];
+pub static REGISTRY: &[Registration] = &[
+    register::<steer_by_wire::SteerByWireFmu>(include_str!("../../docs/fmu/SteerByWire.html")),
+    register::<vehicle_4ws::Vehicle4WsFmu>(include_str!("../../docs/fmu/Vehicle4WS.html")),
+];
 
 /// The registration whose GUID is `guid`.
 pub fn find(guid: &str) -> Option<&'static Registration> {

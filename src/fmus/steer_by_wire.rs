@@ -81,25 +81,6 @@ impl Model for SteerByWireFmu {
         self.values.real(vr)
     }
 
-    fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
-        let strictly_positive = [
-            vr::J1,
-            vr::J2,
-            vr::L1,
-            vr::L2,
-            vr::R1,
-            vr::R2,
-            vr::N,
-            vr::Q,
-            vr::U_MAX,
-            vr::SOLVER_STEP,
-        ];
-        if strictly_positive.contains(&vr) && value <= 0.0 {
-            return Err("must be > 0".into());
-        }
-        Ok(())
-    }
-
     fn set_real(&mut self, vr: u32, value: f64) {
         self.values.set_real(vr, value);
     }

@@ -1,3 +1,5 @@
 //! Pure-Rust physics of the sbw4ws models, free of FMI.
 
 pub mod steer_by_wire;
+pub mod tyre;
+pub mod vehicle;

@@ -1,0 +1,221 @@
+//! Binds the four-wheel-steered vehicle (`models::vehicle`) to
+//! `modelDescription/Vehicle4WS.xml`: parameters and inputs come from the value store, the
+//! 16 states are those of `models::vehicle::state` in `Derivatives` order, and every output
+//! and derivative is written back by `update`.
+
+use crate::fmi::values::ValueStore;
+use crate::fmi::variables::ModelDescription;
+use crate::fmi::{Model, StateVisitor};
+use crate::models::tyre::TyreModel;
+use crate::models::vehicle::{
+    N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state, nominals,
+};
+use crate::solver::Ode;
+
+#[allow(dead_code)]
+mod md {
+    include!(concat!(env!("OUT_DIR"), "/Vehicle4WS.rs"));
+}
+use md::vr;
+
+/// Value references of a per-wheel quantity, wheel order fl, fr, rl, rr.
+type Wheels = [u32; 4];
+
+const DELTA: Wheels = [vr::DELTA_FL, vr::DELTA_FR, vr::DELTA_RL, vr::DELTA_RR];
+const TORQUE: Wheels = [vr::T_FL, vr::T_FR, vr::T_RL, vr::T_RR];
+const MU: Wheels = [vr::MU_FL, vr::MU_FR, vr::MU_RL, vr::MU_RR];
+const FX: Wheels = [vr::FX_FL, vr::FX_FR, vr::FX_RL, vr::FX_RR];
+const FY: Wheels = [vr::FY_FL, vr::FY_FR, vr::FY_RL, vr::FY_RR];
+const FZ: Wheels = [vr::FZ_FL, vr::FZ_FR, vr::FZ_RL, vr::FZ_RR];
+const ALPHA: Wheels = [vr::ALPHA_FL, vr::ALPHA_FR, vr::ALPHA_RL, vr::ALPHA_RR];
+const KAPPA: Wheels = [vr::KAPPA_FL, vr::KAPPA_FR, vr::KAPPA_RL, vr::KAPPA_RR];
+const MZ: Wheels = [vr::MZ_FL, vr::MZ_FR, vr::MZ_RL, vr::MZ_RR];
+const GRIP: Wheels = [vr::GRIP_FL, vr::GRIP_FR, vr::GRIP_RL, vr::GRIP_RR];
+
+/// Enumeration value of `tire_model` for Dugoff (1 is the Magic Formula).
+const TIRE_MODEL_DUGOFF: i32 = 2;
+
+/// The Vehicle4WS FMU.
+#[derive(Clone)]
+pub struct Vehicle4WsFmu {
+    values: ValueStore,
+}
+
+impl Vehicle4WsFmu {
+    fn params(&self) -> VehicleParams {
+        let v = |vr| self.values.real(vr);
+        VehicleParams {
+            m: v(vr::M),
+            lf: v(vr::LF),
+            lr: v(vr::LR),
+            iz: v(vr::IZ),
+            c_alpha_f: v(vr::C_ALPHA_F),
+            c_alpha_r: v(vr::C_ALPHA_R),
+            c_s: v(vr::C_S),
+            a_s: v(vr::A_S),
+            tire_model: if self.values.integer(vr::TIRE_MODEL) == TIRE_MODEL_DUGOFF {
+                TyreModel::Dugoff
+            } else {
+                TyreModel::MagicFormula
+            },
+            vx0: v(vr::VX0),
+            track_f: v(vr::TRACK_F),
+            track_r: v(vr::TRACK_R),
+            h_cg: v(vr::H_CG),
+            m_us_f: v(vr::M_US_F),
+            m_us_r: v(vr::M_US_R),
+            h_rc_f: v(vr::H_RC_F),
+            h_rc_r: v(vr::H_RC_R),
+            h_pc: v(vr::H_PC),
+            ix: v(vr::IX),
+            iy: v(vr::IY),
+            k_roll_f: v(vr::K_ROLL_F),
+            k_roll_r: v(vr::K_ROLL_R),
+            c_roll_f: v(vr::C_ROLL_F),
+            c_roll_r: v(vr::C_ROLL_R),
+            k_pitch: v(vr::K_PITCH),
+            c_pitch: v(vr::C_PITCH),
+            rw: v(vr::RW),
+            jw: v(vr::JW),
+            f_roll: v(vr::F_ROLL),
+            rho_air: v(vr::RHO_AIR),
+            cd: v(vr::CD),
+            frontal_area: v(vr::FRONTAL_AREA),
+            mf_c_y: v(vr::MF_C_Y),
+            mf_e_y: v(vr::MF_E_Y),
+            mf_c_x: v(vr::MF_C_X),
+            mf_e_x: v(vr::MF_E_X),
+            mf_load_sens: v(vr::MF_LOAD_SENS),
+            mf_sh_y: v(vr::MF_SH_Y),
+            mf_sv_y: v(vr::MF_SV_Y),
+            mf_sh_x: v(vr::MF_SH_X),
+            mf_sv_x: v(vr::MF_SV_X),
+            kalpha_peak_load: v(vr::KALPHA_PEAK_LOAD),
+            trail0: v(vr::TRAIL0),
+            tyre_lat_stiffness: v(vr::TYRE_LAT_STIFFNESS),
+            caster_trail: v(vr::CASTER_TRAIL),
+            scrub_radius: v(vr::SCRUB_RADIUS),
+            kingpin_incl: v(vr::KINGPIN_INCL),
+            v_eps_kappa: v(vr::V_EPS_KAPPA),
+            v_eps_alpha: v(vr::V_EPS_ALPHA),
+            omega_eps: v(vr::OMEGA_EPS),
+            tau_acc: v(vr::TAU_ACC),
+        }
+    }
+
+    fn wheels(&self, vrs: Wheels) -> [f64; 4] {
+        vrs.map(|vr| self.values.real(vr))
+    }
+
+    fn vehicle(&self) -> Vehicle {
+        Vehicle {
+            params: self.params(),
+            inputs: VehicleInputs {
+                delta: self.wheels(DELTA),
+                torque: self.wheels(TORQUE),
+                mu: self.wheels(MU),
+            },
+        }
+    }
+
+    fn states(&self) -> [f64; N_STATES] {
+        let mut x = [0.0; N_STATES];
+        self.values.gather(&md::STATE_VRS, &mut x);
+        x
+    }
+
+    fn write_wheels(&mut self, vrs: Wheels, values: [f64; 4]) {
+        self.values.scatter(&vrs, &values);
+    }
+
+    /// The states that follow `vx0` and `Rw` before the run: the speed and wheel spins.
+    fn start_rolling(&mut self) {
+        let start = initial_state(&self.params());
+        let mut x = self.states();
+        x[VX] = start[VX];
+        for j in OMEGA {
+            x[j] = start[j];
+        }
+        self.values.scatter(&md::STATE_VRS, &x);
+    }
+}
+
+impl Model for Vehicle4WsFmu {
+    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
+
+    fn new() -> Self {
+        let mut fmu = Self {
+            values: ValueStore::from_start(&md::DESCRIPTION),
+        };
+        fmu.start_rolling();
+        fmu
+    }
+
+    fn get_real(&self, vr: u32) -> f64 {
+        self.values.real(vr)
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64) {
+        self.values.set_real(vr, value);
+        if vr == vr::VX0 || vr == vr::RW {
+            self.start_rolling();
+        }
+    }
+
+    fn get_integer(&self, vr: u32) -> i32 {
+        self.values.integer(vr)
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32) {
+        self.values.set_integer(vr, value);
+    }
+
+    fn update(&mut self, time: f64) {
+        let mut vehicle = self.vehicle();
+        let x = self.states();
+        let out = vehicle.outputs(&x);
+        let mut dx = [0.0; N_STATES];
+        vehicle.derivatives(time, &x, &mut dx);
+        self.values.scatter(&md::DERIVATIVE_VRS, &dx);
+        self.values.set_real(vr::BETA, out.beta);
+        self.values.set_real(vr::AX, out.ax);
+        self.values.set_real(vr::AY, out.ay);
+        self.values.set_real(vr::T_KINGPIN_F, out.t_kingpin_f);
+        self.write_wheels(FX, out.fx);
+        self.write_wheels(FY, out.fy);
+        self.write_wheels(FZ, out.fz);
+        self.write_wheels(ALPHA, out.alpha);
+        self.write_wheels(KAPPA, out.kappa);
+        self.write_wheels(MZ, out.mz);
+        self.write_wheels(GRIP, out.grip);
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        self.params().validate()
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        self.values.gather(&md::STATE_VRS, x);
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.values.scatter(&md::STATE_VRS, x);
+    }
+
+    fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
+        let x = self.states();
+        self.vehicle().derivatives(time, &x, dx);
+    }
+
+    fn nominals(&self, nominal: &mut [f64]) {
+        nominal.copy_from_slice(&nominals());
+    }
+
+    fn solver_step(&self) -> f64 {
+        self.values.real(vr::SOLVER_STEP)
+    }
+
+    fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
+        self.values.visit(visitor);
+    }
+}

@@ -1,0 +1,164 @@
+//! Equations of motion of the body (Wideberg eqs 1.1–1.8, re-derived in DESIGN.md's form)
+//! and the one-pass evaluation of everything the derivatives and the outputs need.
+//!
+//! With the tyre forces rotated into the body frame,
+//! `Fxb_j = Fx_j cos d_j - Fy_j sin d_j`, `Fyb_j = Fx_j sin d_j + Fy_j cos d_j`:
+//!
+//! ```text
+//! m (dvx/dt - vy r) = sum Fxb_j - F_aero,      F_aero = rho_air Cd A vx |vx| / 2   (1.1)
+//! m (dvy/dt + vx r) = sum Fyb_j                                                  (1.2)
+//! Iz dr/dt          = sum (x_j Fyb_j - y_j Fxb_j + Mz_j)                          (1.3)
+//! I_roll d2phi/dt2  = ms h_r (ay cos phi + g sin phi) - K_roll phi - C_roll dphi/dt (1.4)
+//! I_pitch d2th/dt2  = -ms h_p ax + ms g h_p th - K_pitch th - C_pitch dth/dt      (1.5)
+//! dpsi/dt = r,  dX/dt = vx cos psi - vy sin psi,  dY/dt = vx sin psi + vy cos psi (1.6-1.8)
+//! dax_lag/dt = (ax - ax_lag) / tau_acc,   day_lag/dt = (ay - ay_lag) / tau_acc
+//! ```
+//!
+//! where `ax = dvx/dt - vy r`, `ay = dvy/dt + vx r` are the body-frame accelerations of the
+//! CG (centripetal part included), `I_roll = Ix + ms h_r^2` and `I_pitch = Iy + ms h_p^2`
+//! (the parameters `Ix`, `Iy` are about the sprung CG; the paper's 1.4–1.5 are about the
+//! roll and pitch axes), `K_roll = K_roll_f + K_roll_r`, `C_roll = C_roll_f + C_roll_r`.
+//! As in the paper, roll and pitch are driven by the planar motion but do not feed back into
+//! it except through the wheel loads. Sums over the wheels are taken as
+//! `(fl + fr) + (rl + rr)` so that a mirrored manoeuvre gives bit-for-bit mirrored results.
+
+use super::VehicleInputs;
+use super::kingpin::kingpin_torque_front;
+use super::loads::{BodyAttitude, Loads, vertical_loads};
+use super::params::{GRAVITY, Geometry, VehicleParams};
+use super::slip::{WheelSlip, wheel_slip};
+use super::state::{
+    AX_LAG, AY_LAG, N_STATES, OMEGA, PITCH, PITCH_RATE, PSI, R, ROLL, ROLL_RATE, VX, VY, X, Y,
+};
+use super::wheel::wheel_torque;
+use crate::models::tyre::{AnyTyre, Tyre, TyreForces, TyreInput};
+
+/// Everything computed from one state: slips, loads, tyre forces, accelerations.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Evaluation {
+    /// Wheel velocities and slips.
+    pub slip: WheelSlip,
+    /// Wheel loads.
+    pub loads: Loads,
+    /// Tyre forces in the tyre frames.
+    pub tyre: [TyreForces; 4],
+    /// Longitudinal acceleration of the CG in the body frame [m/s2].
+    pub ax: f64,
+    /// Lateral acceleration of the CG in the body frame [m/s2].
+    pub ay: f64,
+    /// Yaw moment about the CG [N m].
+    pub yaw_moment: f64,
+    /// Net torque on each wheel [N m].
+    pub wheel_torque: [f64; 4],
+    /// Moment about the front kingpins [N m].
+    pub kingpin_torque: f64,
+}
+
+/// `(a[0] + a[1]) + (a[2] + a[3])`: mirror-exact sum over the wheels.
+fn sum4(a: [f64; 4]) -> f64 {
+    (a[0] + a[1]) + (a[2] + a[3])
+}
+
+/// Evaluates slips, loads and forces for state `x` and `inputs`.
+pub fn evaluate(
+    params: &VehicleParams,
+    geometry: &Geometry,
+    tyres: &[AnyTyre; 2],
+    inputs: &VehicleInputs,
+    x: &[f64],
+) -> Evaluation {
+    let p = params;
+    let g = geometry;
+    let omega = [x[OMEGA[0]], x[OMEGA[1]], x[OMEGA[2]], x[OMEGA[3]]];
+    let slip = wheel_slip(p, g, (x[VX], x[VY], x[R]), &inputs.delta, &omega);
+    let loads = vertical_loads(
+        p,
+        g,
+        &BodyAttitude {
+            roll: x[ROLL],
+            roll_rate: x[ROLL_RATE],
+            pitch: x[PITCH],
+            pitch_rate: x[PITCH_RATE],
+            ax_lag: x[AX_LAG],
+            ay_lag: x[AY_LAG],
+        },
+    );
+
+    let mut tyre = [TyreForces::default(); 4];
+    let mut fxb = [0.0; 4];
+    let mut fyb = [0.0; 4];
+    let mut yaw = [0.0; 4];
+    let mut torque = [0.0; 4];
+    for j in 0..4 {
+        let f = tyres[j / 2].forces(&TyreInput {
+            alpha: slip.alpha[j],
+            kappa: slip.kappa[j],
+            fz: loads.fz[j],
+            mu: inputs.mu[j],
+            vx_wheel: slip.vx_w[j],
+        });
+        let (sin_d, cos_d) = inputs.delta[j].sin_cos();
+        fxb[j] = f.fx * cos_d - f.fy * sin_d;
+        fyb[j] = f.fx * sin_d + f.fy * cos_d;
+        yaw[j] = (g.x[j] * fyb[j] - g.y[j] * fxb[j]) + f.mz;
+        torque[j] = wheel_torque(p, inputs.torque[j], omega[j], loads.fz[j]) - p.rw * f.fx;
+        tyre[j] = f;
+    }
+    let vx = x[VX];
+    let drag = 0.5 * p.rho_air * p.cd * p.frontal_area * vx * vx.abs();
+    let fx = [tyre[0].fx, tyre[1].fx, tyre[2].fx, tyre[3].fx];
+    let fy = [tyre[0].fy, tyre[1].fy, tyre[2].fy, tyre[3].fy];
+    let mz = [tyre[0].mz, tyre[1].mz, tyre[2].mz, tyre[3].mz];
+    Evaluation {
+        slip,
+        loads,
+        tyre,
+        ax: (sum4(fxb) - drag) / p.m,
+        ay: sum4(fyb) / p.m,
+        yaw_moment: sum4(yaw),
+        wheel_torque: torque,
+        kingpin_torque: kingpin_torque_front(p, &inputs.delta, &fx, &fy, &loads.fz, &mz),
+    }
+}
+
+/// Writes the state derivatives for state `x` and its evaluation `e` into `dx`.
+pub fn derivatives(
+    params: &VehicleParams,
+    geometry: &Geometry,
+    e: &Evaluation,
+    x: &[f64],
+    dx: &mut [f64],
+) {
+    debug_assert_eq!(dx.len(), N_STATES);
+    let p = params;
+    let g = geometry;
+    let (vx, vy, r) = (x[VX], x[VY], x[R]);
+    let (roll, pitch) = (x[ROLL], x[PITCH]);
+    let (sin_psi, cos_psi) = x[PSI].sin_cos();
+
+    dx[VX] = e.ax + vy * r;
+    dx[VY] = e.ay - vx * r;
+    dx[R] = e.yaw_moment / p.iz;
+
+    let roll_moment = g.ms * g.h_r * (e.ay * roll.cos() + GRAVITY * roll.sin())
+        - (p.k_roll_f + p.k_roll_r) * roll
+        - (p.c_roll_f + p.c_roll_r) * x[ROLL_RATE];
+    dx[ROLL] = x[ROLL_RATE];
+    dx[ROLL_RATE] = roll_moment / g.i_roll;
+
+    let pitch_moment = -g.ms * g.h_p * e.ax + g.ms * GRAVITY * g.h_p * pitch
+        - p.k_pitch * pitch
+        - p.c_pitch * x[PITCH_RATE];
+    dx[PITCH] = x[PITCH_RATE];
+    dx[PITCH_RATE] = pitch_moment / g.i_pitch;
+
+    dx[X] = vx * cos_psi - vy * sin_psi;
+    dx[Y] = vx * sin_psi + vy * cos_psi;
+    dx[PSI] = r;
+
+    for j in 0..4 {
+        dx[OMEGA[j]] = e.wheel_torque[j] / p.jw;
+    }
+    dx[AX_LAG] = (e.ax - x[AX_LAG]) / p.tau_acc;
+    dx[AY_LAG] = (e.ay - x[AY_LAG]) / p.tau_acc;
+}

@@ -1,0 +1,204 @@
+//! The Vehicle4WS model: a car body with planar motion, roll and pitch (Wideberg eqs
+//! 1.1–1.8), four independently steered wheels with spin dynamics, slips (1.9–1.10),
+//! vertical loads with load transfer (1.11–1.17) and tyres (1.18–1.19, or Dugoff), as a
+//! plain ODE over [`crate::solver::Ode`].
+//!
+//! Conventions (DESIGN.md): ISO 8855 axes, x forward, y left, z up; yaw rate positive
+//! counter-clockwise from above; roll positive right side down; pitch positive nose down;
+//! steer angles positive to the left for all four wheels; wheel order fl, fr, rl, rr.
+//!
+//! ```
+//! use sbw4ws::models::vehicle::{Vehicle, VehicleParams, initial_state, N_STATES, R};
+//! use sbw4ws::solver::Rk4;
+//!
+//! let mut car = Vehicle::new(VehicleParams::default());
+//! car.inputs.delta = [0.02, 0.02, 0.0, 0.0];
+//! let mut x = initial_state(&car.params);
+//! Rk4::new(N_STATES).integrate(&mut car, 0.0, 1.0, 1e-3, &mut x).unwrap();
+//! assert!(x[R] > 0.0);
+//! let out = car.outputs(&x);
+//! assert!(out.ay > 0.0 && out.t_kingpin_f < 0.0);
+//! ```
+//!
+//! Submodules: [`params`] (parameters, validation, derived geometry), [`state`] (state
+//! layout), [`slip`], [`loads`], [`wheel`], [`kingpin`], [`body`] (equations of motion).
+
+pub mod body;
+pub mod kingpin;
+pub mod loads;
+pub mod params;
+pub mod slip;
+pub mod state;
+pub mod wheel;
+
+#[cfg(test)]
+mod tests;
+
+pub use params::{GRAVITY, Geometry, VehicleParams};
+pub use state::{
+    AX_LAG, AY_LAG, N_STATES, OMEGA, OMEGA_FL, OMEGA_FR, OMEGA_RL, OMEGA_RR, PITCH, PITCH_RATE,
+    PSI, R, ROLL, ROLL_RATE, STATE_NAMES, VX, VY, X, Y, initial_state, nominals,
+};
+
+use crate::solver::Ode;
+
+/// Inputs of the vehicle, wheel order fl, fr, rl, rr.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleInputs {
+    /// Steer angles [rad], positive to the left.
+    pub delta: [f64; 4],
+    /// Drive (+) or brake (-) torque at each wheel [N m].
+    pub torque: [f64; 4],
+    /// Road friction coefficient under each wheel [1].
+    pub mu: [f64; 4],
+}
+
+impl Default for VehicleInputs {
+    /// Straight ahead, no torque, dry road (`mu = 0.85`).
+    fn default() -> Self {
+        Self {
+            delta: [0.0; 4],
+            torque: [0.0; 4],
+            mu: [0.85; 4],
+        }
+    }
+}
+
+impl VehicleInputs {
+    /// Checks the inputs; the error names the first bad one and its value.
+    pub fn validate(&self) -> Result<(), String> {
+        const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
+        for (j, w) in WHEELS.iter().enumerate() {
+            let d = self.delta[j];
+            if !d.is_finite() || d.abs() > 1.0 {
+                return Err(format!(
+                    "input delta_{w} = {d} rad must be finite and |delta| <= 1"
+                ));
+            }
+            let t = self.torque[j];
+            if !t.is_finite() {
+                return Err(format!("input T_{w} = {t} N.m is not finite"));
+            }
+            let mu = self.mu[j];
+            if !(0.0..=2.0).contains(&mu) {
+                return Err(format!("input mu_{w} = {mu} must lie in [0, 2]"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Every output of the Vehicle4WS interface; per-wheel arrays in order fl, fr, rl, rr.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VehicleOutputs {
+    /// Forward speed, body frame [m/s].
+    pub vx: f64,
+    /// Lateral speed, body frame [m/s].
+    pub vy: f64,
+    /// Yaw rate [rad/s].
+    pub yaw_rate: f64,
+    /// Sideslip angle of the CG [rad], `atan(vy / max(|vx|, v_eps_alpha))`.
+    pub beta: f64,
+    /// Longitudinal acceleration of the CG, body frame, `dvx/dt - vy r` [m/s2].
+    pub ax: f64,
+    /// Lateral acceleration of the CG, body frame, `dvy/dt + vx r` [m/s2].
+    pub ay: f64,
+    /// Global position X [m].
+    pub x: f64,
+    /// Global position Y [m].
+    pub y: f64,
+    /// Heading [rad].
+    pub psi: f64,
+    /// Roll angle, right side down positive [rad].
+    pub roll: f64,
+    /// Pitch angle, nose down positive [rad].
+    pub pitch: f64,
+    /// Longitudinal tyre force, tyre frame [N].
+    pub fx: [f64; 4],
+    /// Lateral tyre force, tyre frame [N].
+    pub fy: [f64; 4],
+    /// Wheel load [N].
+    pub fz: [f64; 4],
+    /// Slip angle [rad].
+    pub alpha: [f64; 4],
+    /// Longitudinal slip [1].
+    pub kappa: [f64; 4],
+    /// Aligning moment [N m].
+    pub mz: [f64; 4],
+    /// Wheel spin speed [rad/s].
+    pub omega: [f64; 4],
+    /// Share of the available friction in use, 0..1.
+    pub grip: [f64; 4],
+    /// Moment of the road about the front kingpins [N m], positive turning the wheels left
+    /// (negative in a steady left turn).
+    pub t_kingpin_f: f64,
+}
+
+/// The vehicle as an ODE: parameters and the inputs held over a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Vehicle {
+    /// Parameters (validate with [`VehicleParams::validate`] after changing them).
+    pub params: VehicleParams,
+    /// Inputs, held constant by the solver over a step.
+    pub inputs: VehicleInputs,
+}
+
+impl Vehicle {
+    /// A vehicle with the given parameters, straight ahead with no torque on a dry road.
+    pub fn new(params: VehicleParams) -> Self {
+        Self {
+            params,
+            inputs: VehicleInputs::default(),
+        }
+    }
+
+    /// Slips, loads and forces for state `x` (length [`N_STATES`]).
+    pub fn evaluate(&self, x: &[f64]) -> body::Evaluation {
+        let geometry = self.params.geometry();
+        let tyres = self.params.axle_tyres();
+        body::evaluate(&self.params, &geometry, &tyres, &self.inputs, x)
+    }
+
+    /// Every output of the interface for state `x` (length [`N_STATES`]).
+    pub fn outputs(&self, x: &[f64]) -> VehicleOutputs {
+        let e = self.evaluate(x);
+        let per_wheel = |f: fn(&crate::models::tyre::TyreForces) -> f64| {
+            [f(&e.tyre[0]), f(&e.tyre[1]), f(&e.tyre[2]), f(&e.tyre[3])]
+        };
+        VehicleOutputs {
+            vx: x[VX],
+            vy: x[VY],
+            yaw_rate: x[R],
+            beta: (x[VY] / x[VX].abs().max(self.params.v_eps_alpha)).atan(),
+            ax: e.ax,
+            ay: e.ay,
+            x: x[X],
+            y: x[Y],
+            psi: x[PSI],
+            roll: x[ROLL],
+            pitch: x[PITCH],
+            fx: per_wheel(|t| t.fx),
+            fy: per_wheel(|t| t.fy),
+            fz: e.loads.fz,
+            alpha: e.slip.alpha,
+            kappa: e.slip.kappa,
+            mz: per_wheel(|t| t.mz),
+            omega: [x[OMEGA_FL], x[OMEGA_FR], x[OMEGA_RL], x[OMEGA_RR]],
+            grip: per_wheel(|t| t.grip),
+            t_kingpin_f: e.kingpin_torque,
+        }
+    }
+}
+
+impl Ode for Vehicle {
+    fn dimension(&self) -> usize {
+        N_STATES
+    }
+
+    fn derivatives(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        let geometry = self.params.geometry();
+        let tyres = self.params.axle_tyres();
+        let e = body::evaluate(&self.params, &geometry, &tyres, &self.inputs, x);
+        body::derivatives(&self.params, &geometry, &e, x, dx);
+    }
+}
