@@ -7,6 +7,11 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 LIB := target/release/libsbw4ws.so
+# The win64 binaries are built when the cross toolchain is there (rustup target
+# x86_64-pc-windows-gnu and gcc-mingw-w64-x86-64; .ci/run installs both).
+WIN_TARGET := x86_64-pc-windows-gnu
+WIN_DLL := target/$(WIN_TARGET)/release/sbw4ws.dll
+HAVE_WIN := $(shell rustup target list --installed 2>/dev/null | grep -q $(WIN_TARGET) && command -v x86_64-w64-mingw32-gcc >/dev/null && echo yes)
 
 .PHONY: all run fmus test lint rust-test py-test bench clean
 
@@ -19,7 +24,13 @@ $(VENV)/.installed: requirements.txt
 
 fmus:
 	cargo build --release --lib --bin package
+ifeq ($(HAVE_WIN),yes)
+	cargo build --release --lib --target $(WIN_TARGET)
+	./target/release/package --lib $(LIB) --win64 $(WIN_DLL) --out dist
+else
+	@echo "note: no Windows cross toolchain: packaging linux64 binaries only"
 	./target/release/package --lib $(LIB) --out dist
+endif
 
 run: fmus $(VENV)/.installed
 	$(PY) examples/steer_by_wire_step.py

@@ -48,5 +48,45 @@ fn get_outputs(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, do_step, get_outputs);
+/// A 10 s single lane change at 20 m/s (a sine of 0.04 rad front steer over 2 s) through
+/// the exported functions, inputs set and all outputs read every 1 ms step: the real-time
+/// factor is 10 s divided by the time per iteration.
+fn lane_change(c: &mut Criterion) {
+    let id = "Vehicle4WS";
+    let outputs = output_vrs(id);
+    let steer = input_vrs(id)[..2].to_vec();
+    let mut values = vec![0.0; outputs.len()];
+    let mut group = c.benchmark_group("Vehicle4WS");
+    group.sample_size(10);
+    group.bench_function("10 s lane change, 1 ms steps", |b| {
+        b.iter(|| {
+            let instance = initialized(id, 1);
+            for k in 0..10_000 {
+                let t = k as f64 * 1e-3;
+                let delta = if (1.0..3.0).contains(&t) {
+                    0.04 * (std::f64::consts::PI * (t - 1.0)).sin()
+                } else {
+                    0.0
+                };
+                // SAFETY: a live CS instance and arrays of the given lengths.
+                unsafe {
+                    fmi2SetReal(instance, steer.as_ptr(), 2, [delta, delta].as_ptr());
+                    fmi2DoStep(instance, t, 1e-3, 1);
+                    fmi2GetReal(
+                        instance,
+                        outputs.as_ptr(),
+                        outputs.len(),
+                        values.as_mut_ptr(),
+                    );
+                }
+            }
+            // SAFETY: freed once.
+            unsafe { fmi2FreeInstance(instance) };
+            black_box(values[0])
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, do_step, get_outputs, lane_change);
 criterion_main!(benches);
