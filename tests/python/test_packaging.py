@@ -57,10 +57,22 @@ def variable_rows(html: str) -> list[dict[str, str]]:
     return rows
 
 
+WIN64_DLL = Path("target/x86_64-pc-windows-gnu/release/sbw4ws.dll")
+
+
+def windows_arguments(repo_root: Path) -> list[str]:
+    """``--win64 DLL`` when dist/ was packaged with the Windows build (as ``make fmus`` does
+    when the cross toolchain is installed), so a fresh packaging can match it."""
+    with zipfile.ZipFile(repo_root / "dist" / "SteerByWire.fmu") as archive:
+        has_win64 = any(n.startswith("binaries/win64/") for n in archive.namelist())
+    return ["--win64", str(repo_root / WIN64_DLL)] if has_win64 else []
+
+
 def run_packager(packager: Path, out: Path, repo_root: Path) -> list[Path]:
-    """Runs ``package --out out`` and returns the ``.fmu`` files it wrote."""
+    """Runs ``package --out out`` (with the Windows build if dist/ has it) and returns the
+    ``.fmu`` files it wrote."""
     done = subprocess.run(
-        [str(packager), "--out", str(out)],
+        [str(packager), "--out", str(out)] + windows_arguments(repo_root),
         cwd=repo_root,
         capture_output=True,
         text=True,
