@@ -1,5 +1,7 @@
 //! Pure-Rust physics of the sbw4ws models, free of FMI.
 
+pub mod four_ws;
+pub mod lqg;
 pub mod steer_by_wire;
 pub mod tyre;
 pub mod vehicle;
