@@ -8,10 +8,15 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use linked::*;
 use std::hint::black_box;
 
-const PLANTS: [&str; 2] = ["SteerByWire", "Vehicle4WS"];
+const FMUS: [&str; 4] = [
+    "SteerByWire",
+    "Vehicle4WS",
+    "LqgController",
+    "FourWsController",
+];
 
 fn do_step(c: &mut Criterion) {
-    for id in PLANTS {
+    for id in FMUS {
         let instance = initialized(id, 1);
         let mut t = 0.0;
         c.bench_function(&format!("{id}/fmi2DoStep 1 ms"), |b| {
@@ -28,7 +33,7 @@ fn do_step(c: &mut Criterion) {
 }
 
 fn get_outputs(c: &mut Criterion) {
-    for id in PLANTS {
+    for id in FMUS {
         let instance = initialized(id, 1);
         let vrs = output_vrs(id);
         let mut values = vec![0.0; vrs.len()];

@@ -57,11 +57,12 @@ fn allocations(work: impl FnOnce()) -> usize {
 static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 const PLANTS: [&str; 2] = ["SteerByWire", "Vehicle4WS"];
+const CONTROLLERS: [&str; 2] = ["LqgController", "FourWsController"];
 
 #[test]
 fn co_simulation_step_get_and_set_allocate_nothing() {
     let _guard = SERIAL.lock().unwrap();
-    for id in PLANTS {
+    for id in PLANTS.into_iter().chain(CONTROLLERS) {
         let c = initialized(id, 1);
         let outputs = output_vrs(id);
         let inputs = input_vrs(id);

@@ -957,13 +957,27 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
     }
 }
 
+/// Every FMU of the library, with whether it offers Model Exchange.
+const ALL_FMUS: [(&str, bool); 4] = [
+    ("SteerByWire", true),
+    ("Vehicle4WS", true),
+    ("LqgController", false),
+    ("FourWsController", false),
+];
+
 #[test]
 fn random_call_sequences_never_crash_or_panic() {
-    let fmu = fmu(SBW);
+    for (identifier, has_me) in ALL_FMUS {
+        fuzz(identifier, has_me);
+    }
+}
+
+fn fuzz(identifier: &'static str, has_me: bool) {
+    let fmu = fmu(identifier);
     let mut rng = Rng(0x5eed_cafe_f00d_0001);
     let mut statuses = [0usize; 5];
     for sequence in 0..400 {
-        let kind = if sequence % 2 == 0 {
+        let kind = if sequence % 2 == 0 || !has_me {
             CO_SIMULATION
         } else {
             MODEL_EXCHANGE
@@ -986,6 +1000,6 @@ fn random_call_sequences_never_crash_or_panic() {
     }
     assert!(
         statuses[OK as usize] > 1000 && statuses[ERROR as usize] > 1000,
-        "{statuses:?}"
+        "{identifier}: {statuses:?}"
     );
 }

@@ -6,17 +6,22 @@
 
 use sbw4ws::fmi::Model;
 use sbw4ws::fmi::variables::{Causality, Initial, Kind, ModelDescription};
+use sbw4ws::fmus::four_ws_controller::FourWsControllerFmu;
+use sbw4ws::fmus::lqg_controller::LqgControllerFmu;
 use sbw4ws::fmus::steer_by_wire::SteerByWireFmu;
 use sbw4ws::fmus::vehicle_4ws::Vehicle4WsFmu;
 
-/// `(index, dependencies)` of the `<Unknown>` elements under `section`.
+/// `(index, dependencies)` of the `<Unknown>` elements under `section` that declare their
+/// dependencies (an Unknown without the attribute depends on every known: nothing to check).
 fn unknowns(xml: &str, section: &str) -> Vec<(usize, Vec<usize>)> {
-    let start = xml.find(&format!("<{section}>")).expect(section);
+    let Some(start) = xml.find(&format!("<{section}>")) else {
+        return Vec::new();
+    };
     let end = xml.find(&format!("</{section}>")).expect(section);
     xml[start..end]
         .split("<Unknown")
         .skip(1)
-        .map(|u| {
+        .filter_map(|u| {
             let attr = |name: &str| {
                 u.find(&format!("{name}=\"")).map(|p| {
                     let s = &u[p + name.len() + 2..];
@@ -24,12 +29,11 @@ fn unknowns(xml: &str, section: &str) -> Vec<(usize, Vec<usize>)> {
                 })
             };
             let index = attr("index").unwrap().parse().unwrap();
-            let deps = attr("dependencies")
-                .expect("explicit dependencies")
+            let deps = attr("dependencies")?
                 .split_whitespace()
                 .map(|d| d.parse().unwrap())
                 .collect();
-            (index, deps)
+            Some((index, deps))
         })
         .collect()
 }
@@ -94,7 +98,6 @@ fn perturb<M: Model>(m: &mut M, md: &ModelDescription, index: usize) {
 fn check_section<M: Model>(section: &str, knowns: &[usize]) {
     let md = M::DESCRIPTION;
     let declared = unknowns(md.xml, section);
-    assert!(!declared.is_empty(), "{section} is empty");
     let mut base_model: M = operating_point(md);
     let base = evaluate(&mut base_model, 0.0);
     for &k in knowns {
@@ -145,4 +148,10 @@ fn steer_by_wire_dependencies_are_sound() {
 #[test]
 fn vehicle_dependencies_are_sound() {
     check::<Vehicle4WsFmu>();
+}
+
+#[test]
+fn controller_dependencies_are_sound() {
+    check::<LqgControllerFmu>();
+    check::<FourWsControllerFmu>();
 }

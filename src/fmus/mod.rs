@@ -2,11 +2,14 @@
 //! Adding an FMU: its XML in `modelDescription/`, its model in `models/`, a binding file here
 //! and one line in [`REGISTRY`].
 
+pub mod four_ws_controller;
+pub mod lqg_controller;
 pub mod steer_by_wire;
 pub mod vehicle_4ws;
 
 use crate::fmi::variables::ModelDescription;
-use crate::fmi::{Component, InstantiateArgs, Model, instantiate};
+use crate::fmi::{Component, InstantiateArgs, Model, StateVisitor, instantiate};
+use crate::models::memory::MemoryVisitor;
 
 /// One FMU this library serves.
 pub struct Registration {
@@ -29,6 +32,10 @@ const fn register<M: Model>(documentation: &'static str) -> Registration {
 pub static REGISTRY: &[Registration] = &[
     register::<steer_by_wire::SteerByWireFmu>(include_str!("../../docs/fmu/SteerByWire.html")),
     register::<vehicle_4ws::Vehicle4WsFmu>(include_str!("../../docs/fmu/Vehicle4WS.html")),
+    register::<lqg_controller::LqgControllerFmu>(include_str!("../../docs/fmu/LqgController.html")),
+    register::<four_ws_controller::FourWsControllerFmu>(include_str!(
+        "../../docs/fmu/FourWsController.html"
+    )),
 ];
 
 /// The registration whose GUID is `guid`.
@@ -41,4 +48,19 @@ pub fn find_by_identifier(identifier: &str) -> Option<&'static Registration> {
     REGISTRY
         .iter()
         .find(|r| r.description.identifier == identifier)
+}
+
+/// Lets a model's memory walk (`models::memory`) write to or read from an FMU snapshot.
+pub(crate) struct MemoryAdapter<'a>(pub &'a mut dyn StateVisitor);
+
+impl MemoryVisitor for MemoryAdapter<'_> {
+    fn real(&mut self, value: &mut f64) {
+        self.0.real(value);
+    }
+    fn word(&mut self, value: &mut u64) {
+        self.0.word(value);
+    }
+    fn flag(&mut self, value: &mut bool) {
+        self.0.boolean(value);
+    }
 }

@@ -21,37 +21,45 @@ pub struct SteerByWireFmu {
 
 const ARCHITECTURE_MECHANICAL: i32 = 1;
 
+/// The plant parameters from a value store laid out like SteerByWire.xml's first 20
+/// variables (`architecture` .. `u_max`), which LqgController.xml repeats with the same value
+/// references (checked by a test of this module).
+pub(crate) fn plant_params(values: &ValueStore) -> SbwParams {
+    let v = |vr| values.real(vr);
+    let architecture = if values.integer(vr::ARCHITECTURE) == ARCHITECTURE_MECHANICAL {
+        Architecture::Mechanical
+    } else {
+        Architecture::SteerByWire
+    };
+    SbwParams {
+        architecture,
+        j1: v(vr::J1),
+        b1: v(vr::B1),
+        k1: v(vr::K1),
+        l1: v(vr::L1),
+        r1: v(vr::R1),
+        ke1: v(vr::KE1),
+        kt1: v(vr::KT1),
+        j2: v(vr::J2),
+        b2: v(vr::B2),
+        k2: v(vr::K2),
+        l2: v(vr::L2),
+        r2: v(vr::R2),
+        ke2: v(vr::KE2),
+        kt2: v(vr::KT2),
+        k_col: v(vr::K_COL),
+        b_col: v(vr::B_COL),
+        n: v(vr::N),
+        q: v(vr::Q),
+        u_max: v(vr::U_MAX),
+    }
+}
+
 impl SteerByWireFmu {
     fn plant(&self) -> SteerByWire {
         let v = |vr| self.values.real(vr);
-        let architecture = if self.values.integer(vr::ARCHITECTURE) == ARCHITECTURE_MECHANICAL {
-            Architecture::Mechanical
-        } else {
-            Architecture::SteerByWire
-        };
         SteerByWire {
-            params: SbwParams {
-                architecture,
-                j1: v(vr::J1),
-                b1: v(vr::B1),
-                k1: v(vr::K1),
-                l1: v(vr::L1),
-                r1: v(vr::R1),
-                ke1: v(vr::KE1),
-                kt1: v(vr::KT1),
-                j2: v(vr::J2),
-                b2: v(vr::B2),
-                k2: v(vr::K2),
-                l2: v(vr::L2),
-                r2: v(vr::R2),
-                ke2: v(vr::KE2),
-                kt2: v(vr::KT2),
-                k_col: v(vr::K_COL),
-                b_col: v(vr::B_COL),
-                n: v(vr::N),
-                q: v(vr::Q),
-                u_max: v(vr::U_MAX),
-            },
+            params: plant_params(&self.values),
             inputs: SbwInputs {
                 t_hum: v(vr::T_HUM),
                 u1: v(vr::U1),

@@ -30,6 +30,7 @@
 //! held and travelled at `max(|vx|, v_hold_floor)`; it then returns to its command at the same
 //! rate limit.
 
+use crate::models::memory::MemoryVisitor;
 use std::f64::consts::TAU;
 
 /// Gravity [m/s^2], the value of the vehicle model.
@@ -231,6 +232,23 @@ impl WheelGuard {
         angle: 0.0,
     };
 
+    /// Phase as a code (0 off, 1 cut, 2 restoring) and the distance still to roll.
+    fn visit_memory(&mut self, v: &mut dyn MemoryVisitor) {
+        let (mut code, mut remaining) = match self.phase {
+            Phase::Off => (0u64, 0.0),
+            Phase::Cut { remaining } => (1, remaining),
+            Phase::Restoring => (2, 0.0),
+        };
+        v.word(&mut code);
+        v.real(&mut remaining);
+        v.real(&mut self.angle);
+        self.phase = match code {
+            1 => Phase::Cut { remaining },
+            2 => Phase::Restoring,
+            _ => Phase::Off,
+        };
+    }
+
     /// Advances one sample and returns the wheel's angle.
     fn step(&mut self, p: &FourWsParams, command: f64, triggered: bool, rolled: f64) -> f64 {
         if triggered {
@@ -293,6 +311,13 @@ impl FourWsController {
     /// Back to the state of [`FourWsController::new`].
     pub fn reset(&mut self) {
         self.guards = [WheelGuard::IDLE; 4];
+    }
+
+    /// Visits the guards' memory (phase, distance to roll, last angle of each wheel).
+    pub fn visit_memory(&mut self, visitor: &mut dyn MemoryVisitor) {
+        for guard in &mut self.guards {
+            guard.visit_memory(visitor);
+        }
     }
 
     /// One sample of the law and the guard.

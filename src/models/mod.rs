@@ -2,6 +2,7 @@
 
 pub mod four_ws;
 pub mod lqg;
+pub mod memory;
 pub mod steer_by_wire;
 pub mod tyre;
 pub mod vehicle;

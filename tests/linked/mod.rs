@@ -63,24 +63,24 @@ pub fn initialized(identifier: &str, kind: c_int) -> Component {
     }
 }
 
-/// Value references of the variables of `identifier` with this causality, in XML order.
+/// Value references of the Real variables of `identifier` with this causality, in XML order.
 pub fn vrs_with(identifier: &str, causality: sbw4ws::fmi::variables::Causality) -> Vec<c_uint> {
     let registration = sbw4ws::fmus::find_by_identifier(identifier).unwrap();
     registration
         .description
         .variables
         .iter()
-        .filter(|v| v.causality == causality)
+        .filter(|v| v.causality == causality && v.kind == sbw4ws::fmi::variables::Kind::Real)
         .map(|v| v.value_reference)
         .collect()
 }
 
-/// Value references of all outputs of `identifier`.
+/// Value references of the Real outputs of `identifier`.
 pub fn output_vrs(identifier: &str) -> Vec<c_uint> {
     vrs_with(identifier, sbw4ws::fmi::variables::Causality::Output)
 }
 
-/// Value references of all inputs of `identifier`.
+/// Value references of the Real inputs of `identifier`.
 pub fn input_vrs(identifier: &str) -> Vec<c_uint> {
     vrs_with(identifier, sbw4ws::fmi::variables::Causality::Input)
 }

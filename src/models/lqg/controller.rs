@@ -22,6 +22,7 @@
 use super::design::{CurrentModel, D_EXT, D_HUM, LqgDesign, NE, NR, NX, NY, XI, current_models};
 use super::params::LqgParams;
 use super::sensor::{Xoshiro256, measure};
+use crate::models::memory::MemoryVisitor;
 use crate::models::steer_by_wire::{Architecture, I1, I2, OMEGA1, OMEGA2, THETA1, THETA2};
 use nalgebra::{SVector, Vector2};
 
@@ -163,6 +164,21 @@ impl LqgController {
             t_hum_hat: x[D_HUM],
             t_ext_hat: x[D_EXT],
         }
+    }
+
+    /// Visits the controller's memory: estimate, prior, integral, the raw mode's previous
+    /// measurement and modelled currents, and the noise generator.
+    pub fn visit_memory(&mut self, visitor: &mut dyn MemoryVisitor) {
+        self.estimate.iter_mut().for_each(|x| visitor.real(x));
+        self.prior.iter_mut().for_each(|x| visitor.real(x));
+        visitor.real(&mut self.integral);
+        let mut has_previous = self.previous.is_some();
+        let mut previous = self.previous.unwrap_or_default();
+        visitor.flag(&mut has_previous);
+        previous.iter_mut().for_each(|x| visitor.real(x));
+        self.previous = has_previous.then_some(previous);
+        self.currents.iter_mut().for_each(|x| visitor.real(x));
+        self.rng.visit_memory(visitor);
     }
 
     /// The integral of the tracking error [rad s].

@@ -6,6 +6,7 @@
 //! splitmix64 as its authors recommend. Normal deviates come from the Box–Muller transform,
 //! which yields exactly one pair per call: one sample of the two sensors. Nothing allocates,
 //! and a given seed always gives the same bits.
+use crate::models::memory::MemoryVisitor;
 
 /// splitmix64 (Steele, Lea and Flood, OOPSLA 2014): advances `state`, returns one output.
 fn splitmix64(state: &mut u64) -> u64 {
@@ -33,6 +34,11 @@ impl Xoshiro256 {
             splitmix64(&mut sm),
         ];
         Self { s }
+    }
+
+    /// Visits the 256-bit state.
+    pub fn visit_memory(&mut self, visitor: &mut dyn MemoryVisitor) {
+        self.s.iter_mut().for_each(|w| visitor.word(w));
     }
 
     /// The next 64 random bits.

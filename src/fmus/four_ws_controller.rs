@@ -1,0 +1,138 @@
+//! Binds the four-wheel-steering controller (`models::four_ws`) to
+//! `modelDescription/FourWsController.xml`: a sampled Co-Simulation FMU that every `Ts`
+//! applies Horiuchi's law and the saturation guard to its inputs and writes the four steer
+//! angles and guard flags.
+
+use super::MemoryAdapter;
+use crate::fmi::values::ValueStore;
+use crate::fmi::variables::ModelDescription;
+use crate::fmi::{Model, StateVisitor};
+use crate::models::four_ws::{FourWsController, FourWsInputs, FourWsMode, FourWsParams};
+
+#[allow(dead_code)]
+mod md {
+    include!(concat!(env!("OUT_DIR"), "/FourWsController.rs"));
+}
+use md::vr;
+
+type Wheels = [u32; 4];
+
+const FZ: Wheels = [vr::FZ_FL, vr::FZ_FR, vr::FZ_RL, vr::FZ_RR];
+const FY: Wheels = [vr::FY_FL, vr::FY_FR, vr::FY_RL, vr::FY_RR];
+const DELTA: Wheels = [vr::DELTA_FL, vr::DELTA_FR, vr::DELTA_RL, vr::DELTA_RR];
+const GUARD: Wheels = [vr::GUARD_FL, vr::GUARD_FR, vr::GUARD_RL, vr::GUARD_RR];
+
+/// The FourWsController FMU.
+#[derive(Clone)]
+pub struct FourWsControllerFmu {
+    values: ValueStore,
+    controller: FourWsController,
+}
+
+impl FourWsControllerFmu {
+    fn params(&self) -> FourWsParams {
+        let v = |vr| self.values.real(vr);
+        FourWsParams {
+            mode: match self.values.integer(vr::MODE) {
+                1 => FourWsMode::FrontOnly,
+                2 => FourWsMode::Horiuchi,
+                _ => FourWsMode::HoriuchiGuard,
+            },
+            ts: v(vr::TS),
+            m: v(vr::M),
+            lf: v(vr::LF),
+            lr: v(vr::LR),
+            c_alpha_f: v(vr::C_ALPHA_F),
+            c_alpha_r: v(vr::C_ALPHA_R),
+            rw: v(vr::RW),
+            delta_r_max: v(vr::DELTA_R_MAX),
+            v_min: v(vr::V_MIN),
+            guard_factor: v(vr::GUARD_FACTOR),
+            guard_max_step: v(vr::GUARD_MAX_STEP),
+            guard_hold_revs: v(vr::GUARD_HOLD_REVS),
+            v_hold_floor: v(vr::V_HOLD_FLOOR),
+        }
+    }
+
+    fn inputs(&self) -> FourWsInputs {
+        let v = |vr| self.values.real(vr);
+        FourWsInputs {
+            delta_f: v(vr::DELTA_F),
+            vx: v(vr::VX),
+            yaw_rate: v(vr::YAW_RATE),
+            fz: FZ.map(v),
+            fy: FY.map(v),
+            mu: v(vr::MU),
+        }
+    }
+}
+
+impl Model for FourWsControllerFmu {
+    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
+
+    fn new() -> Self {
+        let values = ValueStore::from_start(&md::DESCRIPTION);
+        let mut fmu = Self {
+            values,
+            controller: FourWsController::new(FourWsParams::default()),
+        };
+        fmu.controller = FourWsController::new(fmu.params());
+        fmu
+    }
+
+    fn get_real(&self, vr: u32) -> f64 {
+        self.values.real(vr)
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64) {
+        self.values.set_real(vr, value);
+    }
+
+    fn get_integer(&self, vr: u32) -> i32 {
+        self.values.integer(vr)
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32) {
+        self.values.set_integer(vr, value);
+    }
+
+    fn get_boolean(&self, vr: u32) -> bool {
+        self.values.boolean(vr)
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        let params = self.params();
+        params.validate()?;
+        self.controller = FourWsController::new(params);
+        Ok(())
+    }
+
+    fn sample_period(&self) -> Option<f64> {
+        Some(self.values.real(vr::TS))
+    }
+
+    fn sample(&mut self, _time: f64) {
+        let out = self.controller.step(&self.inputs());
+        self.values.scatter(&DELTA, &out.delta);
+        for (vr, active) in GUARD.into_iter().zip(out.guard) {
+            self.values.set_boolean(vr, active);
+        }
+        self.values.set_real(vr::DELTA_R_CMD, out.delta_r_cmd);
+    }
+
+    fn continuous_states(&self, _x: &mut [f64]) {}
+
+    fn set_continuous_states(&mut self, _x: &[f64]) {}
+
+    fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
+
+    fn solver_step(&self) -> f64 {
+        self.values.real(vr::TS)
+    }
+
+    fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
+        self.values.visit(visitor);
+        self.controller.params = self.params();
+        self.controller.visit_memory(&mut MemoryAdapter(visitor));
+    }
+}
