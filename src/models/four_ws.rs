@@ -113,11 +113,7 @@ impl FourWsParams {
             ("guard_max_step", self.guard_max_step),
             ("v_hold_floor", self.v_hold_floor),
         ];
-        for (name, v) in positive {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(format!("{name} = {v} must be > 0"));
-            }
-        }
+        crate::models::checks::all_positive(&positive)?;
         let ranged = [
             (
                 "delta_r_max",

@@ -1,5 +1,6 @@
 //! Pure-Rust physics of the sbw4ws models, free of FMI.
 
+pub mod checks;
 pub mod four_ws;
 pub mod lqg;
 pub mod memory;

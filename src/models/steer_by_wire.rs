@@ -118,16 +118,8 @@ impl SbwParams {
             ("K_col", self.k_col),
             ("B_col", self.b_col),
         ];
-        for (name, v) in positive {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(format!("{name} = {v} must be > 0"));
-            }
-        }
-        for (name, v) in non_negative {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(format!("{name} = {v} must be >= 0"));
-            }
-        }
+        crate::models::checks::all_positive(&positive)?;
+        crate::models::checks::all_non_negative(&non_negative)?;
         Ok(())
     }
 }

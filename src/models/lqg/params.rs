@@ -110,16 +110,8 @@ impl LqgParams {
             ("feel_gain", w.feel_gain),
             ("feel_damping", w.feel_damping),
         ];
-        for (name, v) in positive {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(format!("{name} = {v} must be > 0"));
-            }
-        }
-        for (name, v) in non_negative {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(format!("{name} = {v} must be >= 0"));
-            }
-        }
+        crate::models::checks::all_positive(&positive)?;
+        crate::models::checks::all_non_negative(&non_negative)?;
         if self.ts > 0.1 {
             return Err(format!("Ts = {} must be <= 0.1 s", self.ts));
         }

@@ -362,11 +362,7 @@ impl VehicleParams {
             ("omega_eps", self.omega_eps),
             ("tau_acc", self.tau_acc),
         ];
-        for (name, value) in positive {
-            if value <= 0.0 {
-                return Err(format!("parameter {name} = {value} must be > 0"));
-            }
-        }
+        crate::models::checks::all_positive(&positive)?;
         let non_negative = [
             ("A_s", self.a_s),
             ("vx0", self.vx0),
@@ -386,11 +382,7 @@ impl VehicleParams {
             ("caster_trail", self.caster_trail),
             ("kingpin_incl", self.kingpin_incl),
         ];
-        for (name, value) in non_negative {
-            if value < 0.0 {
-                return Err(format!("parameter {name} = {value} must be >= 0"));
-            }
-        }
+        crate::models::checks::all_non_negative(&non_negative)?;
         for (name, value) in [("mf_C_y", self.mf_c_y), ("mf_C_x", self.mf_c_x)] {
             if value <= 1.0 || value >= 2.0 {
                 return Err(format!(
