@@ -23,7 +23,7 @@ $(VENV)/.installed: requirements.txt
 	touch $@
 
 fmus:
-	cargo build --release --lib --bin package
+	cargo build --release --lib --bin package --examples
 ifeq ($(HAVE_WIN),yes)
 	cargo build --release --lib --target $(WIN_TARGET)
 	./target/release/package --lib $(LIB) --win64 $(WIN_DLL) --out dist

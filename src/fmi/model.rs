@@ -11,6 +11,7 @@
 //! method's type; a value to set is finite and inside the XML's `[min, max]`; the variable may
 //! be set in the current state; slices of states have length `DESCRIPTION.states.len()`.
 
+use super::values::ValueStore;
 use super::variables::ModelDescription;
 
 /// Reads or writes every piece of state that an FMU snapshot must capture. The same
@@ -30,33 +31,45 @@ pub trait Model: Clone + Send + 'static {
     /// A model at its start values, as after `fmi2Instantiate`.
     fn new() -> Self;
 
+    /// The store of every variable's value (parameters, inputs, states, outputs).
+    fn values(&self) -> &ValueStore;
+    fn values_mut(&mut self) -> &mut ValueStore;
+
     /// Value of a Real variable.
-    fn get_real(&self, vr: u32) -> f64;
-    /// Model-specific check of a Real about to be set (e.g. an inertia must be > 0). The
-    /// message says what is wrong; the variable name and value are added by the caller.
+    fn get_real(&self, vr: u32) -> f64 {
+        self.values().real(vr)
+    }
+    /// Model-specific check of a Real about to be set, beyond the XML's range. The message
+    /// says what is wrong; the variable name and value are added by the caller.
     fn check_real(&self, _vr: u32, _value: f64) -> Result<(), String> {
         Ok(())
     }
     /// Writes a Real that passed all checks.
-    fn set_real(&mut self, vr: u32, value: f64);
+    fn set_real(&mut self, vr: u32, value: f64) {
+        self.values_mut().set_real(vr, value);
+    }
 
     /// Value of an Integer or Enumeration variable.
-    fn get_integer(&self, _vr: u32) -> i32 {
-        0
+    fn get_integer(&self, vr: u32) -> i32 {
+        self.values().integer(vr)
     }
     /// Model-specific check of an Integer about to be set.
     fn check_integer(&self, _vr: u32, _value: i32) -> Result<(), String> {
         Ok(())
     }
     /// Writes an Integer or Enumeration that passed all checks.
-    fn set_integer(&mut self, _vr: u32, _value: i32) {}
+    fn set_integer(&mut self, vr: u32, value: i32) {
+        self.values_mut().set_integer(vr, value);
+    }
 
     /// Value of a Boolean variable.
-    fn get_boolean(&self, _vr: u32) -> bool {
-        false
+    fn get_boolean(&self, vr: u32) -> bool {
+        self.values().boolean(vr)
     }
     /// Writes a Boolean.
-    fn set_boolean(&mut self, _vr: u32, _value: bool) {}
+    fn set_boolean(&mut self, vr: u32, value: bool) {
+        self.values_mut().set_boolean(vr, value);
+    }
 
     /// Recomputes the values that depend on states and inputs (the Reference-FMUs'
     /// `calculateValues`), called once before values are read after a change.
@@ -91,6 +104,9 @@ pub trait Model: Clone + Send + 'static {
     fn solver_step(&self) -> f64;
 
     /// Visits every field that defines the model's state (parameters, inputs, states,
-    /// internal memory) in a fixed order.
-    fn visit_state(&mut self, visitor: &mut dyn StateVisitor);
+    /// internal memory) in a fixed order; by default the value store, which holds all of
+    /// it for a model without memory of its own.
+    fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
+        self.values_mut().visit(visitor);
+    }
 }

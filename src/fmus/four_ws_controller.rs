@@ -70,6 +70,14 @@ impl FourWsControllerFmu {
 impl Model for FourWsControllerFmu {
     const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
 
+    fn values(&self) -> &ValueStore {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut ValueStore {
+        &mut self.values
+    }
+
     fn new() -> Self {
         let values = ValueStore::from_start(&md::DESCRIPTION);
         let mut fmu = Self {
@@ -78,26 +86,6 @@ impl Model for FourWsControllerFmu {
         };
         fmu.controller = FourWsController::new(fmu.params());
         fmu
-    }
-
-    fn get_real(&self, vr: u32) -> f64 {
-        self.values.real(vr)
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) {
-        self.values.set_real(vr, value);
-    }
-
-    fn get_integer(&self, vr: u32) -> i32 {
-        self.values.integer(vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) {
-        self.values.set_integer(vr, value);
-    }
-
-    fn get_boolean(&self, vr: u32) -> bool {
-        self.values.boolean(vr)
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {

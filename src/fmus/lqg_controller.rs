@@ -60,35 +60,19 @@ impl LqgControllerFmu {
 impl Model for LqgControllerFmu {
     const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
 
+    fn values(&self) -> &ValueStore {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut ValueStore {
+        &mut self.values
+    }
+
     fn new() -> Self {
         Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
             controller: None,
         }
-    }
-
-    fn get_real(&self, vr: u32) -> f64 {
-        self.values.real(vr)
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) {
-        self.values.set_real(vr, value);
-    }
-
-    fn get_integer(&self, vr: u32) -> i32 {
-        self.values.integer(vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) {
-        self.values.set_integer(vr, value);
-    }
-
-    fn get_boolean(&self, vr: u32) -> bool {
-        self.values.boolean(vr)
-    }
-
-    fn set_boolean(&mut self, vr: u32, value: bool) {
-        self.values.set_boolean(vr, value);
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {

@@ -2,9 +2,9 @@
 //! parameters and inputs come from the value store, states are `theta1, omega1, theta2,
 //! omega2, i1, i2`, and the outputs `delta_f, T_m1, T_m2` and the derivatives are written back.
 
+use crate::fmi::Model;
 use crate::fmi::values::ValueStore;
 use crate::fmi::variables::ModelDescription;
-use crate::fmi::{Model, StateVisitor};
 use crate::models::steer_by_wire::{Architecture, N_STATES, SbwInputs, SbwParams, SteerByWire};
 
 #[allow(dead_code)]
@@ -79,26 +79,18 @@ impl SteerByWireFmu {
 impl Model for SteerByWireFmu {
     const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
 
+    fn values(&self) -> &ValueStore {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut ValueStore {
+        &mut self.values
+    }
+
     fn new() -> Self {
         Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
         }
-    }
-
-    fn get_real(&self, vr: u32) -> f64 {
-        self.values.real(vr)
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) {
-        self.values.set_real(vr, value);
-    }
-
-    fn get_integer(&self, vr: u32) -> i32 {
-        self.values.integer(vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) {
-        self.values.set_integer(vr, value);
     }
 
     fn update(&mut self, _time: f64) {
@@ -137,9 +129,5 @@ impl Model for SteerByWireFmu {
 
     fn solver_step(&self) -> f64 {
         self.values.real(vr::SOLVER_STEP)
-    }
-
-    fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
-        self.values.visit(visitor);
     }
 }

@@ -3,9 +3,9 @@
 //! 16 states are those of `models::vehicle::state` in `Derivatives` order, and every output
 //! and derivative is written back by `update`.
 
+use crate::fmi::Model;
 use crate::fmi::values::ValueStore;
 use crate::fmi::variables::ModelDescription;
-use crate::fmi::{Model, StateVisitor};
 use crate::models::tyre::TyreModel;
 use crate::models::vehicle::{
     N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state, nominals,
@@ -143,6 +143,14 @@ impl Vehicle4WsFmu {
 impl Model for Vehicle4WsFmu {
     const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
 
+    fn values(&self) -> &ValueStore {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut ValueStore {
+        &mut self.values
+    }
+
     fn new() -> Self {
         let mut fmu = Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
@@ -151,23 +159,11 @@ impl Model for Vehicle4WsFmu {
         fmu
     }
 
-    fn get_real(&self, vr: u32) -> f64 {
-        self.values.real(vr)
-    }
-
     fn set_real(&mut self, vr: u32, value: f64) {
         self.values.set_real(vr, value);
         if vr == vr::VX0 || vr == vr::RW {
             self.start_rolling();
         }
-    }
-
-    fn get_integer(&self, vr: u32) -> i32 {
-        self.values.integer(vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) {
-        self.values.set_integer(vr, value);
     }
 
     fn update(&mut self, time: f64) {
@@ -213,9 +209,5 @@ impl Model for Vehicle4WsFmu {
 
     fn solver_step(&self) -> f64 {
         self.values.real(vr::SOLVER_STEP)
-    }
-
-    fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
-        self.values.visit(visitor);
     }
 }
