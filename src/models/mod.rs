@@ -1,6 +1,7 @@
 //! Pure-Rust physics of the sbw4ws models, free of FMI.
 
 pub mod checks;
+pub mod driver;
 pub mod four_ws;
 pub mod lqg;
 pub mod memory;

@@ -173,9 +173,9 @@ impl LqgDesign {
         };
         design.poles = design.closed_loop_poles(&params.plant, params.use_kalman)?;
         let radius = spectral_radius(&design.poles);
-        if radius.is_nan() || radius >= 1.0 {
+        if radius.is_nan() || radius >= 1.0 - super::riccati::STABILITY_MARGIN {
             return Err(format!(
-                "LQG design: closed-loop spectral radius {radius} is not below 1"
+                "LQG design: closed-loop spectral radius {radius} is not below 1 - 1e-9"
             ));
         }
         Ok(design)

@@ -34,6 +34,10 @@ const MAX_ITERATIONS: usize = 60;
 /// Relative DARE residual above which a solution is refused.
 pub const RESIDUAL_LIMIT: f64 = 1e-9;
 
+/// How far inside the unit circle every closed-loop pole must lie: a pole within rounding
+/// of the circle (an unpenalised, uncontrolled mode) is not stable.
+pub const STABILITY_MARGIN: f64 = 1e-9;
+
 /// The stabilising solution `X` of the DARE and its gain `K = (R + B'XB)^-1 B'XA`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DareSolution<const N: usize, const M: usize> {
@@ -74,7 +78,7 @@ pub fn solve_dare<const N: usize, const M: usize>(
         .iter()
         .map(|z| z.norm())
         .fold(0.0, f64::max);
-    if radius.is_nan() || radius >= 1.0 {
+    if radius.is_nan() || radius >= 1.0 - STABILITY_MARGIN {
         return Err(format!(
             "{what} DARE: the solution is not stabilising (closed-loop spectral radius {radius})"
         ));

@@ -1,0 +1,387 @@
+//! The driver: a discrete controller (sampled every `Ts`) that flies a manoeuvre through the
+//! hand wheel and holds a speed through the wheel torques. Plain Rust, no FMI.
+//!
+//! Every sample:
+//!
+//! 1. **Steering target** `delta_t` at the road wheel, in course coordinates (mirrored when
+//!    `mirror` is set): a time profile for the open-loop manoeuvres ([`open_loop_target`]),
+//!    or path following with preview for `DoubleLaneChange` and `ConstantRadius`: the
+//!    preview point `P` lies `L_p = max(vx t_p, L_p,min)` ahead along the heading, `d` is
+//!    its signed distance to the path (positive when the path is to its left), and
+//!
+//!    ```text
+//!    delta_t = (L + K_us vx^2) 2 d / L_p^2  -  ki_path * integral(e_cg dt)
+//!    ```
+//!
+//!    the pure-pursuit curvature `2 d / L_p^2` turned into a steer angle by the steady-state
+//!    steering law of a car with wheelbase `L` and understeer gradient `K_us`, clipped to
+//!    `±delta_max`.
+//! 2. **Arm** (an impedance about the moving target, Hogan 1985), at the hand wheel:
+//!
+//!    ```text
+//!    theta1_t = n delta_t
+//!    T_hum = clip( K_arm (theta1_t - theta1) + B_arm (omega1_t - omega1)
+//!                  + Ki_arm integral(theta1_t - theta1) dt - reaction_ff T_react_est, ±T_arm_max )
+//!    ```
+//!
+//!    with `omega1_t` the target's rate (analytic for the profiles, a filtered difference in
+//!    closed loop) when `arm_rate_ff`, else 0, and `T_react_est` the low-passed estimate of
+//!    every other torque on the hand wheel (the steering feel),
+//!    `j_hand (omega1_k - omega1_k-1) / Ts - T_hum,k-1`. With `arm_rate_ff = false`,
+//!    `Ki_arm = 0` and `reaction_ff = 0` it is the plain impedance
+//!    `K_arm (theta1_t - theta1) - B_arm omega1`.
+//! 3. **Speed**: a PI on `v_ref - vx` gives a total wheel torque, clipped to
+//!    `[-brake_torque_max, drive_torque_max]`, with conditional integration; positive goes to
+//!    the driven wheels (`drive_layout`), negative brakes all four (`brake_front_share`).
+//! 4. **Cones** (`DoubleLaneChange`): the body rectangle against the lane boundaries,
+//!    latched.
+//!
+//! `docs/driver.md` gives the manoeuvres' definitions, the standards' numbers used and the
+//! assumptions.
+
+pub mod course;
+pub mod params;
+
+#[cfg(test)]
+mod tests;
+
+pub use course::{Circle, Lane, LaneChangeCourse, SECTION_LENGTHS, SECTION_STARTS};
+pub use params::{DriveLayout, DriverParams, Maneuver};
+
+use crate::models::memory::MemoryVisitor;
+use std::f64::consts::TAU;
+
+/// Measurements the driver uses (global frame, ISO 8855).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DriverInputs {
+    /// Global position of the CG [m].
+    pub x: f64,
+    pub y: f64,
+    /// Heading [rad].
+    pub psi: f64,
+    /// Forward speed [m/s].
+    pub vx: f64,
+    /// Yaw rate [rad/s] (not used by the current laws; part of the interface).
+    pub yaw_rate: f64,
+    /// Hand-wheel angle [rad] and speed [rad/s].
+    pub theta1: f64,
+    pub omega1: f64,
+}
+
+/// What the driver puts out each sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DriverOutput {
+    /// Arm torque on the hand wheel [N m], positive to the left.
+    pub t_hum: f64,
+    /// Wheel torques fl, fr, rl, rr [N m]: drive (+) or brake (-).
+    pub torque: [f64; 4],
+    /// Hand-wheel target `n delta_target` [rad].
+    pub theta1_target: f64,
+    /// Road-wheel target [rad].
+    pub delta_target: f64,
+    /// Signed distance of the CG from the intended path [m], positive when the vehicle is
+    /// to the left of it: the lane centre (`DoubleLaneChange`), the circle
+    /// (`ConstantRadius`), the entry line (`Straight`); 0 for the other open-loop manoeuvres.
+    pub lateral_error: f64,
+    /// Whether the body has touched a lane boundary of the ISO 3888-1 course (latched).
+    pub cone_hit: bool,
+    /// Speed reference of the speed controller [m/s].
+    pub v_ref: f64,
+}
+
+/// Open-loop road-wheel target and its rate at time `t`, before mirroring: `(delta, ddelta/dt)`.
+/// `(0, 0)` for `Straight` and for the closed-loop manoeuvres.
+pub fn open_loop_target(p: &DriverParams, t: f64) -> (f64, f64) {
+    let tau = t - p.t_start;
+    let a = p.amplitude;
+    // Before the start (and for a NaN time) the wheel is straight.
+    if tau.is_nan() || tau < 0.0 {
+        return (0.0, 0.0);
+    }
+    let w = TAU * p.frequency;
+    let sine = |tau: f64| {
+        let (sin, cos) = (w * tau).sin_cos();
+        (a * sin, a * w * cos)
+    };
+    match p.maneuver {
+        Maneuver::StepSteer => {
+            if tau < p.ramp_time {
+                (a * (tau / p.ramp_time), a / p.ramp_time)
+            } else {
+                (a, 0.0)
+            }
+        }
+        Maneuver::Sine => {
+            if p.cycles > 0.0 && tau >= p.cycles / p.frequency {
+                (0.0, 0.0)
+            } else {
+                sine(tau)
+            }
+        }
+        Maneuver::SineWithDwell => {
+            let period = 1.0 / p.frequency;
+            if tau < 0.75 * period {
+                sine(tau)
+            } else if tau < 0.75 * period + p.dwell {
+                (-a, 0.0)
+            } else if tau < period + p.dwell {
+                sine(tau - p.dwell)
+            } else {
+                (0.0, 0.0)
+            }
+        }
+        Maneuver::DoubleLaneChange | Maneuver::ConstantRadius | Maneuver::Straight => (0.0, 0.0),
+    }
+}
+
+/// Split of a total wheel torque: positive to the driven wheels, negative to all four brakes.
+pub fn split_torque(p: &DriverParams, total: f64) -> [f64; 4] {
+    if total >= 0.0 {
+        let front = match p.drive_layout {
+            DriveLayout::FrontWheel => 1.0,
+            DriveLayout::RearWheel => 0.0,
+            DriveLayout::AllWheel => p.awd_front_share,
+        };
+        let (f, r) = (0.5 * total * front, 0.5 * total * (1.0 - front));
+        [f, f, r, r]
+    } else {
+        let (f, r) = (
+            0.5 * total * p.brake_front_share,
+            0.5 * total * (1.0 - p.brake_front_share),
+        );
+        [f, f, r, r]
+    }
+}
+
+/// The driver: parameters and its memory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Driver {
+    pub params: DriverParams,
+    /// Integral of the speed error [m].
+    speed_integral: f64,
+    /// Integral of the hand-wheel angle error [rad s].
+    arm_integral: f64,
+    /// Path integral term of the road-wheel target [rad] (already times `-ki_path`).
+    path_integral: f64,
+    /// Hand-wheel target of the previous sample [rad], course frame.
+    prev_target: f64,
+    /// Filtered rate of the hand-wheel target [rad/s], course frame.
+    target_rate: f64,
+    /// Hand-wheel speed of the previous sample [rad/s], course frame.
+    prev_omega: f64,
+    /// Arm torque of the previous sample [N m], course frame.
+    prev_torque: f64,
+    /// Estimate of the torque on the hand wheel other than the arm's [N m], course frame.
+    reaction: f64,
+    /// Whether `prev_*` hold a sample.
+    has_prev: bool,
+    /// `ConstantRadius`: the CG has passed the tangent point.
+    on_circle: bool,
+    /// A cone has been hit.
+    cone_hit: bool,
+}
+
+impl Driver {
+    /// A driver with empty memory (validate the parameters first).
+    pub fn new(params: DriverParams) -> Self {
+        Self {
+            params,
+            speed_integral: 0.0,
+            arm_integral: 0.0,
+            path_integral: 0.0,
+            prev_target: 0.0,
+            target_rate: 0.0,
+            prev_omega: 0.0,
+            prev_torque: 0.0,
+            reaction: 0.0,
+            has_prev: false,
+            on_circle: false,
+            cone_hit: false,
+        }
+    }
+
+    /// Back to the state of [`Driver::new`].
+    pub fn reset(&mut self) {
+        *self = Self::new(self.params);
+    }
+
+    /// Visits the memory in a fixed order: eight reals (speed integral, arm integral, path
+    /// integral, previous hand-wheel target, filtered target rate, previous hand-wheel speed,
+    /// previous arm torque, reaction-torque estimate), then three flags (`has_prev`,
+    /// `on_circle`, `cone_hit`).
+    pub fn visit_memory(&mut self, visitor: &mut dyn MemoryVisitor) {
+        visitor.real(&mut self.speed_integral);
+        visitor.real(&mut self.arm_integral);
+        visitor.real(&mut self.path_integral);
+        visitor.real(&mut self.prev_target);
+        visitor.real(&mut self.target_rate);
+        visitor.real(&mut self.prev_omega);
+        visitor.real(&mut self.prev_torque);
+        visitor.real(&mut self.reaction);
+        visitor.flag(&mut self.has_prev);
+        visitor.flag(&mut self.on_circle);
+        visitor.flag(&mut self.cone_hit);
+    }
+
+    /// Whether a cone has been hit since the last reset.
+    pub fn cone_hit(&self) -> bool {
+        self.cone_hit
+    }
+
+    /// The lane-change course of these parameters (course coordinates).
+    pub fn course(&self) -> LaneChangeCourse {
+        LaneChangeCourse::new(self.params.vehicle_width, self.params.lane_offset)
+    }
+
+    /// Preview distance at forward speed `vx` [m].
+    pub fn preview_distance(&self, vx: f64) -> f64 {
+        (vx.max(0.0) * self.params.preview_time).max(self.params.preview_min)
+    }
+
+    /// One sample at `time`.
+    pub fn step(&mut self, time: f64, inputs: &DriverInputs) -> DriverOutput {
+        let p = self.params;
+        let sign = if p.mirror { -1.0 } else { 1.0 };
+        // Course frame: the mirrored manoeuvre is computed as the plain one on mirrored inputs.
+        let s = inputs.x - p.course_x0;
+        let eta = sign * (inputs.y - p.course_y0);
+        let psi = sign * inputs.psi;
+        let theta1 = sign * inputs.theta1;
+        let omega1 = sign * inputs.omega1;
+
+        // 1. Steering target at the road wheel.
+        let (delta_t, analytic_rate, lateral_error) = if p.maneuver.is_closed_loop() {
+            let (delta, error) = self.follow_path(s, eta, psi, inputs.vx);
+            (delta, None, error)
+        } else {
+            let (delta, rate) = open_loop_target(&p, time);
+            let error = if p.maneuver == Maneuver::Straight {
+                eta
+            } else {
+                0.0
+            };
+            (delta, Some(rate), error)
+        };
+
+        // 2. Arm.
+        let theta_t = p.n * delta_t;
+        let raw_rate = if self.has_prev {
+            (theta_t - self.prev_target) / p.ts
+        } else {
+            0.0
+        };
+        self.target_rate += (raw_rate - self.target_rate) * (p.ts / (p.tau_rate + p.ts));
+        // Reaction torque: what accelerated the hand wheel besides the arm over the last
+        // sample, J (omega_k - omega_k-1) / Ts - T_hum,k-1, low-passed.
+        if self.has_prev {
+            let raw = p.j_hand * (omega1 - self.prev_omega) / p.ts - self.prev_torque;
+            self.reaction += (raw - self.reaction) * (p.ts / (p.tau_reaction + p.ts));
+        }
+        self.prev_target = theta_t;
+        self.prev_omega = omega1;
+        self.has_prev = true;
+        let omega_t = match (p.arm_rate_ff, analytic_rate) {
+            (false, _) => 0.0,
+            (true, Some(rate)) => p.n * rate,
+            (true, None) => self.target_rate,
+        };
+        let angle_error = theta_t - theta1;
+        let t_free =
+            p.k_arm * angle_error + p.b_arm * (omega_t - omega1) + p.ki_arm * self.arm_integral
+                - p.reaction_ff * self.reaction;
+        let t_hum = t_free.clamp(-p.t_arm_max, p.t_arm_max);
+        self.prev_torque = t_hum;
+        if p.ki_arm > 0.0 {
+            let winding = (t_free > p.t_arm_max && angle_error > 0.0)
+                || (t_free < -p.t_arm_max && angle_error < 0.0);
+            if !winding {
+                let bound = p.t_arm_max / p.ki_arm;
+                self.arm_integral = (self.arm_integral + angle_error * p.ts).clamp(-bound, bound);
+            }
+        }
+
+        // 3. Cones.
+        if p.maneuver == Maneuver::DoubleLaneChange && !self.cone_hit {
+            self.cone_hit =
+                self.course()
+                    .body_hits(s, eta, psi, 0.5 * p.vehicle_length, 0.5 * p.vehicle_width);
+        }
+
+        // 4. Speed.
+        let (total, v_ref) = self.speed_control(time, inputs.vx);
+
+        DriverOutput {
+            t_hum: sign * t_hum,
+            torque: split_torque(&p, total),
+            theta1_target: sign * theta_t,
+            delta_target: sign * delta_t,
+            lateral_error: sign * lateral_error,
+            cone_hit: self.cone_hit,
+            v_ref,
+        }
+    }
+
+    /// Path following in course coordinates: `(delta_target, lateral error of the CG)`.
+    fn follow_path(&mut self, s: f64, eta: f64, psi: f64, vx: f64) -> (f64, f64) {
+        let p = self.params;
+        let lp = self.preview_distance(vx);
+        let (sp, ep) = (s + lp * psi.cos(), eta + lp * psi.sin());
+        let (d_preview, d_cg) = match p.maneuver {
+            Maneuver::ConstantRadius => {
+                if s >= 0.0 {
+                    self.on_circle = true;
+                }
+                let circle = Circle { radius: p.radius };
+                (
+                    circle.distance_to_path(sp, ep, self.on_circle),
+                    circle.distance_to_path(s, eta, self.on_circle),
+                )
+            }
+            _ => {
+                let course = self.course();
+                (
+                    course.distance_to_path(sp, ep),
+                    course.distance_to_path(s, eta),
+                )
+            }
+        };
+        let error = -d_cg;
+        let gain = p.wheelbase + p.understeer_gradient * vx * vx;
+        let feedback = gain * 2.0 * d_preview / (lp * lp);
+        let free = feedback + self.path_integral;
+        let delta = free.clamp(-p.delta_max, p.delta_max);
+        if p.ki_path > 0.0 {
+            let winding =
+                (free > p.delta_max && error < 0.0) || (free < -p.delta_max && error > 0.0);
+            if !winding {
+                self.path_integral = (self.path_integral - p.ki_path * error * p.ts)
+                    .clamp(-p.delta_max, p.delta_max);
+            }
+        }
+        (delta, error)
+    }
+
+    /// Speed PI: `(total wheel torque, v_ref)`.
+    fn speed_control(&mut self, time: f64, vx: f64) -> (f64, f64) {
+        let p = self.params;
+        let since = (time - p.t_start).max(0.0);
+        let v_ref = (p.v_target + p.v_ramp * since).max(0.0);
+        if p.coast && time >= p.t_start {
+            return (0.0, v_ref);
+        }
+        let error = v_ref - vx;
+        let free = p.kp_speed * error + p.ki_speed * self.speed_integral;
+        let total = free.clamp(-p.brake_torque_max, p.drive_torque_max);
+        if p.ki_speed > 0.0 {
+            let winding = (free > p.drive_torque_max && error > 0.0)
+                || (free < -p.brake_torque_max && error < 0.0);
+            if !winding {
+                self.speed_integral = (self.speed_integral + error * p.ts).clamp(
+                    -p.brake_torque_max / p.ki_speed,
+                    p.drive_torque_max / p.ki_speed,
+                );
+            }
+        }
+        (total, v_ref)
+    }
+}
