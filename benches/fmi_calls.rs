@@ -8,11 +8,12 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use linked::*;
 use std::hint::black_box;
 
-const FMUS: [&str; 4] = [
+const FMUS: [&str; 5] = [
     "SteerByWire",
     "Vehicle4WS",
     "LqgController",
     "FourWsController",
+    "Driver",
 ];
 
 fn do_step(c: &mut Criterion) {

@@ -57,7 +57,7 @@ fn allocations(work: impl FnOnce()) -> usize {
 static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 const PLANTS: [&str; 2] = ["SteerByWire", "Vehicle4WS"];
-const CONTROLLERS: [&str; 2] = ["LqgController", "FourWsController"];
+const CONTROLLERS: [&str; 3] = ["LqgController", "FourWsController", "Driver"];
 
 #[test]
 fn co_simulation_step_get_and_set_allocate_nothing() {

@@ -6,6 +6,7 @@
 
 use sbw4ws::fmi::Model;
 use sbw4ws::fmi::variables::{Causality, Initial, Kind, ModelDescription};
+use sbw4ws::fmus::driver::DriverFmu;
 use sbw4ws::fmus::four_ws_controller::FourWsControllerFmu;
 use sbw4ws::fmus::lqg_controller::LqgControllerFmu;
 use sbw4ws::fmus::steer_by_wire::SteerByWireFmu;
@@ -154,4 +155,5 @@ fn vehicle_dependencies_are_sound() {
 fn controller_dependencies_are_sound() {
     check::<LqgControllerFmu>();
     check::<FourWsControllerFmu>();
+    check::<DriverFmu>();
 }

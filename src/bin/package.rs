@@ -4,6 +4,9 @@
 //! Windows build is given), and `documentation/index.html` generated from the same variable
 //! table the code uses.
 //!
+//! It then writes `dist/SbwVehicle.ssp` (SSP 1.0): `SystemStructure.ssd` from
+//! `modelDescription/SbwVehicle.ssd` and every FMU it references under `resources/`.
+//!
 //! The archives are deterministic: entries in sorted order, fixed timestamps (1980-01-01) and
 //! permissions, so two builds from the same sources give byte-identical files.
 //!
@@ -60,6 +63,7 @@ fn run(options: &Options) -> Result<(), String> {
     let windows = options.win64.as_deref().map(read).transpose()?;
     std::fs::create_dir_all(&options.out)
         .map_err(|e| format!("cannot create {}: {e}", options.out.display()))?;
+    let mut written = Vec::new();
     for registration in REGISTRY {
         let md = registration.description;
         let mut entries: Vec<(String, Vec<u8>)> = vec![
@@ -79,7 +83,36 @@ fn run(options: &Options) -> Result<(), String> {
         let path = options.out.join(format!("{}.fmu", md.identifier));
         write_archive(&path, entries)?;
         println!("wrote {}", path.display());
+        written.push((md.identifier, path));
     }
+    write_system(&options.out, &written)
+}
+
+/// The system structure of the whole car.
+const SYSTEM: &str = include_str!("../../modelDescription/SbwVehicle.ssd");
+
+/// Writes `SbwVehicle.ssp` with the SSD and the FMUs its components reference.
+fn write_system(out: &Path, fmus: &[(&str, PathBuf)]) -> Result<(), String> {
+    let mut entries = vec![(
+        "SystemStructure.ssd".to_string(),
+        SYSTEM.as_bytes().to_vec(),
+    )];
+    for source in SYSTEM.split("source=\"resources/").skip(1) {
+        let file = source.split('"').next().unwrap_or("");
+        let identifier = file.trim_end_matches(".fmu");
+        let (_, path) = fmus
+            .iter()
+            .find(|(id, _)| *id == identifier)
+            .ok_or_else(|| {
+                format!("SbwVehicle.ssd references {file}, which is not an FMU of the registry")
+            })?;
+        let data =
+            std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        entries.push((format!("resources/{file}"), data));
+    }
+    let path = out.join("SbwVehicle.ssp");
+    write_archive(&path, entries)?;
+    println!("wrote {}", path.display());
     Ok(())
 }
 

@@ -2,6 +2,7 @@
 //! Adding an FMU: its XML in `modelDescription/`, its model in `models/`, a binding file here
 //! and one line in [`REGISTRY`].
 
+pub mod driver;
 pub mod four_ws_controller;
 pub mod lqg_controller;
 pub mod steer_by_wire;
@@ -36,6 +37,7 @@ pub static REGISTRY: &[Registration] = &[
     register::<four_ws_controller::FourWsControllerFmu>(include_str!(
         "../../docs/fmu/FourWsController.html"
     )),
+    register::<driver::DriverFmu>(include_str!("../../docs/fmu/Driver.html")),
 ];
 
 /// The registration whose GUID is `guid`.

@@ -87,7 +87,7 @@ impl Default for SbwParams {
             b_col: 2.25,
             n: 20.0,
             q: 10.0,
-            u_max: 12.0,
+            u_max: 48.0,
         }
     }
 }
@@ -325,7 +325,7 @@ mod tests {
         let mut plant = SteerByWire::default();
         plant.inputs.u1 = 100.0;
         plant.inputs.u2 = -100.0;
-        assert_eq!(plant.applied_voltages(), (12.0, -12.0));
+        assert_eq!(plant.applied_voltages(), (48.0, -48.0));
     }
 
     #[test]

@@ -1,0 +1,148 @@
+//! Binds the driver (`models::driver`) to `modelDescription/Driver.xml`: a sampled
+//! Co-Simulation FMU that every `Ts` reads the vehicle's position, heading and speed and the
+//! hand-wheel angle and speed, and puts out the arm torque on the hand wheel, the four wheel
+//! torques, its targets, the lateral error and the cone-hit flag.
+
+use super::MemoryAdapter;
+use crate::fmi::values::ValueStore;
+use crate::fmi::variables::ModelDescription;
+use crate::fmi::{Model, StateVisitor};
+use crate::models::driver::{DriveLayout, Driver, DriverInputs, DriverParams, Maneuver};
+
+#[allow(dead_code)]
+mod md {
+    include!(concat!(env!("OUT_DIR"), "/Driver.rs"));
+}
+use md::vr;
+
+const TORQUE: [u32; 4] = [vr::T_FL, vr::T_FR, vr::T_RL, vr::T_RR];
+
+/// The Driver FMU.
+#[derive(Clone)]
+pub struct DriverFmu {
+    values: ValueStore,
+    driver: Driver,
+}
+
+impl DriverFmu {
+    fn params(&self) -> DriverParams {
+        let v = |vr| self.values.real(vr);
+        let b = |vr| self.values.boolean(vr);
+        DriverParams {
+            maneuver: Maneuver::from_code(self.values.integer(vr::MANEUVER)).unwrap_or_default(),
+            mirror: b(vr::MIRROR),
+            amplitude: v(vr::AMPLITUDE),
+            frequency: v(vr::FREQUENCY),
+            t_start: v(vr::T_START),
+            ramp_time: v(vr::RAMP_TIME),
+            dwell: v(vr::DWELL),
+            cycles: v(vr::CYCLES),
+            delta_max: v(vr::DELTA_MAX),
+            v_target: v(vr::V_TARGET),
+            v_ramp: v(vr::V_RAMP),
+            coast: b(vr::COAST),
+            kp_speed: v(vr::KP_SPEED),
+            ki_speed: v(vr::KI_SPEED),
+            drive_torque_max: v(vr::DRIVE_TORQUE_MAX),
+            brake_torque_max: v(vr::BRAKE_TORQUE_MAX),
+            drive_layout: DriveLayout::from_code(self.values.integer(vr::DRIVE_LAYOUT))
+                .unwrap_or_default(),
+            awd_front_share: v(vr::AWD_FRONT_SHARE),
+            brake_front_share: v(vr::BRAKE_FRONT_SHARE),
+            n: v(vr::N),
+            k_arm: v(vr::K_ARM),
+            b_arm: v(vr::B_ARM),
+            ki_arm: v(vr::KI_ARM),
+            t_arm_max: v(vr::T_ARM_MAX),
+            arm_rate_ff: b(vr::ARM_RATE_FF),
+            tau_rate: v(vr::TAU_RATE),
+            reaction_ff: v(vr::REACTION_FF),
+            tau_reaction: v(vr::TAU_REACTION),
+            j_hand: v(vr::J_HAND),
+            preview_time: v(vr::PREVIEW_TIME),
+            preview_min: v(vr::PREVIEW_MIN),
+            wheelbase: v(vr::WHEELBASE),
+            understeer_gradient: v(vr::UNDERSTEER_GRADIENT),
+            ki_path: v(vr::KI_PATH),
+            radius: v(vr::RADIUS),
+            course_x0: v(vr::COURSE_X0),
+            course_y0: v(vr::COURSE_Y0),
+            vehicle_width: v(vr::VEHICLE_WIDTH),
+            vehicle_length: v(vr::VEHICLE_LENGTH),
+            lane_offset: v(vr::LANE_OFFSET),
+            ts: v(vr::TS),
+        }
+    }
+
+    fn inputs(&self) -> DriverInputs {
+        let v = |vr| self.values.real(vr);
+        DriverInputs {
+            x: v(vr::X),
+            y: v(vr::Y),
+            psi: v(vr::PSI),
+            vx: v(vr::VX),
+            yaw_rate: v(vr::YAW_RATE),
+            theta1: v(vr::THETA1),
+            omega1: v(vr::OMEGA1),
+        }
+    }
+}
+
+impl Model for DriverFmu {
+    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
+
+    fn values(&self) -> &ValueStore {
+        &self.values
+    }
+
+    fn values_mut(&mut self) -> &mut ValueStore {
+        &mut self.values
+    }
+
+    fn new() -> Self {
+        let mut fmu = Self {
+            values: ValueStore::from_start(&md::DESCRIPTION),
+            driver: Driver::new(DriverParams::default()),
+        };
+        fmu.driver = Driver::new(fmu.params());
+        fmu
+    }
+
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        let params = self.params();
+        params.validate()?;
+        self.driver = Driver::new(params);
+        Ok(())
+    }
+
+    fn sample_period(&self) -> Option<f64> {
+        Some(self.values.real(vr::TS))
+    }
+
+    fn sample(&mut self, time: f64) {
+        let out = self.driver.step(time, &self.inputs());
+        self.values.set_real(vr::T_HUM, out.t_hum);
+        self.values.scatter(&TORQUE, &out.torque);
+        self.values.set_real(vr::THETA1_TARGET, out.theta1_target);
+        self.values.set_real(vr::DELTA_TARGET, out.delta_target);
+        self.values.set_real(vr::LATERAL_ERROR, out.lateral_error);
+        self.values.set_boolean(vr::CONE_HIT, out.cone_hit);
+        self.values.set_real(vr::V_REF, out.v_ref);
+    }
+
+    fn continuous_states(&self, _x: &mut [f64]) {}
+
+    fn set_continuous_states(&mut self, _x: &[f64]) {}
+
+    fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
+
+    fn solver_step(&self) -> f64 {
+        self.values.real(vr::TS)
+    }
+
+    fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
+        self.values.visit(visitor);
+        self.driver.params = self.params();
+        self.driver.visit_memory(&mut MemoryAdapter(visitor));
+    }
+}

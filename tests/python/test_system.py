@@ -1,0 +1,77 @@
+"""The whole car: the system structure (modelDescription/SbwVehicle.ssd, shipped as
+dist/SbwVehicle.ssp), fmpy's simulate_ssp on it, and the project's master (sbw4ws_sim)."""
+
+from __future__ import annotations
+
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import read_model_description
+from fmpy.ssp.simulation import simulate_ssp
+
+from conftest import REPO_ROOT
+
+sys.path.insert(0, str(REPO_ROOT))
+
+from sbw4ws_sim.master import SimulationError  # noqa: E402
+from sbw4ws_sim.roads import ROADS, road  # noqa: E402
+from sbw4ws_sim.scenarios import Scenario, run  # noqa: E402
+from sbw4ws_sim.ssd import read_ssd  # noqa: E402
+
+SSD = REPO_ROOT / "modelDescription" / "SbwVehicle.ssd"
+SSP = REPO_ROOT / "dist" / "SbwVehicle.ssp"
+
+
+def test_every_connector_is_a_variable_of_its_fmu_with_the_right_causality() -> None:
+    system = read_ssd(SSD)
+    for component, identifier in system.components.items():
+        md = read_model_description(str(REPO_ROOT / "dist" / f"{identifier}.fmu"))
+        causality = {v.name: v.causality for v in md.modelVariables}
+        for connector, kind in system.connectors[component].items():
+            assert causality.get(connector) == kind, f"{component}.{connector}"
+    assert len(system.connections) == 32
+
+
+def test_the_ssp_holds_the_ssd_and_the_fmus_of_dist() -> None:
+    with zipfile.ZipFile(SSP) as archive:
+        assert archive.read("SystemStructure.ssd") == SSD.read_bytes()
+        for identifier in read_ssd(SSD).components.values():
+            shipped = archive.read(f"resources/{identifier}.fmu")
+            assert shipped == (REPO_ROOT / "dist" / f"{identifier}.fmu").read_bytes()
+
+
+def test_simulate_ssp_runs_the_system() -> None:
+    result = simulate_ssp(str(SSP), stop_time=1.0, step_size=1e-3)
+    assert len(result) == 1000
+    for name in result.dtype.names:
+        assert np.all(np.isfinite(result[name])), name
+    # the vehicle rolls on at the start speed of the Vehicle4WS FMU and the driver holds it
+    assert result["vehicle.vx"][-1] == pytest.approx(20.0, rel=0.02)
+
+
+def test_the_master_runs_a_step_steer_with_the_chain_following_the_driver() -> None:
+    r = run(Scenario(maneuver="StepSteer", speed_kmh=72, road="dry_asphalt", mode="FrontOnly", duration=3.0))
+    d = r.data
+    assert np.all(np.isfinite(d.view((float, len(d.dtype.names)))))
+    late = d["time"] > 2.5
+    # the road wheels follow the driver's target through SteerByWire and the LQG
+    target = d["driver.theta1_target"][late] / 20.0
+    assert np.allclose(d["sbw.delta_f"][late], target, rtol=0.1)
+    assert d["vehicle.yaw_rate"][late].min() > 0.05  # a left step steer turns left
+    assert r.summary()["cones hit"] == 0.0
+
+
+def test_a_refused_parameter_stops_the_run_with_the_fmu_message() -> None:
+    with pytest.raises((SimulationError, ValueError)) as info:
+        run(Scenario(road="ice", duration=0.1, maneuver="Straight", speed_kmh=-10))
+    assert "v_target" in str(info.value) or "vx0" in str(info.value)
+
+
+def test_road_presets_lie_inside_their_range() -> None:
+    for preset in ROADS.values():
+        assert preset.mu_low <= preset.mu <= preset.mu_high
+    with pytest.raises(ValueError):
+        road("moon dust")
