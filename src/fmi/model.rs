@@ -81,12 +81,14 @@ pub trait Model: Clone + Send + 'static {
         Ok(())
     }
 
-    /// Current continuous states.
-    fn continuous_states(&self, x: &mut [f64]);
+    /// Current continuous states. The defaults of this and the next two methods serve a
+    /// model without continuous states (a sampled controller, whose XML has no
+    /// `Derivatives`); a plant implements all three.
+    fn continuous_states(&self, _x: &mut [f64]) {}
     /// Overwrites the continuous states.
-    fn set_continuous_states(&mut self, x: &[f64]);
+    fn set_continuous_states(&mut self, _x: &[f64]) {}
     /// State derivatives at `time` for the current states and inputs.
-    fn derivatives(&mut self, time: f64, dx: &mut [f64]);
+    fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
     /// Nominal magnitudes of the states (for the importer's error control).
     fn nominals(&self, nominal: &mut [f64]) {
         nominal.fill(1.0);

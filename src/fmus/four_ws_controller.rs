@@ -108,12 +108,6 @@ impl Model for FourWsControllerFmu {
         self.values.set_real(vr::DELTA_R_CMD, out.delta_r_cmd);
     }
 
-    fn continuous_states(&self, _x: &mut [f64]) {}
-
-    fn set_continuous_states(&mut self, _x: &[f64]) {}
-
-    fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
-
     fn solver_step(&self) -> f64 {
         self.values.real(vr::TS)
     }

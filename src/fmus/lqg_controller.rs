@@ -106,12 +106,6 @@ impl Model for LqgControllerFmu {
         }
     }
 
-    fn continuous_states(&self, _x: &mut [f64]) {}
-
-    fn set_continuous_states(&mut self, _x: &[f64]) {}
-
-    fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
-
     fn solver_step(&self) -> f64 {
         self.values.real(vr::TS)
     }
