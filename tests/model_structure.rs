@@ -157,3 +157,30 @@ fn controller_dependencies_are_sound() {
     check::<FourWsControllerFmu>();
     check::<DriverFmu>();
 }
+
+/// A model with continuous states implements the state methods (the trait's empty defaults
+/// are only for models without states): what is set is read back, and the derivatives of
+/// the declared states are written.
+fn states_round_trip<M: Model>() {
+    let n = M::DESCRIPTION.states.len();
+    assert!(n > 0);
+    let mut m = M::new();
+    let x: Vec<f64> = (0..n).map(|i| 0.1 + i as f64).collect();
+    m.set_continuous_states(&x);
+    let mut back = vec![0.0; n];
+    m.continuous_states(&mut back);
+    assert_eq!(back, x, "{}", M::DESCRIPTION.identifier);
+    let mut dx = vec![f64::NAN; n];
+    m.derivatives(0.0, &mut dx);
+    assert!(
+        dx.iter().all(|d| d.is_finite()),
+        "{}",
+        M::DESCRIPTION.identifier
+    );
+}
+
+#[test]
+fn plants_implement_their_states() {
+    states_round_trip::<SteerByWireFmu>();
+    states_round_trip::<Vehicle4WsFmu>();
+}
