@@ -33,7 +33,7 @@ else
 endif
 
 run: fmus $(VENV)/.installed
-	$(PY) examples/steer_by_wire_step.py
+	$(PY) -m sbw4ws_sim --out out
 
 lint:
 	cargo fmt --check

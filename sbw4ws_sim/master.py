@@ -206,11 +206,11 @@ class Master:
             self.advance()
             if k % every == 0 or k == steps:
                 rows.append([self.time] + [self.value(p) for p in names])
-            if progress and k % max(1, steps // 50) == 0:
+            if progress and sys.stderr.isatty() and k % max(1, steps // 50) == 0:
                 done = k / steps
                 sys.stderr.write(f"\r  [{'#' * int(40 * done):<40}] {100 * done:5.1f} %")
                 sys.stderr.flush()
-        if progress:
+        if progress and sys.stderr.isatty():
             sys.stderr.write("\n")
         dtype = [("time", float)] + [(p, float) for p in names]
         return np.array([tuple(r) for r in rows], dtype=dtype)

@@ -36,7 +36,10 @@ EXTRA = [
 class Scenario:
     """One run of the whole car. ``amplitude_deg`` is the road-wheel amplitude of the
     open-loop manoeuvres (the Driver's default when None); ``mu_change`` switches every
-    wheel's friction to a new value at a time, e.g. ``(2.0, 0.2)``."""
+    wheel's friction to a new value at a time, e.g. ``(2.0, 0.2)``. ``preview_time`` is the
+    driver's preview: 0.7 s rather than the Driver FMU's 0.6 s (tuned on an ideal
+    steering), because the steering chain (LQG and steer-by-wire between the hand wheel
+    and the road wheels) adds lag; with 0.6 s the 2WS car touches a cone at 60 km/h."""
 
     maneuver: str = "DoubleLaneChange"
     speed_kmh: float = 60.0
@@ -46,6 +49,9 @@ class Scenario:
     amplitude_deg: float | None = None
     duration: float = 10.0
     mu_change: tuple[float, float] | None = None
+    preview_time: float = 0.7
+    #: Extra FMU parameters by component, e.g. ``{"driver": {"preview_time": 0.8}}``.
+    overrides: tuple[tuple[str, str, float], ...] = ()
 
     @property
     def label(self) -> str:
@@ -58,17 +64,24 @@ class Scenario:
                 raise ValueError(f"unknown {key!r}; choose one of {', '.join(table)}")
         mu = road(self.road).mu
         speed = self.speed_kmh / 3.6
-        driver: dict[str, float | int | bool] = {"maneuver": MANEUVERS[self.maneuver], "v_target": speed}
+        driver: dict[str, float | int | bool] = {
+            "maneuver": MANEUVERS[self.maneuver],
+            "v_target": speed,
+            "preview_time": self.preview_time,
+        }
         if self.amplitude_deg is not None:
             driver["amplitude"] = math.radians(self.amplitude_deg)
         architecture = ARCHITECTURES[self.architecture]
-        return {
+        parameters: dict[str, dict[str, float | int | bool]] = {
             "driver": driver,
             "sbw": {"architecture": architecture},
             "lqg": {"architecture": architecture},
             "fourws": {"mode": MODES[self.mode], "mu": mu},
             "vehicle": {"vx0": speed, **{f"mu_{w}": mu for w in WHEELS}},
         }
+        for component, name, value in self.overrides:
+            parameters.setdefault(component, {})[name] = value
+        return parameters
 
 
 @dataclass

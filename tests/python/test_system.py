@@ -75,3 +75,36 @@ def test_road_presets_lie_inside_their_range() -> None:
         assert preset.mu_low <= preset.mu <= preset.mu_high
     with pytest.raises(ValueError):
         road("moon dust")
+
+
+def test_the_lane_change_at_60_kmh_on_dry_asphalt_hits_no_cone_in_any_mode() -> None:
+    for mode in ["FrontOnly", "Horiuchi", "HoriuchiGuard"]:
+        summary = run(Scenario(mode=mode, duration=9.0)).summary()
+        assert summary["cones hit"] == 0.0, (mode, summary)
+        assert summary["path error [m]"] < 0.5, (mode, summary)
+
+
+def _mirrored(left: np.ndarray, right: np.ndarray, name: str) -> None:
+    scale = np.max(np.abs(left[name]))
+    assert scale > 0, name
+    assert np.max(np.abs(left[name] + right[name])) <= 1e-9 * scale, name
+
+
+def test_a_left_and_a_right_step_steer_are_mirror_images() -> None:
+    """Exactly mirrored with noise-free sensors (the LQG's sensor noise is not mirrored)."""
+    quiet = (("lqg", "sigma_theta", 0.0),)
+    base = Scenario(maneuver="StepSteer", speed_kmh=72, mode="HoriuchiGuard", duration=3.0, overrides=quiet)
+    left = run(base).data
+    right = run(Scenario(**{**base.__dict__, "overrides": quiet + (("driver", "mirror", True),)})).data
+    for name in ["vehicle.y", "vehicle.yaw_rate", "vehicle.vy", "vehicle.roll", "sbw.delta_f", "driver.T_hum"]:
+        _mirrored(left, right, name)
+    assert np.array_equal(left["vehicle.vx"], right["vehicle.vx"])
+
+
+def test_friction_dropping_mid_manoeuvre_keeps_everything_finite() -> None:
+    r = run(Scenario(maneuver="SineWithDwell", speed_kmh=80, road="dry_new_asphalt", amplitude_deg=4.0,
+                     duration=5.0, mu_change=(1.5, 0.2)))
+    d = r.data
+    for name in d.dtype.names:
+        assert np.all(np.isfinite(d[name])), name
+    assert d["vehicle.vx"][-1] > 5.0
