@@ -16,7 +16,7 @@ from conftest import REPO_ROOT
 
 sys.path.insert(0, str(REPO_ROOT))
 
-from sbw4ws_sim.master import SimulationError  # noqa: E402
+from sbw4ws_sim.master import Master, SimulationError  # noqa: E402
 from sbw4ws_sim.roads import ROADS, road  # noqa: E402
 from sbw4ws_sim.scenarios import Scenario, run  # noqa: E402
 from sbw4ws_sim.ssd import read_ssd  # noqa: E402
@@ -108,3 +108,25 @@ def test_friction_dropping_mid_manoeuvre_keeps_everything_finite() -> None:
     for name in d.dtype.names:
         assert np.all(np.isfinite(d[name])), name
     assert d["vehicle.vx"][-1] > 5.0
+
+
+def test_simulate_ssp_and_the_master_agree_within_their_coupling_difference() -> None:
+    """Both run the SSP with the FMUs' own defaults (the Driver's default is a step steer).
+    fmpy's simulate_ssp couples Jacobi-style: every FMU steps with the others' outputs of
+    the previous communication point. The master couples Gauss–Seidel in signal-flow order,
+    so along the forward path driver -> steering -> 4WS controller -> vehicle each of the
+    three connections carries a signal one macro step h earlier. A signal x delayed by 3h
+    differs by at most 3 h max|dx/dt|: that is the bound. (simulate_ssp records at the start
+    time of a step the outputs at its end, hence the shift by one row.)"""
+    h = 1e-3
+    names = ["vehicle.yaw_rate", "vehicle.y", "sbw.delta_f"]
+    ssp = simulate_ssp(str(SSP), stop_time=3.0, step_size=h)
+    system = read_ssd(SSD)
+    with Master(system, REPO_ROOT / "dist", {}, h) as master:
+        ours = master.run(3.0, names, every=1)
+    n = min(len(ssp), len(ours) - 1)
+    for name in names:
+        theirs, mine = ssp[name][:n], ours[name][1 : n + 1]
+        rate = np.max(np.abs(np.diff(mine))) / h
+        assert np.max(np.abs(mine)) > 10 * rate * h, f"{name} must move"
+        assert np.max(np.abs(theirs - mine)) <= 3 * h * rate, name
