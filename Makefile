@@ -50,6 +50,7 @@ test: lint rust-test py-test
 bench: fmus $(VENV)/.installed
 	cargo bench --bench fmi_calls
 	$(PY) examples/benchmark.py
+	$(PY) examples/benchmark_system.py
 
 clean:
 	cargo clean
