@@ -32,12 +32,11 @@ from __future__ import annotations
 
 import argparse
 import csv
-import math
 import sys
 import tempfile
 import zipfile
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Sequence
 
 import matplotlib
 
@@ -48,7 +47,7 @@ from fmpy import read_model_description  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests" / "python"))
-from cosim import CoSim, Trace, open_stage  # noqa: E402
+from cosim import CoSim, Trace, open_stage, sine_with_dwell  # noqa: E402
 from fmi_importer import Importer  # noqa: E402
 from vehicle_helpers import WHEELS, Vehicle, speed_hold, unzip_fmu  # noqa: E402
 
@@ -70,25 +69,6 @@ RECORD = {
     "car": ["x", "y", "psi", "vx", "vy", "yaw_rate", "beta", "ay"],
     "ctl": [*[f"delta_{w}" for w in WHEELS], "delta_r_cmd", *[f"guard_{w}" for w in WHEELS]],
 }
-
-
-def sine_with_dwell(
-    amplitude: float, frequency: float = 0.7, t0: float = 0.5, dwell: float = 0.5
-) -> Callable[[float], float]:
-    quarter3 = 0.75 / frequency
-
-    def steer(t: float) -> float:
-        u = t - t0
-        if u < 0.0:
-            return 0.0
-        if u < quarter3:
-            return amplitude * math.sin(2.0 * math.pi * frequency * u)
-        if u < quarter3 + dwell:
-            return -amplitude
-        u -= dwell
-        return amplitude * math.sin(2.0 * math.pi * frequency * u) if u < 1.0 / frequency else 0.0
-
-    return steer
 
 
 def run(vehicle: Vehicle, fws: Importer, mode: str, v: float, amplitude: float) -> Trace:

@@ -26,6 +26,7 @@ rounding). All values in connections are Real; recorded outputs may be Real or B
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import math
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
@@ -200,3 +201,22 @@ class CoSim:
                 data[f"{stage_name}.{v}"] = rows[:, col]
                 col += 1
         return Trace(times, data)
+
+
+def sine_with_dwell(amplitude: float, frequency: float = 0.7, t0: float = 0.5, dwell: float = 0.5) -> Callable[[float], float]:
+    """FMVSS 126's shape on the front wheels: a 0.7 Hz sine from ``t0``, held for
+    ``dwell`` at its second (negative) peak after 3/4 of a period, then the last quarter."""
+    quarter3 = 0.75 / frequency
+
+    def steer(t: float) -> float:
+        u = t - t0
+        if u < 0.0:
+            return 0.0
+        if u < quarter3:
+            return amplitude * math.sin(2.0 * math.pi * frequency * u)
+        if u < quarter3 + dwell:
+            return -amplitude
+        u -= dwell
+        return amplitude * math.sin(2.0 * math.pi * frequency * u) if u < 1.0 / frequency else 0.0
+
+    return steer

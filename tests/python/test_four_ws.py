@@ -47,7 +47,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
 
-from cosim import CoSim, Trace, open_stage, set_value
+from cosim import CoSim, Trace, open_stage, set_value, sine_with_dwell
 from fmi_importer import Importer, Instance
 from vehicle_helpers import WHEELS, Vehicle, speed_hold, start_values, unzip_fmu
 
@@ -257,25 +257,6 @@ def test_guard_stays_off_in_the_linear_range(linear_runs: tuple[float, dict[str,
         assert not np.any(guard[f"ctl.guard_{w}"])
     for key in hor.data:
         assert guard[key].tobytes() == hor[key].tobytes(), key
-
-
-def sine_with_dwell(amplitude: float, frequency: float = 0.7, t0: float = 0.5, dwell: float = 0.5) -> Steer:
-    """FMVSS 126's shape on the front wheels: a 0.7 Hz sine from ``t0``, held for
-    ``dwell`` at its second (negative) peak after 3/4 of a period, then the last quarter."""
-    quarter3 = 0.75 / frequency
-
-    def steer(t: float) -> float:
-        u = t - t0
-        if u < 0.0:
-            return 0.0
-        if u < quarter3:
-            return amplitude * math.sin(2.0 * math.pi * frequency * u)
-        if u < quarter3 + dwell:
-            return -amplitude
-        u -= dwell
-        return amplitude * math.sin(2.0 * math.pi * frequency * u) if u < 1.0 / frequency else 0.0
-
-    return steer
 
 
 @pytest.fixture(scope="module")
