@@ -25,8 +25,8 @@ rounding). All values in connections are Real; recorded outputs may be Real or B
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 import math
+from dataclasses import dataclass, field
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
@@ -38,15 +38,16 @@ from fmi_importer import Importer, Instance
 External = Callable[[float], Mapping[str, Mapping[str, float]]]
 
 
-_TYPES: dict[int, dict[str, str]] = {}
+_TYPES: dict[str, dict[str, str]] = {}
 
 
 def variable_types(md: ModelDescription) -> dict[str, str]:
     """Variable name -> ``"Real"``, ``"Integer"``, ``"Boolean"`` or ``"Enumeration"``
-    (computed once per model description)."""
-    if id(md) not in _TYPES:
-        _TYPES[id(md)] = {v.name: v.type for v in md.modelVariables}
-    return _TYPES[id(md)]
+    (computed once per model, keyed by its GUID: an ``id()`` of a freed description can be
+    reused by another model's)."""
+    if md.guid not in _TYPES:
+        _TYPES[md.guid] = {v.name: v.type for v in md.modelVariables}
+    return _TYPES[md.guid]
 
 
 def set_value(inst: Instance, name: str, value: float | int | bool) -> None:
