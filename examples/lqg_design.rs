@@ -9,9 +9,9 @@
 //! ```
 //!
 //! Names: the plant block `architecture` (`Mechanical`, `SteerByWire` or the enumeration
-//! values 1, 2), `J1 B1 K1 L1 R1 Ke1 Kt1 J2 B2 K2 L2 R2 Ke2 Kt2 K_col B_col n Q u_max`;
+//! values 1, 2), `J1 B1 K1 L1 R1 Ke1 Kt1 J2 B2 K2 L2 R2 Ke2 Kt2 K_col B_col n Q u_max eta`;
 //! the controller `Ts sigma_theta seed use_kalman` (`true`/`false`/`1`/`0`); the weights
-//! `q_track q_track_rate q_integral q_feel feel_gain feel_damping r_u1 r_u2 w_hum w_ext`.
+//! `q_track q_track_rate q_integral q_feel feel_damping r_u1 r_u2 w_hum w_ext`.
 //!
 //! On success the JSON of `design_report` (every matrix: `A`, `B`, `Ad`, `Bd`, the LQR
 //! problem and its solution `X_lqr`, `K`, the Kalman problem and `P_kf`, `M`, `L`, the
@@ -80,13 +80,13 @@ fn apply(params: &mut LqgParams, name: &str, value: &str) -> Result<(), String> 
         "n" => &mut p.n,
         "Q" => &mut p.q,
         "u_max" => &mut p.u_max,
+        "eta" => &mut p.eta,
         "Ts" => &mut params.ts,
         "sigma_theta" => &mut params.sigma_theta,
         "q_track" => &mut w.q_track,
         "q_track_rate" => &mut w.q_track_rate,
         "q_integral" => &mut w.q_integral,
         "q_feel" => &mut w.q_feel,
-        "feel_gain" => &mut w.feel_gain,
         "feel_damping" => &mut w.feel_damping,
         "r_u1" => &mut w.r_u1,
         "r_u2" => &mut w.r_u2,

@@ -75,7 +75,7 @@
     <!-- 8 --><ScalarVariable name="Kt1" valueReference="7" causality="parameter" variability="tunable" description="feedback motor M1 torque constant (lost in Table 4.1; same motor as M2)"><Real unit="N.m/A" start="0.0345" min="0"/></ScalarVariable>
     <!-- 9 --><ScalarVariable name="J2" valueReference="8" causality="parameter" variability="tunable" description="road-wheel actuator inertia at the pinion (rack mass 32 kg through Rp = 0.008 m)"><Real unit="kg.m2" start="0.002048" min="1e-6"/></ScalarVariable>
     <!-- 10 --><ScalarVariable name="B2" valueReference="9" causality="parameter" variability="tunable" description="road-wheel actuator viscous damping at the pinion"><Real unit="N.m.s/rad" start="0.25" min="0"/></ScalarVariable>
-    <!-- 11 --><ScalarVariable name="K2" valueReference="10" causality="parameter" variability="tunable" description="road-wheel centring stiffness at the pinion (linkage and tyre)"><Real unit="N.m/rad" start="6.0" min="0"/></ScalarVariable>
+    <!-- 11 --><ScalarVariable name="K2" valueReference="10" causality="parameter" variability="tunable" description="centring stiffness of the linkage alone at the pinion (the tyres' self-centring is in T_ext); engineering choice"><Real unit="N.m/rad" start="0.5" min="0"/></ScalarVariable>
     <!-- 12 --><ScalarVariable name="L2" valueReference="11" causality="parameter" variability="tunable" description="road-wheel motor M2 inductance (same motor as M1)"><Real unit="H" start="9.06e-5" min="1e-7"/></ScalarVariable>
     <!-- 13 --><ScalarVariable name="R2" valueReference="12" causality="parameter" variability="tunable" description="road-wheel motor M2 resistance (same motor as M1)"><Real unit="Ohm" start="0.0345" min="1e-6"/></ScalarVariable>
     <!-- 14 --><ScalarVariable name="Ke2" valueReference="13" causality="parameter" variability="tunable" description="road-wheel motor M2 back-EMF constant (Table 4.1)"><Real unit="V.s/rad" start="0.0345" min="0"/></ScalarVariable>
@@ -83,7 +83,7 @@
     <!-- 16 --><ScalarVariable name="K_col" valueReference="15" causality="parameter" variability="tunable" description="steering column torsional stiffness, Mechanical only (Table 4.1)"><Real unit="N.m/rad" start="172" min="0"/></ScalarVariable>
     <!-- 17 --><ScalarVariable name="B_col" valueReference="16" causality="parameter" variability="tunable" description="steering column damping, Mechanical only (Table 4.1)"><Real unit="N.m.s/rad" start="2.25" min="0"/></ScalarVariable>
     <!-- 18 --><ScalarVariable name="n" valueReference="17" causality="parameter" variability="tunable" description="steering angle ratio: delta_f = theta2 / n (Table 4.1)"><Real unit="1" start="20" min="0.1"/></ScalarVariable>
-    <!-- 19 --><ScalarVariable name="Q" valueReference="18" causality="parameter" variability="tunable" description="steering torque ratio: T_ext acts at the actuator as T_ext / Q (Table 4.1)"><Real unit="1" start="10" min="0.1"/></ScalarVariable>
+    <!-- 19 --><ScalarVariable name="Q" valueReference="18" causality="parameter" variability="tunable" description="steering torque ratio of Table 4.1, read as the steer-by-wire feel ratio: the driver feels T_ext / Q through the feedback motor (LqgController); no effect on this plant's mechanics"><Real unit="1" start="10" min="0.1"/></ScalarVariable>
     <!-- 20 --><ScalarVariable name="u_max" valueReference="19" causality="parameter" variability="tunable" description="supply voltage limit: |u1|, |u2| are clipped to it (48 V: at Table 4.1's motor constants the stall torque is Kt u_max / R = 1 N.m per volt)"><Real unit="V" start="48" min="0.001"/></ScalarVariable>
     <!-- 21 --><ScalarVariable name="solver_step" valueReference="20" causality="parameter" variability="fixed" description="largest internal RK4 sub-step in Co-Simulation"><Real unit="s" start="0.001" min="1e-6" max="0.1"/></ScalarVariable>
     <!-- 22 --><ScalarVariable name="T_hum" valueReference="21" causality="input" variability="continuous" description="driver torque on the hand wheel"><Real unit="N.m" start="0"/></ScalarVariable>
@@ -105,6 +105,7 @@
     <!-- 38 --><ScalarVariable name="der(omega2)" valueReference="37" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="29"/></ScalarVariable>
     <!-- 39 --><ScalarVariable name="der(i1)" valueReference="38" causality="local" variability="continuous" initial="calculated"><Real unit="A/s" derivative="30"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="der(i2)" valueReference="39" causality="local" variability="continuous" initial="calculated"><Real unit="A/s" derivative="31"/></ScalarVariable>
+    <!-- 41 --><ScalarVariable name="eta" valueReference="40" causality="parameter" variability="tunable" description="back-driving efficiency of the linkage from the kingpins to the pinion: T_ext acts on the pinion as eta T_ext / n (rack-and-pinion 0.8-0.9)"><Real unit="1" start="0.9" min="0.01" max="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -134,7 +135,7 @@
       <Unknown index="35" dependencies="27"/>
       <Unknown index="36" dependencies="1 2 3 4 8 16 17 22 26 27 28 29 30"/>
       <Unknown index="37" dependencies="29"/>
-      <Unknown index="38" dependencies="1 9 10 11 15 16 17 19 25 26 27 28 29 31"/>
+      <Unknown index="38" dependencies="1 9 10 11 15 16 17 18 25 26 27 28 29 31 41"/>
       <Unknown index="39" dependencies="1 5 6 7 20 23 27 30"/>
       <Unknown index="40" dependencies="1 12 13 14 20 24 29 31"/>
     </InitialUnknowns>

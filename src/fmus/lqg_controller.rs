@@ -10,6 +10,7 @@ use crate::fmi::values::ValueStore;
 use crate::fmi::variables::ModelDescription;
 use crate::fmi::{Model, StateVisitor};
 use crate::models::lqg::{LqgController, LqgParams, LqgWeights};
+use crate::models::steer_by_wire::SbwParams;
 
 #[allow(dead_code)]
 mod md {
@@ -29,7 +30,10 @@ impl LqgControllerFmu {
     fn params(&self) -> LqgParams {
         let v = |vr| self.values.real(vr);
         LqgParams {
-            plant: plant_params(&self.values),
+            plant: SbwParams {
+                eta: v(vr::ETA),
+                ..plant_params(&self.values)
+            },
             ts: v(vr::TS),
             sigma_theta: v(vr::SIGMA_THETA),
             seed: u64::from(self.values.integer(vr::SEED).unsigned_abs()),
@@ -39,7 +43,6 @@ impl LqgControllerFmu {
                 q_track_rate: v(vr::Q_TRACK_RATE),
                 q_integral: v(vr::Q_INTEGRAL),
                 q_feel: v(vr::Q_FEEL),
-                feel_gain: v(vr::FEEL_GAIN),
                 feel_damping: v(vr::FEEL_DAMPING),
                 r_u1: v(vr::R_U1),
                 r_u2: v(vr::R_U2),

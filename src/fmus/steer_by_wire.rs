@@ -23,7 +23,8 @@ const ARCHITECTURE_MECHANICAL: i32 = 1;
 
 /// The plant parameters from a value store laid out like SteerByWire.xml's first 20
 /// variables (`architecture` .. `u_max`), which LqgController.xml repeats with the same value
-/// references (checked by a test of this module).
+/// references (checked by a test of this module). `eta`, added later, sits at a different
+/// place in each XML; each binding reads it itself (1 here).
 pub(crate) fn plant_params(values: &ValueStore) -> SbwParams {
     let v = |vr| values.real(vr);
     let architecture = if values.integer(vr::ARCHITECTURE) == ARCHITECTURE_MECHANICAL {
@@ -52,6 +53,7 @@ pub(crate) fn plant_params(values: &ValueStore) -> SbwParams {
         n: v(vr::N),
         q: v(vr::Q),
         u_max: v(vr::U_MAX),
+        eta: 1.0,
     }
 }
 
@@ -59,7 +61,10 @@ impl SteerByWireFmu {
     fn plant(&self) -> SteerByWire {
         let v = |vr| self.values.real(vr);
         SteerByWire {
-            params: plant_params(&self.values),
+            params: SbwParams {
+                eta: v(vr::ETA),
+                ..plant_params(&self.values)
+            },
             inputs: SbwInputs {
                 t_hum: v(vr::T_HUM),
                 u1: v(vr::U1),

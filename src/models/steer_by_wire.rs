@@ -3,17 +3,25 @@
 //! Hand-wheel side: inertia `J1` driven by the driver torque `T_hum`, with damping `B1` and
 //! stiffness `K1` to ground (the thesis draws both as about zero; `K1` also serves as the
 //! driver's grip when a test holds the wheel). Road-wheel side: the actuator (pinion) inertia
-//! `J2` with damping `B2` and centring stiffness `K2`; the front road-wheel angle is
-//! `delta_f = theta2 / n`, and the kingpin torque of the vehicle acts at the actuator as
-//! `T_ext / Q`. `T_ext` is positive when it turns the wheels to the left (ISO 8855), so in a
-//! steady left turn it is negative and pulls the wheel back.
+//! `J2` with damping `B2` and the linkage's own centring stiffness `K2`; the front road-wheel
+//! angle is `delta_f = theta2 / n`, and the kingpin torque of the vehicle reaches the pinion
+//! through the same ratio with the linkage's efficiency, `eta T_ext / n` (`eta <= 1`): the
+//! road's power `T_ext d(delta_f)/dt = T_ext omega2 / n`, of which the shaft receives the
+//! fraction `eta`. `T_ext` is positive when it turns the wheels to the left (ISO 8855), so in a
+//! steady left turn it is negative and pulls the wheel back. The tyres' self-centring is all
+//! in `T_ext`; `K2` is only what the linkage itself returns.
+//!
+//! Table 4.1's steering torque ratio `Q` is not a mechanical ratio of this plant: it is the
+//! steer-by-wire designer's feel ratio, the driver feeling `T_ext / Q` through the feedback
+//! motor (`models::lqg` turns it into the feel term of its cost). It stays in the parameters
+//! so that the plant and the controller share one set.
 //!
 //! `Mechanical`: a column of stiffness `K_col` and damping `B_col` joins the two sides,
 //!
 //! ```text
 //! T_col = K_col (theta1 - theta2) + B_col (omega1 - omega2)
 //! J1 domega1/dt = T_hum - B1 omega1 - K1 theta1 - T_col
-//! J2 domega2/dt = T_col - B2 omega2 - K2 theta2 + T_ext / Q
+//! J2 domega2/dt = T_col - B2 omega2 - K2 theta2 + eta T_ext / n
 //! ```
 //!
 //! and the motors are absent: no torque, and any current decays, `L di/dt = -R i`.
@@ -23,7 +31,7 @@
 //!
 //! ```text
 //! J1 domega1/dt = T_hum + Kt1 i1 - B1 omega1 - K1 theta1
-//! J2 domega2/dt = Kt2 i2 - B2 omega2 - K2 theta2 + T_ext / Q
+//! J2 domega2/dt = Kt2 i2 - B2 omega2 - K2 theta2 + eta T_ext / n
 //! ```
 //!
 //! The model is linear apart from the voltage clip; [`SteerByWire::linear_system`] gives its
@@ -61,8 +69,11 @@ pub struct SbwParams {
     pub k_col: f64,
     pub b_col: f64,
     pub n: f64,
+    /// Feel ratio of the steer-by-wire: the driver feels `T_ext / q` (used by the LQG).
     pub q: f64,
     pub u_max: f64,
+    /// Back-driving efficiency of the linkage from the kingpins to the pinion [1].
+    pub eta: f64,
 }
 
 impl Default for SbwParams {
@@ -78,7 +89,7 @@ impl Default for SbwParams {
             kt1: 0.0345,
             j2: 0.002048,
             b2: 0.25,
-            k2: 6.0,
+            k2: 0.5,
             l2: 9.06e-5,
             r2: 0.0345,
             ke2: 0.0345,
@@ -88,6 +99,7 @@ impl Default for SbwParams {
             n: 20.0,
             q: 10.0,
             u_max: 48.0,
+            eta: 0.9,
         }
     }
 }
@@ -120,6 +132,9 @@ impl SbwParams {
         ];
         crate::models::checks::all_positive(&positive)?;
         crate::models::checks::all_non_negative(&non_negative)?;
+        if !(self.eta > 0.0 && self.eta <= 1.0) {
+            return Err(format!("eta = {} must be in (0, 1]", self.eta));
+        }
         Ok(())
     }
 }
@@ -172,6 +187,11 @@ impl SteerByWire {
         }
     }
 
+    /// The kingpin torque as it acts on the pinion, `eta T_ext / n` [N m].
+    pub fn road_torque_at_pinion(&self) -> f64 {
+        self.params.eta * self.inputs.t_ext / self.params.n
+    }
+
     /// Front road-wheel angle `theta2 / n`.
     pub fn road_wheel_angle(&self, x: &[f64]) -> f64 {
         x[THETA2] / self.params.n
@@ -199,7 +219,8 @@ impl SteerByWire {
         dx[THETA1] = x[OMEGA1];
         dx[OMEGA1] = (inp.t_hum + t_m1 - p.b1 * x[OMEGA1] - p.k1 * x[THETA1] - t_col) / p.j1;
         dx[THETA2] = x[OMEGA2];
-        dx[OMEGA2] = (t_col + t_m2 - p.b2 * x[OMEGA2] - p.k2 * x[THETA2] + inp.t_ext / p.q) / p.j2;
+        let t_road = self.road_torque_at_pinion();
+        dx[OMEGA2] = (t_col + t_m2 - p.b2 * x[OMEGA2] - p.k2 * x[THETA2] + t_road) / p.j2;
         dx[I1] = (u1 - p.r1 * x[I1] - e1) / p.l1;
         dx[I2] = (u2 - p.r2 * x[I2] - e2) / p.l2;
     }
@@ -292,6 +313,102 @@ mod tests {
         }
     }
 
+    /// The Mechanical plant with a periodic road torque, augmented with three energy
+    /// integrals: the road's work `T_ext ddelta/dt`, the work the shaft receives
+    /// `eta T_ext omega2 / n`, and the viscous dissipation.
+    struct EnergyProbe {
+        plant: SteerByWire,
+        amplitude: f64,
+        frequency: f64,
+    }
+
+    const W_ROAD: usize = N_STATES;
+    const W_SHAFT: usize = N_STATES + 1;
+    const DISSIPATED: usize = N_STATES + 2;
+
+    impl Ode for EnergyProbe {
+        fn dimension(&self) -> usize {
+            N_STATES + 3
+        }
+        fn derivatives(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+            self.plant.inputs.t_ext = self.amplitude * (self.frequency * t).sin();
+            self.plant
+                .state_derivatives(&x[..N_STATES], &mut dx[..N_STATES]);
+            let p = &self.plant.params;
+            let road_power = self.plant.inputs.t_ext * x[OMEGA2] / p.n;
+            let slip = x[OMEGA1] - x[OMEGA2];
+            dx[W_ROAD] = road_power;
+            dx[W_SHAFT] = self.plant.road_torque_at_pinion() * x[OMEGA2];
+            dx[DISSIPATED] =
+                p.b1 * x[OMEGA1].powi(2) + p.b2 * x[OMEGA2].powi(2) + p.b_col * slip * slip;
+        }
+    }
+
+    /// Kinetic and elastic energy of the shafts and springs.
+    fn stored_energy(p: &SbwParams, x: &[f64]) -> f64 {
+        let twist = x[THETA1] - x[THETA2];
+        0.5 * (p.j1 * x[OMEGA1].powi(2)
+            + p.j2 * x[OMEGA2].powi(2)
+            + p.k1 * x[THETA1].powi(2)
+            + p.k2 * x[THETA2].powi(2)
+            + p.k_col * twist * twist)
+    }
+
+    #[test]
+    fn road_work_is_dissipated_or_stored_and_the_shaft_never_gets_more() {
+        // Motors off (Mechanical), hand wheel free, a 60 N m kingpin torque at 1.5 Hz.
+        let mut plant = SteerByWire::default();
+        plant.params.architecture = Architecture::Mechanical;
+        let mut probe = EnergyProbe {
+            plant,
+            amplitude: 60.0,
+            frequency: std::f64::consts::TAU * 1.5,
+        };
+        let p = plant.params;
+        let mut x = [0.0; N_STATES + 3];
+        let mut rk4 = Rk4::new(N_STATES + 3);
+        let mut largest_work: f64 = 0.0;
+        let mut worst_balance: f64 = 0.0;
+        for k in 0..400 {
+            let t0 = k as f64 * 0.01;
+            rk4.integrate(&mut probe, t0, 0.01, 1e-4, &mut x).unwrap();
+            let w_road = x[W_ROAD];
+            let w_shaft = x[W_SHAFT];
+            // The shaft receives eta of the road's work, never more: from rest the road's
+            // work is never negative (a passive system cannot return more than it got).
+            assert!(w_road >= -1e-12, "road work {w_road} at {}", t0 + 0.01);
+            assert!(w_shaft <= w_road + 1e-12, "shaft {w_shaft} > road {w_road}");
+            assert!((w_shaft - p.eta * w_road).abs() <= 1e-12 * (1.0 + w_road.abs()));
+            let linkage_loss = w_road - w_shaft;
+            let balance = w_road - (x[DISSIPATED] + linkage_loss + stored_energy(&p, &x));
+            largest_work = largest_work.max(w_road);
+            worst_balance = worst_balance.max(balance.abs());
+        }
+        assert!(largest_work > 1.0, "the road did {largest_work} J");
+        assert!(
+            worst_balance <= 1e-9 * largest_work,
+            "energy balance off by {worst_balance} J of {largest_work} J"
+        );
+    }
+
+    #[test]
+    fn mechanical_hold_torque_is_eta_t_ext_over_n_plus_the_column() {
+        // A steady left turn: the road pulls back with T_ext < 0; the driver holds T_hum.
+        for (t_ext, t_hum) in [(-60.0, 3.0), (-60.0, 0.5), (40.0, -1.0)] {
+            let mut plant = SteerByWire::default();
+            plant.params.architecture = Architecture::Mechanical;
+            plant.inputs.t_ext = t_ext;
+            plant.inputs.t_hum = t_hum;
+            let x = simulate(&mut plant, 20.0);
+            let p = plant.params;
+            let road_at_pinion = p.eta * t_ext / p.n;
+            let hold = p.k2 * x[THETA2] - road_at_pinion;
+            assert!((t_hum - hold).abs() < 1e-6, "T_hum {t_hum} vs {hold}");
+            assert!((p.k_col * (x[THETA1] - x[THETA2]) - t_hum).abs() < 1e-6);
+            assert!((x[OMEGA1].abs() + x[OMEGA2].abs()) < 1e-6);
+        }
+    }
+
     #[test]
     fn mechanical_static_deflection() {
         let mut plant = SteerByWire::default();
@@ -344,5 +461,12 @@ mod tests {
         };
         assert!(p.validate().unwrap_err().starts_with("J1"));
         assert!(SbwParams::default().validate().is_ok());
+        for eta in [0.0, 1.5, f64::NAN] {
+            let p = SbwParams {
+                eta,
+                ..Default::default()
+            };
+            assert!(p.validate().unwrap_err().starts_with("eta"), "eta {eta}");
+        }
     }
 }

@@ -6,15 +6,17 @@ Mechanical::
 
     T_col = K_col (theta1 - theta2) + B_col (omega1 - omega2)
     J1 omega1' = T_hum - B1 omega1 - K1 theta1 - T_col
-    J2 omega2' = T_col - B2 omega2 - K2 theta2 + T_ext / Q
+    J2 omega2' = T_col - B2 omega2 - K2 theta2 + eta T_ext / n
     L i' = -R i,  T_m = 0
 
 SteerByWire::
 
     L1 i1' = clip(u1) - R1 i1 - Ke1 omega1,  T_m1 = Kt1 i1   (same for side 2)
     J1 omega1' = T_hum + T_m1 - B1 omega1 - K1 theta1
-    J2 omega2' = T_m2 - B2 omega2 - K2 theta2 + T_ext / Q
+    J2 omega2' = T_m2 - B2 omega2 - K2 theta2 + eta T_ext / n
     clip(u) = u limited to [-u_max, u_max]
+
+(``Q``, the feel ratio, does not enter the plant: the LqgController uses it.)
 
 State order ``theta1, omega1, theta2, omega2, i1, i2``; input order ``T_hum, u1, u2, T_ext``.
 """
@@ -59,7 +61,7 @@ def linear_system(p: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
     J2, B2, K2 = p["J2"], p["B2"], p["K2"]
     L1, R1, Ke1, Kt1 = p["L1"], p["R1"], p["Ke1"], p["Kt1"]
     L2, R2, Ke2, Kt2 = p["L2"], p["R2"], p["Ke2"], p["Kt2"]
-    Q = p["Q"]
+    eta, n = p["eta"], p["n"]
     A = np.zeros((6, 6))
     B = np.zeros((6, 4))
     A[0, 1] = 1.0
@@ -71,7 +73,7 @@ def linear_system(p: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
     A[4, 4] = -R1 / L1
     A[5, 5] = -R2 / L2
     B[1, 0] = 1.0 / J1
-    B[3, 3] = 1.0 / (Q * J2)
+    B[3, 3] = eta / (n * J2)
     if arch == MECHANICAL:
         Kc, Bc = p["K_col"], p["B_col"]
         # T_col = Kc (th1 - th2) + Bc (w1 - w2) leaves side 1 and enters side 2.

@@ -21,8 +21,9 @@ Tolerances and why:
   8e-13 for ``X``).
 * Closed-loop poles: every design of the documented range (J1, J2 x0.5..x2, sigma_theta
   1e-4..1e-2, Ts 0.5..2 ms, 81 designs, with and without the Kalman filter) has its largest
-  pole inside the unit circle with a slowest time constant ``-Ts / ln|z|`` below 0.5 s (the
-  integral action's 200 ms at the defaults, ~0.4 s at the slowest corner).
+  pole inside the unit circle with a slowest time constant ``-Ts / ln|z|`` below 1 s (the
+  released hand wheel's return against the feel spring ``g K2 = 1.1 N m/rad``: 615 ms at the
+  defaults, 649 ms at the slowest corner).
 * Closed loop, hand-wheel torque step: see ``test_torque_step_road_wheel_follows_hand_wheel``.
 * Noise: the variance of the estimation error and of the voltages is measured over 2 s
   (2000 samples) of a stationary window; the relative standard error of a sample variance
@@ -33,8 +34,8 @@ Tolerances and why:
 The driver's arm: the hand wheel gets ``K1 = 10 N m/rad`` (DESIGN.md: "a positive K1 stands
 for a driver holding the wheel"), on the plant and in the controller's model, so a torque
 step has a finite, quick answer that does not depend on the 1 % shortfall of the feel law
-alone (with the default ``K1 = 0`` only the virtual feel spring ``g K2 = 6 N m/rad`` holds
-the wheel, rise time ~130 ms).
+alone (with the default ``K1 = 0`` only the virtual feel spring ``g K2 = n K2 / (eta Q)
+= 1.1 N m/rad`` holds the wheel, rise time ~1.3 s).
 """
 
 from __future__ import annotations
@@ -178,7 +179,7 @@ def continuous_plant(p: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
     A[4, 4] = -p["R1"] / p["L1"]
     A[5, 5] = -p["R2"] / p["L2"]
     B[1, 0] = 1.0 / p["J1"]
-    B[3, 3] = 1.0 / (p["Q"] * p["J2"])
+    B[3, 3] = p["eta"] / (p["n"] * p["J2"])
     if p["architecture"] == 1.0:  # Mechanical: the column joins the two sides
         kc, bc = p["K_col"], p["B_col"]
         A[1, 0] -= kc / p["J1"]
@@ -221,7 +222,7 @@ def regulator_problem(p: Mapping[str, float], Ad: np.ndarray, Bd: np.ndarray) ->
     Cz[0, 2], Cz[0, 0] = 1.0, -1.0
     Cz[1, 3], Cz[1, 1] = 1.0, -1.0
     Cz[2, 6] = 1.0
-    Cz[3, 4], Cz[3, 5], Cz[3, 1] = p["Kt1"], p["feel_gain"] * p["Kt2"], p["feel_damping"]
+    Cz[3, 4], Cz[3, 5], Cz[3, 1] = p["Kt1"], p["n"] / (p["eta"] * p["Q"]) * p["Kt2"], p["feel_damping"]
     W = np.diag([p["q_track"], p["q_track_rate"], p["q_integral"], p["q_feel"]])
     return Ar, Br, Cz.T @ W @ Cz, np.diag([p["r_u1"], p["r_u2"]])
 
@@ -341,13 +342,13 @@ def test_reported_poles_are_those_of_the_loop_built_from_the_matrices() -> None:
 J_FACTORS = (0.5, 1.0, 2.0)
 SIGMAS = (1e-4, 1e-3, 1e-2)
 SAMPLE_TIMES = (5e-4, 1e-3, 2e-3)
-SLOWEST_TAU = 0.5  # s
+SLOWEST_TAU = 1.0  # s
 
 
 def test_closed_loop_poles_inside_unit_circle_over_the_documented_range() -> None:
     """J1, J2 x0.5/x1/x2, sigma_theta 1e-4/1e-3/1e-2, Ts 0.5/1/2 ms (81 designs), each
     with the Kalman filter and on raw measurements: every design succeeds and its largest
-    pole has ``|z| < 1`` with a time constant ``-Ts / ln|z| < 0.5 s``."""
+    pole has ``|z| < 1`` with a time constant ``-Ts / ln|z| < 1 s``."""
     p0 = xml_defaults()
     worst: dict[bool, tuple[float, float, str]] = {}
     for f1 in J_FACTORS:
@@ -412,6 +413,11 @@ def closed_loop(
     return trace
 
 
+def feel_gain(p: Mapping[str, float]) -> float:
+    """``g = n / (eta Q)``: the driver feels the road's torque at the feel ratio ``Q``."""
+    return p["n"] / (p["eta"] * p["Q"])
+
+
 def crossing(t: np.ndarray, y: np.ndarray, level: float) -> float:
     """First time ``y`` reaches ``level`` (linear interpolation between samples)."""
     i = int(np.argmax(y >= level))
@@ -426,18 +432,18 @@ def test_torque_step_road_wheel_follows_hand_wheel(sbw: Importer, lqg: Importer)
     """``T_hum`` = 1 N m at 0.05 s, no sensor noise (``sigma_theta = 0``), 2 s.
 
     The hand wheel settles where the arm and the felt road-wheel centring hold it,
-    ``T / (K1 + g K2)`` = 0.0625 rad (within 2 %: the feel law is about 1 % short,
+    ``T / (K1 + g K2)`` = 0.0900 rad (within 2 %: the feel law is about 1 % short,
     docs/lqg.md section 2); the road wheel follows: its 50 % crossing at most 3 ms after
     the hand wheel's (one sample plus the armature's L/R = 2.6 ms), largest
     ``|theta2 - theta1|`` below 5 % of the final angle, steady error (mean over the last
     0.5 s) below 1e-5 rad thanks to the integral action, the same overshoot as the hand
     wheel to 3 points (the overshoot is the hand wheel's own mass-spring answer), and a
     10-90 % rise time between 30 and 120 ms (the hand wheel's natural frequency
-    sqrt((K1 + g K2)/J1) = 20 rad/s)."""
+    sqrt((K1 + g K2)/J1) = 16.7 rad/s)."""
     tr = closed_loop(sbw, lqg, 2.0, T_hum=STEP_T, controller={"sigma_theta": 0.0})
     t, th1, th2 = tr.t, tr["sbw.theta1"], tr["sbw.theta2"]
     p = xml_defaults()
-    expected = STEP_T / (K_ARM + p["feel_gain"] * p["K2"])
+    expected = STEP_T / (K_ARM + feel_gain(p) * p["K2"])
     final = float(np.mean(th2[t >= 1.5]))
     steady_error = float(np.mean(np.abs(th2 - th1)[t >= 1.5]))
     rise = crossing(t, th2, 0.9 * final) - crossing(t, th2, 0.1 * final)
@@ -467,7 +473,7 @@ def noisy_runs(sbw: Importer, lqg: Importer) -> dict[bool, Trace]:
     }
 
 
-NOISE_WINDOW = 1.0  # s: stationary from here on (slowest pole 200 ms)
+NOISE_WINDOW = 1.0  # s: stationary from here on (the tracking poles are fast; the 615 ms pole is the released hand wheel's return, which the noise barely excites)
 
 
 def test_kalman_estimate_beats_the_sensor_and_quiets_the_motors(noisy_runs: dict[bool, Trace]) -> None:
@@ -518,16 +524,16 @@ def test_driver_feels_the_road_torque(sbw: Importer, lqg: Importer, T_ext: float
     What is asserted: the feedback torque ``T_m1`` has the sign of ``T_ext`` — it pulls the
     hand wheel the way the road pulls the road wheels, so the driver's arm must hold
     against it (``-K1 theta1``, the arm's torque, has the opposite sign of ``T_ext``); its
-    size is the feel law's ``-g (K2 theta2 - T_ext / Q)`` within 2 % (docs/lqg.md: ~1 %
-    short) and the quasi-static prediction ``K1 g T_ext / (Q (K1 + g K2))`` = -0.625 N m
+    size is the feel law's ``-g (K2 theta2 - eta T_ext / n)``, ``g = n / (eta Q)``, within 2 %
+    (docs/lqg.md: ~1 % short) and the quasi-static prediction ``K1 T_ext / (Q (K1 + g K2))``
     within 2 %; the road wheel still follows the hand wheel (``|theta2 - theta1|`` below
     1e-5 rad) and the Kalman filter estimates ``T_ext`` within 0.1 %."""
     tr = closed_loop(sbw, lqg, 2.0, T_ext=T_ext, controller={"sigma_theta": 0.0})
     p = xml_defaults()
-    g, q, k2 = p["feel_gain"], p["Q"], p["K2"]
+    g, q, k2 = feel_gain(p), p["Q"], p["K2"]
     th1, th2, tm1 = tr["sbw.theta1"][-1], tr["sbw.theta2"][-1], tr["sbw.T_m1"][-1]
-    law = -g * (k2 * th2 - T_ext / q)
-    quasi_static = K_ARM * g * T_ext / (q * (K_ARM + g * k2))
+    law = -g * (k2 * th2 - p["eta"] * T_ext / p["n"])
+    quasi_static = K_ARM * T_ext / (q * (K_ARM + g * k2))
     print(
         f"T_ext {T_ext:+.0f}: T_m1 {tm1:+.4f} N m (feel law {law:+.4f}, quasi-static {quasi_static:+.4f}), "
         f"arm -K1 theta1 {-K_ARM * th1:+.4f}, theta1 {th1:+.5f}, theta2 {th2:+.5f}, "

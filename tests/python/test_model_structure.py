@@ -5,6 +5,8 @@ voltages do act)."""
 
 from __future__ import annotations
 
+import math
+
 from pathlib import Path
 from typing import Iterator
 
@@ -79,6 +81,7 @@ def test_initial_unknown_dependencies_declared(importer: Importer, sbw_md: Model
     knowns_real = [n for n in params if n not in ("architecture", "solver_step")]
     x0 = dict(zip(ref.STATES, [0.1, -0.2, 0.3, 0.4, -0.5, 0.6]))
     inputs = {"T_hum": 0.7, "u1": 0.05, "u2": -0.08, "T_ext": 1.1}
+    maxima = {v.name: float(v.max) for v in sbw_md.modelVariables if v.max is not None}
     failures: dict[str, list[str]] = {}
     for architecture in (ref.MECHANICAL, ref.STEER_BY_WIRE):
         for perturb in [None, *knowns_real, *ref.STATES, *ref.INPUTS, "architecture"]:
@@ -88,7 +91,8 @@ def test_initial_unknown_dependencies_declared(importer: Importer, sbw_md: Model
             if perturb == "architecture":
                 arch = ref.STEER_BY_WIRE if architecture == ref.MECHANICAL else ref.MECHANICAL
             elif perturb is not None:
-                values[perturb] = values[perturb] * 1.3 + 0.1
+                up = values[perturb] * 1.3 + 0.1
+                values[perturb] = up if up <= maxima.get(perturb, math.inf) else 0.7 * values[perturb]
             inst.set_integer(architecture=arch)
             inst.fmu.setupExperiment(startTime=0.0)
             inst.fmu.enterInitializationMode()

@@ -223,7 +223,7 @@ def test_mechanical_outputs_consistent(mech_cs: np.ndarray, mech_params: dict[st
 # SteerByWire architecture: motors driven by constant voltages, wheel held
 
 HELD = {"K1": 50.0, "B1": 1.0}  # the driver holds the hand wheel; K2 holds the road side
-STOP_SBW = 2.0
+STOP_SBW = 10.0  # the road side settles on the linkage's soft K2 (slowest mode -1.8 1/s)
 
 
 @pytest.mark.parametrize(
@@ -289,12 +289,12 @@ def test_negative_reaction_torque_steers_right(
     sbw_fmu: Path, sbw_md: ModelDescription, architecture: int
 ) -> None:
     """T_ext < 0 (the kingpin reaction in a left turn) pushes the road wheels to the right:
-    delta_f < 0, settling at T_ext / (Q K2 n) (nothing else holds the road side at rest)."""
+    delta_f < 0, settling at eta T_ext / (n K2 n) (nothing else holds the road side at rest)."""
     T_ext = -5.0
     p = ref.parameters(sbw_md, architecture=architecture)
-    stop = 6.0
+    stop = 25.0  # the linkage's soft centring K2: slowest mode about -1.8 1/s
     result = simulate(sbw_fmu, "CoSimulation", {"architecture": architecture}, input_signal(stop, T_ext=T_ext), stop)
     delta_f = result["delta_f"]
     assert np.all(delta_f[1:] < 0.0), "delta_f must turn negative at once and stay negative"
-    expected = T_ext / (p["Q"] * p["K2"] * p["n"])
+    expected = p["eta"] * T_ext / (p["n"] * p["K2"] * p["n"])
     assert delta_f[-1] == pytest.approx(expected, rel=1e-5)

@@ -344,7 +344,7 @@ fn regulator_model(ad: &Mat<NX, NX>, bd: &Mat<NX, 4>, ts: f64) -> (Mat<NR, NR>, 
 }
 
 /// Performance outputs `z = Cz [x; xi]`: tracking error, its rate, its integral and the
-/// feel error `Kt1 i1 + g Kt2 i2 + b_feel omega1`.
+/// feel error `Kt1 i1 + g Kt2 i2 + b_feel omega1`, `g = n / (eta Q)` ([`LqgParams::feel_gain`]).
 pub fn performance_outputs(params: &LqgParams) -> Mat<NZ, NR> {
     let p = &params.plant;
     let w = &params.weights;
@@ -355,7 +355,7 @@ pub fn performance_outputs(params: &LqgParams) -> Mat<NZ, NR> {
     cz[(1, OMEGA1)] = -1.0;
     cz[(2, XI)] = 1.0;
     cz[(3, I1)] = p.kt1;
-    cz[(3, I2)] = w.feel_gain * p.kt2;
+    cz[(3, I2)] = params.feel_gain() * p.kt2;
     cz[(3, OMEGA1)] = w.feel_damping;
     cz
 }

@@ -20,11 +20,11 @@
 //! ```
 //!
 //! The feel term makes the feedback motor reproduce the road-wheel motor's torque, scaled
-//! by `g = feel_gain` and with a viscous `b_feel = feel_damping`: `T_m1 = -g T_m2 -
-//! b_feel omega1`. In a steady state the road motor holds `T_m2 = K2 theta2 - T_ext / Q`,
-//! so the driver holds `T_hum = g (K2 theta2 - T_ext / Q)`: the reaction torque of the
-//! road, scaled by `g / Q`, plus the actuator's centring, which is what the mechanical
-//! column transmits quasi-statically. `T_ext` thus reaches the driver through the
+//! by `g = n / (eta Q)` and with a viscous `b_feel = feel_damping`: `T_m1 = -g T_m2 -
+//! b_feel omega1`. In a steady state the road motor holds `T_m2 = K2 theta2 - eta T_ext / n`
+//! (the kingpin torque reaches the pinion through the linkage's ratio `n` and efficiency
+//! `eta`), so the driver holds `T_hum = g K2 theta2 - T_ext / Q`: the road's torque at
+//! Table 4.1's feel ratio `Q`, plus the linkage's own centring scaled by `g`. `T_ext` thus reaches the driver through the
 //! estimated actuator current, with no measurement of it; the Kalman filter also estimates
 //! `T_ext` itself (`t_ext_hat`).
 //!

@@ -10,8 +10,11 @@ use crate::models::steer_by_wire::SbwParams;
 /// ```text
 /// J = sum_k  q_track (theta2 - theta1)^2 + q_track_rate (omega2 - omega1)^2
 ///          + q_integral xi^2 + q_feel e_feel^2 + r_u1 u1^2 + r_u2 u2^2
-/// e_feel = Kt1 i1 + feel_gain Kt2 i2 + feel_damping omega1
+/// e_feel = Kt1 i1 + g Kt2 i2 + feel_damping omega1,   g = n / (eta Q)
 /// ```
+///
+/// `g` follows from the plant ([`LqgParams::feel_gain`]): the road-wheel motor holds
+/// `eta T_ext / n` of the road's torque, so `g` makes the driver feel `T_ext / Q`.
 ///
 /// Kalman filter: `T_hum` and `T_ext` are random walks whose increments over one sample
 /// have variances `w_hum^2 Ts` and `w_ext^2 Ts`.
@@ -25,8 +28,6 @@ pub struct LqgWeights {
     pub q_integral: f64,
     /// On the feel error squared [1/(N m)^2].
     pub q_feel: f64,
-    /// Scale `g` of the reflected actuator torque felt at the hand wheel [1].
-    pub feel_gain: f64,
     /// Extra viscous feel at the hand wheel [N m s/rad].
     pub feel_damping: f64,
     /// On `u1^2` [1/V^2].
@@ -46,7 +47,6 @@ impl Default for LqgWeights {
             q_track_rate: 0.4,
             q_integral: 1.0e5,
             q_feel: 100.0,
-            feel_gain: 1.0,
             feel_damping: 0.2,
             r_u1: 0.4,
             r_u2: 0.4,
@@ -107,7 +107,6 @@ impl LqgParams {
             ("q_track_rate", w.q_track_rate),
             ("q_integral", w.q_integral),
             ("q_feel", w.q_feel),
-            ("feel_gain", w.feel_gain),
             ("feel_damping", w.feel_damping),
         ];
         crate::models::checks::all_positive(&positive)?;
@@ -119,6 +118,13 @@ impl LqgParams {
             return Err("q_track and q_integral must not both be 0".to_string());
         }
         Ok(())
+    }
+
+    /// Scale `g = n / (eta Q)` of the road-wheel motor torque reproduced at the hand wheel:
+    /// in a steady state the motor holds `K2 theta2 - eta T_ext / n`, so the driver holds
+    /// `g K2 theta2 - T_ext / Q`, Table 4.1's feel ratio on the road's torque [1].
+    pub fn feel_gain(&self) -> f64 {
+        self.plant.n / (self.plant.eta * self.plant.q)
     }
 
     /// The sensor standard deviation the Kalman filter is designed with.

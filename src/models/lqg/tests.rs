@@ -347,11 +347,12 @@ fn road_wheel_follows_the_hand_wheel_under_a_torque_step() {
         .fold(0.0, f64::max);
     let steady = (final2 - final1).abs();
     let delay = crossing(&run.t, &theta2, 0.5 * final2) - crossing(&run.t, &theta1, 0.5 * final1);
-    // The SBW reproduces the column's feel: the driver holds 2 N m against K2 theta2.
-    let expected = 2.0 / (p.weights.feel_gain * p.plant.k2);
+    // With no road torque the driver holds 2 N m against the linkage's centring as the
+    // feedback motor reproduces it, g K2 theta2 with g = n / (eta Q).
+    let expected = 2.0 / (p.feel_gain() * p.plant.k2);
     println!(
         "torque step 2 N m: theta1 -> {final1:.5} rad, theta2 -> {final2:.5} rad \
-         (2/K2 = {expected:.5}); rise 10-90 % {:.1} ms, overshoot {:.1} %, theta2 crosses \
+         (2/(g K2) = {expected:.5}); rise 10-90 % {:.1} ms, overshoot {:.1} %, theta2 crosses \
          50 % {:.1} ms after theta1, largest |theta2 - theta1| {lag:.2e} rad, steady error \
          {steady:.2e} rad",
         rise * 1e3,
@@ -359,7 +360,10 @@ fn road_wheel_follows_the_hand_wheel_under_a_torque_step() {
         delay * 1e3
     );
     assert!(delay < 0.01, "delay {delay}");
-    assert!(rise < 0.2, "rise time {rise}");
+    // The hand wheel creeps against the soft feel spring g K2 = 1.1 N m/rad like the column
+    // of the Mechanical plant against K2 (time constants of about half a second).
+    assert!(rise < 2.0, "rise time {rise}");
+    assert!(overshoot < 0.05, "overshoot {overshoot}");
     assert!(steady < 1e-3 * final2.abs(), "steady error {steady}");
     assert!(lag < 0.05 * final2.abs(), "tracking lag {lag}");
     assert!((final2 - expected).abs() < 0.02 * expected);
@@ -375,9 +379,10 @@ fn held_against_the_road(t: f64, x: &[f64; N_STATES]) -> (f64, f64) {
 
 #[test]
 fn the_driver_feels_the_road_torque() {
-    for feel_gain in [1.0, 0.5] {
+    for q in [10.0, 20.0] {
         let mut p = LqgParams::default();
-        p.weights.feel_gain = feel_gain;
+        p.plant.q = q;
+        let feel_gain = p.feel_gain();
         let run = simulate(&p, 3.0, held_against_the_road);
         let window = 500;
         let average = |f: &dyn Fn(&LqgOutput, &[f64; N_STATES]) -> f64| {
@@ -393,18 +398,21 @@ fn the_driver_feels_the_road_torque() {
         let t_m2 = average(&|_, x| p.plant.kt2 * x[I2]);
         let theta2 = average(&|_, x| x[THETA2]);
         let t_ext_hat = average(&|o, _| o.t_ext_hat);
-        // Steady state: T_m2 = K2 theta2 - T_ext/Q holds the road wheel, the feedback motor
-        // reflects it scaled, and the driver holds what the motor pushes.
-        let holding = p.plant.k2 * theta2 + 20.0 / p.plant.q;
+        // Steady state: T_m2 = K2 theta2 - eta T_ext/n holds the road wheel, the feedback
+        // motor reflects it scaled by g = n/(eta Q), and the driver holds what the motor
+        // pushes: g K2 theta2 - T_ext/Q, the road's 20 N m at the feel ratio Q.
+        let holding = p.plant.k2 * theta2 + p.plant.eta * 20.0 / p.plant.n;
         let reflected = -feel_gain * t_m2;
+        let felt = feel_gain * p.plant.k2 * theta2 + 20.0 / q;
         println!(
-            "feel gain {feel_gain}: T_m2 {t_m2:.4} (K2 theta2 - T_ext/Q = {holding:.4}), \
-             T_m1 {t_m1:.4} (-g T_m2 = {reflected:.4}), driver {t_hum:.4} N m; \
-             T_ext estimate {t_ext_hat:.3} N m (true -20)"
+            "Q {q}: T_m2 {t_m2:.4} (K2 theta2 - eta T_ext/n = {holding:.4}), \
+             T_m1 {t_m1:.4} (-g T_m2 = {reflected:.4}), driver {t_hum:.4} N m \
+             (g K2 theta2 - T_ext/Q = {felt:.4}); T_ext estimate {t_ext_hat:.3} N m (true -20)"
         );
         assert!((t_m2 - holding).abs() < 0.01 * holding);
         assert!((t_m1 - reflected).abs() < 0.02 * reflected.abs());
         assert!((t_hum + t_m1).abs() < 0.01 * reflected.abs());
+        assert!((t_hum - felt).abs() < 0.02 * felt);
         assert!((t_ext_hat + 20.0).abs() < 0.2);
     }
 }
@@ -515,7 +523,7 @@ fn reset_replays_the_same_sequence() {
 #[test]
 fn voltages_never_exceed_the_supply() {
     let p = LqgParams::default();
-    let run = simulate(&p, 0.5, |t, _| (if t > 0.01 { 40.0 } else { 0.0 }, 0.0));
+    let run = simulate(&p, 0.5, |t, _| (if t > 0.01 { 200.0 } else { 0.0 }, 0.0));
     assert!(run.out.iter().any(|o| o.u1.abs() == p.plant.u_max));
     assert!(
         run.out
