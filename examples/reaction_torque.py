@@ -21,6 +21,10 @@ saturate at 40 and 60 km/h, because holding the speed against the scrubbing fron
 takes more drive than the rear tyres can give beside their side force. ``--drive rear``
 runs that variant.
 
+Each figure has a second torque axis: what the steer-by-wire driver feels of it, ``T / Q``
+with Table 4.1's feel ratio ``Q``; the pinion of the Mechanical column gets ``eta T / n``
+(the values of ``modelDescription/SteerByWire.xml``, docs/steer_by_wire.md).
+
 CSV files (docs/data/): ``reaction_torque_mu.csv`` and ``reaction_torque_speed.csv`` (the
 ramps, one row per 10 ms step) and ``reaction_torque_steady.csv`` (the steady states).
 Figures (docs/figures/): ``reaction_torque_mu.png``, ``reaction_torque_speed.png``.
@@ -184,6 +188,23 @@ def column(rows: list[dict[str, float]], key: str, **where: float) -> np.ndarray
     return np.array([r[key] for r in rows if all(r[k] == v for k, v in where.items())])
 
 
+def steering_ratios() -> dict[str, float]:
+    """``Q``, ``n`` and ``eta`` from SteerByWire.xml's start values."""
+    md = read_model_description(str(REPO / "modelDescription" / "SteerByWire.xml"))
+    return {v.name: float(v.start) for v in md.modelVariables if v.name in ("Q", "n", "eta")}
+
+
+def add_feel_axis(ax: plt.Axes) -> None:
+    """A right-hand axis: the torque felt at the hand wheel of the steer-by-wire, ``T / Q``."""
+    r = steering_ratios()
+    q = r["Q"]
+    right = ax.secondary_yaxis("right", functions=(lambda t: t / q, lambda t: t * q))
+    right.set_ylabel(
+        f"felt through the SBW, T / Q [N m] (Q = {q:g}; Mechanical pinion: eta T / n = T / {r['n'] / r['eta']:.1f})",
+        fontsize=8,
+    )
+
+
 def plot_mu(ramps: list[dict[str, float]], steady: list[dict[str, float]], mus: Sequence[float], kmh: float, settings: Settings, path: Path) -> None:
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
     colors = plt.cm.viridis(np.linspace(0.0, 0.85, len(mus)))
@@ -197,6 +218,7 @@ def plot_mu(ramps: list[dict[str, float]], steady: list[dict[str, float]], mus: 
     ax.set_title(f"Steering reaction torque at {kmh:g} km/h (ramp {settings.rate_deg_s:g} deg/s; cf. thesis fig. 3.10)", fontsize=10)
     ax.set_xlim(0, settings.max_angle_deg)
     ax.set_ylim(bottom=0)
+    add_feel_axis(ax)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=9)
     fig.tight_layout()
@@ -226,6 +248,8 @@ def plot_speed(ramps: list[dict[str, float]], steady: list[dict[str, float]], sp
     right.set_ylabel("steady reaction torque -T_kingpin_f [N m]")
     right.set_title(f"Steady state versus speed, mu = {mu}", fontsize=10)
     right.set_ylim(bottom=0)
+    add_feel_axis(left)
+    add_feel_axis(right)
     for ax in (left, right):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=9)

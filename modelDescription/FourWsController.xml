@@ -28,7 +28,7 @@
     <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="deg" factor="57.29577951308232"/></Unit>
-    <Unit name="rad/s"><BaseUnit rad="1" s="-1"/></Unit>
+    <Unit name="rad/s"><BaseUnit rad="1" s="-1"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
 
@@ -59,12 +59,12 @@
     <!-- 5 --><ScalarVariable name="lr" valueReference="4" causality="parameter" variability="fixed" description="CG to rear axle (Table 4.2)"><Real unit="m" start="1.225" min="0.001"/></ScalarVariable>
     <!-- 6 --><ScalarVariable name="C_alpha_f" valueReference="5" causality="parameter" variability="fixed" description="cornering stiffness of one front tyre (Table 4.2)"><Real unit="N/rad" start="58000" min="1"/></ScalarVariable>
     <!-- 7 --><ScalarVariable name="C_alpha_r" valueReference="6" causality="parameter" variability="fixed" description="cornering stiffness of one rear tyre (Table 4.2)"><Real unit="N/rad" start="62812" min="1"/></ScalarVariable>
-    <!-- 8 --><ScalarVariable name="Rw" valueReference="7" causality="parameter" variability="fixed" description="tyre rolling radius, for the guard's hold of two revolutions"><Real unit="m" start="0.31" min="0.001"/></ScalarVariable>
+    <!-- 8 --><ScalarVariable name="Rw" valueReference="7" causality="parameter" variability="fixed" description="tyre rolling radius, for the guard's hold of guard_hold_revs revolutions"><Real unit="m" start="0.31" min="0.001"/></ScalarVariable>
     <!-- 9 --><ScalarVariable name="delta_r_max" valueReference="8" causality="parameter" variability="fixed" description="limit of the rear steer angle (5 deg)"><Real unit="rad" displayUnit="deg" start="0.08726646259971647" min="0" max="0.5"/></ScalarVariable>
     <!-- 10 --><ScalarVariable name="v_min" valueReference="9" causality="parameter" variability="fixed" description="speed below which the yaw-rate gain k_Omega fades out"><Real unit="m/s" start="5" min="0.01"/></ScalarVariable>
-    <!-- 11 --><ScalarVariable name="guard_factor" valueReference="10" causality="parameter" variability="fixed" description="fraction of its command a saturating wheel is cut to (Wideberg: 3/5)"><Real unit="1" start="0.6" min="0" max="1"/></ScalarVariable>
-    <!-- 12 --><ScalarVariable name="guard_max_step" valueReference="11" causality="parameter" variability="fixed" description="largest change of a guarded wheel's angle per sample (1 deg)"><Real unit="rad" displayUnit="deg" start="0.017453292519943295" min="1e-6"/></ScalarVariable>
-    <!-- 13 --><ScalarVariable name="guard_hold_revs" valueReference="12" causality="parameter" variability="fixed" description="tyre revolutions the cut is held"><Real unit="1" start="2" min="0"/></ScalarVariable>
+    <!-- 11 --><ScalarVariable name="guard_release" valueReference="10" causality="parameter" variability="fixed" description="utilisation |Fy - C (offsets)| / B below which a guarded wheel's margin counts as returned (hysteresis below the trigger |Fy| / B = 1)"><Real unit="1" start="0.9" min="0" max="1"/></ScalarVariable>
+    <!-- 12 --><ScalarVariable name="guard_max_offset" valueReference="11" causality="parameter" variability="fixed" description="largest guard offset of a wheel's angle (Wideberg's Results: between 0 and 1 deg)"><Real unit="rad" displayUnit="deg" start="0.017453292519943295" min="0" max="0.1"/></ScalarVariable>
+    <!-- 13 --><ScalarVariable name="guard_hold_revs" valueReference="12" causality="parameter" variability="fixed" description="tyre revolutions the margin must stay returned before a guard offset comes back (Wideberg: two)"><Real unit="1" start="2" min="0"/></ScalarVariable>
     <!-- 14 --><ScalarVariable name="v_hold_floor" valueReference="13" causality="parameter" variability="fixed" description="speed floor for counting the hold distance"><Real unit="m/s" start="1" min="0.01"/></ScalarVariable>
     <!-- 15 --><ScalarVariable name="delta_f" valueReference="14" causality="input" variability="continuous" description="front road-wheel angle from the steering"><Real unit="rad" displayUnit="deg" start="0" min="-1" max="1"/></ScalarVariable>
     <!-- 16 --><ScalarVariable name="vx" valueReference="15" causality="input" variability="continuous" description="forward speed"><Real unit="m/s" start="0"/></ScalarVariable>
@@ -86,7 +86,9 @@
     <!-- 32 --><ScalarVariable name="guard_fr" valueReference="31" causality="output" variability="discrete" initial="calculated" description="the saturation guard is acting on wheel fr"><Boolean/></ScalarVariable>
     <!-- 33 --><ScalarVariable name="guard_rl" valueReference="32" causality="output" variability="discrete" initial="calculated" description="the saturation guard is acting on wheel rl"><Boolean/></ScalarVariable>
     <!-- 34 --><ScalarVariable name="guard_rr" valueReference="33" causality="output" variability="discrete" initial="calculated" description="the saturation guard is acting on wheel rr"><Boolean/></ScalarVariable>
-    <!-- 35 --><ScalarVariable name="delta_r_cmd" valueReference="34" causality="output" variability="discrete" initial="calculated" description="rear steer angle of the 4WS law before the guard"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 35 --><ScalarVariable name="delta_r_cmd" valueReference="34" causality="output" variability="discrete" initial="calculated" description="rear steer angle of the 4WS law (from the load-weighted mean of the front wheels' angles), before the rear wheels' guard offsets"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 36 --><ScalarVariable name="guard_rate" valueReference="35" causality="parameter" variability="fixed" description="rate at which the guard offsets move (10 deg/s: the full 1 deg in 0.1 s)"><Real unit="rad/s" displayUnit="deg/s" start="0.17453292519943295" min="1e-6" max="10"/></ScalarVariable>
+    <!-- 37 --><ScalarVariable name="guard_balance" valueReference="36" causality="parameter" variability="fixed" description="share of a guarded wheel's offset the other wheel of its axle takes up while it has margin (keeps the axle's force: Horiuchi's balance)"><Real unit="1" start="1" min="0" max="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

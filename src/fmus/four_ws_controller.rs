@@ -47,8 +47,10 @@ impl FourWsControllerFmu {
             rw: v(vr::RW),
             delta_r_max: v(vr::DELTA_R_MAX),
             v_min: v(vr::V_MIN),
-            guard_factor: v(vr::GUARD_FACTOR),
-            guard_max_step: v(vr::GUARD_MAX_STEP),
+            guard_release: v(vr::GUARD_RELEASE),
+            guard_max_offset: v(vr::GUARD_MAX_OFFSET),
+            guard_rate: v(vr::GUARD_RATE),
+            guard_balance: v(vr::GUARD_BALANCE),
             guard_hold_revs: v(vr::GUARD_HOLD_REVS),
             v_hold_floor: v(vr::V_HOLD_FLOOR),
         }

@@ -16,19 +16,36 @@
 //! and goes to zero like `V` at stand-still. In reverse (`vx < 0`) the yaw-rate term is off.
 //! The rear command is then clipped to `|delta_r| <= delta_r_max`.
 //!
-//! Guard (1.22–1.24 as `docs/four_ws.md` reads the garbled text): for each wheel
+//! Guard (1.22–1.24 and the Results, as `docs/four_ws.md` reads them): for each wheel
 //!
 //! ```text
-//! B_ij = mu Fz_ij / (1 + (2 Fz_ij / (m g))^3)
+//! B_ij = mu Fz_ij / (1 + (2 Fz_ij / (m g))^3)        utilisation u_ij = |Fy_ij| / B_ij
 //! ```
 //!
-//! is the lateral force the wheel may use. While `|Fy_ij| <= B_ij` the wheel gets its
-//! command (`delta_f` at the front, `delta_r` at the rear). When `|Fy_ij| > B_ij` its angle
-//! moves towards `guard_factor` (3/5) of its command, at most `guard_max_step` (1 deg) per
-//! sample, and stays cut while the wheel rolls `guard_hold_revs` (2) revolutions,
-//! `2 pi Rw guard_hold_revs` metres, counted from the last sample at which the condition
-//! held and travelled at `max(|vx|, v_hold_floor)`; it then returns to its command at the same
-//! rate limit.
+//! `B_ij` is the lateral force the wheel may use; `u > 1` is eq. 1.24's condition. Every
+//! wheel has an angle offset `o` (at most `guard_max_offset`, 1 deg, in magnitude: the
+//! Results' "between 0 and 1 degrees") added to its command, and a balancing offset `c`:
+//!
+//! - Only the wheel with the largest `u`, and only while `u > 1`, moves its offset towards
+//!   `-sign(Fy) guard_max_offset` (less slip, less lateral force), at `guard_rate`, and only
+//!   while the other wheel of its axle has margin of its own (its utilisation without its
+//!   balancing offset below 1). When both wheels of an axle are saturated the axle's force
+//!   cannot be moved to a wheel with margin; cutting would only lower the axle's force and
+//!   break the balance of the axles, so the offsets of that axle return at `guard_rate`.
+//! - A wheel's offset comes back only once its margin has returned: the utilisation it would
+//!   have without its offsets, `|Fy - C (o + c)| / B` (a linear estimate, `C` the tyre's
+//!   cornering stiffness), below `guard_release` (0.9) while the wheel rolls `guard_hold_revs`
+//!   (2) revolutions; then it returns at `guard_rate`. Otherwise it holds. This is the
+//!   hysteresis: no cut, release, cut cycle in a steady turn.
+//! - The other wheel of the same axle takes over the force the guarded wheel gave up:
+//!   `c -> -guard_balance o_partner` while its own `u < guard_release`, held between
+//!   `guard_release` and 1, back to 0 above 1, and never larger than `guard_balance |o|`.
+//!   The axle's force, and so Horiuchi's balance of the axles, is kept as far as the tyres
+//!   allow.
+//! - Horiuchi's law steers the rear from the front angle the wheels actually get: the
+//!   load-weighted mean of the two front angles with their offsets (the common angle that
+//!   gives the front axle the same force). A driver who steers more to make up for a guarded
+//!   front wheel then does not make the rear counter-steer more than the front axle needs.
 
 use crate::models::memory::MemoryVisitor;
 use std::f64::consts::TAU;
@@ -62,17 +79,21 @@ pub struct FourWsParams {
     /// Cornering stiffness of one front and one rear tyre [N/rad].
     pub c_alpha_f: f64,
     pub c_alpha_r: f64,
-    /// Tyre rolling radius [m].
+    /// Tyre rolling radius, for the guard's hold [m].
     pub rw: f64,
     /// Limit of the rear steer angle [rad].
     pub delta_r_max: f64,
     /// Speed below which `k_Omega` fades out [m/s].
     pub v_min: f64,
-    /// Fraction of the command a guarded wheel is cut to [1].
-    pub guard_factor: f64,
-    /// Largest change of a guarded wheel's angle per sample [rad].
-    pub guard_max_step: f64,
-    /// Tyre revolutions the cut is held [1].
+    /// Utilisation below which a guarded wheel's margin counts as returned [1].
+    pub guard_release: f64,
+    /// Largest magnitude of a wheel's guard offset [rad].
+    pub guard_max_offset: f64,
+    /// Rate at which the offsets move [rad/s].
+    pub guard_rate: f64,
+    /// Share of a guarded wheel's offset that the other wheel of its axle takes up [1].
+    pub guard_balance: f64,
+    /// Tyre revolutions the margin must stay returned before an offset comes back [1].
     pub guard_hold_revs: f64,
     /// Speed floor for counting the hold distance [m/s].
     pub v_hold_floor: f64,
@@ -91,8 +112,10 @@ impl Default for FourWsParams {
             rw: 0.31,
             delta_r_max: 5f64.to_radians(),
             v_min: 5.0,
-            guard_factor: 0.6,
-            guard_max_step: 1f64.to_radians(),
+            guard_release: 0.9,
+            guard_max_offset: 1f64.to_radians(),
+            guard_rate: 10f64.to_radians(),
+            guard_balance: 1.0,
             guard_hold_revs: 2.0,
             v_hold_floor: 1.0,
         }
@@ -110,7 +133,7 @@ impl FourWsParams {
             ("C_alpha_f", self.c_alpha_f),
             ("C_alpha_r", self.c_alpha_r),
             ("Rw", self.rw),
-            ("guard_max_step", self.guard_max_step),
+            ("guard_rate", self.guard_rate),
             ("v_hold_floor", self.v_hold_floor),
         ];
         crate::models::checks::all_positive(&positive)?;
@@ -122,7 +145,9 @@ impl FourWsParams {
                 std::f64::consts::FRAC_PI_2,
             ),
             ("v_min", self.v_min, 0.0, 100.0),
-            ("guard_factor", self.guard_factor, 0.0, 1.0),
+            ("guard_release", self.guard_release, 0.0, 1.0),
+            ("guard_max_offset", self.guard_max_offset, 0.0, 0.1),
+            ("guard_balance", self.guard_balance, 0.0, 1.0),
             ("guard_hold_revs", self.guard_hold_revs, 0.0, 1000.0),
         ];
         for (name, v, lo, hi) in ranged {
@@ -171,6 +196,28 @@ impl FourWsParams {
         mu * fz / (1.0 + ratio * ratio * ratio)
     }
 
+    /// Utilisation `|fy| / B` of a wheel's allowance (eq. 1.22); a wheel with no allowance
+    /// is at 0 without force and infinitely used with any.
+    pub fn utilisation(&self, mu: f64, fz: f64, fy: f64) -> f64 {
+        let b = self.guard_threshold(mu, fz);
+        if b > 0.0 {
+            fy.abs() / b
+        } else if fy == 0.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Cornering stiffness of one tyre of wheel `j` (`fl, fr, rl, rr`) [N/rad].
+    fn stiffness(&self, j: usize) -> f64 {
+        if j < 2 {
+            self.c_alpha_f
+        } else {
+            self.c_alpha_r
+        }
+    }
+
     /// Distance the wheel rolls during a hold [m].
     pub fn hold_distance(&self) -> f64 {
         self.guard_hold_revs * TAU * self.rw
@@ -198,83 +245,49 @@ pub struct FourWsInputs {
 pub struct FourWsOutput {
     /// Steer angle of each wheel [rad].
     pub delta: [f64; 4],
-    /// Whether the guard is changing that wheel's angle (cut, held or returning).
+    /// Whether the guard is changing that wheel's angle (its own or a balancing offset).
     pub guard: [bool; 4],
-    /// The rear command of the law before the guard [rad].
+    /// The rear command of the law, from the front wheels' load-weighted angle, before the rear
+    /// wheels' own offsets [rad].
     pub delta_r_cmd: f64,
 }
 
-/// Where a wheel's guard is.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Phase {
-    /// The wheel gets its command.
-    Off,
-    /// Cut towards `guard_factor` times the command; metres still to roll.
-    Cut { remaining: f64 },
-    /// Returning to the command, rate-limited.
-    Restoring,
-}
-
-/// One wheel's guard: phase and the angle it put out last.
+/// One wheel's guard: its own offset, the offset balancing its axle partner, and the
+/// distance still to roll with the margin back before the own offset may return.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct WheelGuard {
-    phase: Phase,
-    angle: f64,
+    offset: f64,
+    balance: f64,
+    calm_left: f64,
 }
 
 impl WheelGuard {
     const IDLE: WheelGuard = WheelGuard {
-        phase: Phase::Off,
-        angle: 0.0,
+        offset: 0.0,
+        balance: 0.0,
+        calm_left: 0.0,
     };
 
-    /// Phase as a code (0 off, 1 cut, 2 restoring) and the distance still to roll.
     fn visit_memory(&mut self, v: &mut dyn MemoryVisitor) {
-        let (mut code, mut remaining) = match self.phase {
-            Phase::Off => (0u64, 0.0),
-            Phase::Cut { remaining } => (1, remaining),
-            Phase::Restoring => (2, 0.0),
-        };
-        v.word(&mut code);
-        v.real(&mut remaining);
-        v.real(&mut self.angle);
-        self.phase = match code {
-            1 => Phase::Cut { remaining },
-            2 => Phase::Restoring,
-            _ => Phase::Off,
-        };
-    }
-
-    /// Advances one sample and returns the wheel's angle.
-    fn step(&mut self, p: &FourWsParams, command: f64, triggered: bool, rolled: f64) -> f64 {
-        if triggered {
-            self.phase = Phase::Cut {
-                remaining: p.hold_distance(),
-            };
-        }
-        match self.phase {
-            Phase::Off => self.angle = command,
-            Phase::Cut { remaining } => {
-                self.angle = approach(self.angle, p.guard_factor * command, p.guard_max_step);
-                let remaining = remaining - rolled;
-                self.phase = if remaining > 0.0 {
-                    Phase::Cut { remaining }
-                } else {
-                    Phase::Restoring
-                };
-            }
-            Phase::Restoring => {
-                self.angle = approach(self.angle, command, p.guard_max_step);
-                if self.angle == command {
-                    self.phase = Phase::Off;
-                }
-            }
-        }
-        self.angle
+        v.real(&mut self.offset);
+        v.real(&mut self.balance);
+        v.real(&mut self.calm_left);
     }
 
     fn active(&self) -> bool {
-        self.phase != Phase::Off
+        self.offset != 0.0 || self.balance != 0.0
+    }
+}
+
+/// The common angle of both front wheels that gives the axle the same side force as the two
+/// angles `front`: their mean weighted by the wheels' loads (a tyre's cornering stiffness
+/// grows with its load). The plain mean when the axle carries no load.
+fn equivalent_front_angle(front: [f64; 2], inputs: &FourWsInputs) -> f64 {
+    let (w0, w1) = (inputs.fz[0].max(0.0), inputs.fz[1].max(0.0));
+    if w0 + w1 > 0.0 {
+        (w0 * front[0] + w1 * front[1]) / (w0 + w1)
+    } else {
+        0.5 * (front[0] + front[1])
     }
 }
 
@@ -329,18 +342,76 @@ impl FourWsController {
                 delta_r_cmd: delta_r,
             };
         }
-        let rolled = inputs.vx.abs().max(p.v_hold_floor) * p.ts;
-        let mut out = FourWsOutput {
+        self.guard(inputs);
+        let offset = |j: usize| self.guards[j].offset + self.guards[j].balance;
+        let front = [inputs.delta_f + offset(0), inputs.delta_f + offset(1)];
+        let delta_r = p.rear_command(
+            equivalent_front_angle(front, inputs),
+            inputs.vx,
+            inputs.yaw_rate,
+        );
+        FourWsOutput {
+            delta: [front[0], front[1], delta_r + offset(2), delta_r + offset(3)],
+            guard: std::array::from_fn(|j| self.guards[j].active()),
             delta_r_cmd: delta_r,
-            ..Default::default()
-        };
-        for (j, (guard, &command)) in self.guards.iter_mut().zip(&commands).enumerate() {
-            let threshold = p.guard_threshold(inputs.mu, inputs.fz[j]);
-            let triggered = inputs.fy[j].abs() > threshold;
-            out.delta[j] = guard.step(&p, command, triggered, rolled);
-            out.guard[j] = guard.active();
         }
-        out
+    }
+
+    /// One sample of the guard: moves every wheel's offsets (module doc comment).
+    fn guard(&mut self, inputs: &FourWsInputs) {
+        let p = self.params;
+        let rolled = inputs.vx.abs().max(p.v_hold_floor) * p.ts;
+        let max_move = p.guard_rate * p.ts;
+        let used: [f64; 4] =
+            std::array::from_fn(|j| p.utilisation(inputs.mu, inputs.fz[j], inputs.fy[j]));
+        let mut most = None;
+        for j in 0..4 {
+            if used[j] > 1.0 && most.is_none_or(|b: usize| used[j] > used[b]) {
+                most = Some(j);
+            }
+        }
+        // Each wheel's utilisation without its balancing offset: whether it has margin of
+        // its own to take over its partner's force.
+        let alone: [f64; 4] = std::array::from_fn(|j| {
+            let fy = inputs.fy[j] - p.stiffness(j) * self.guards[j].balance;
+            p.utilisation(inputs.mu, inputs.fz[j], fy)
+        });
+        for (j, guard) in self.guards.iter_mut().enumerate() {
+            let own_change = p.stiffness(j) * (guard.offset + guard.balance);
+            let unguarded = p.utilisation(inputs.mu, inputs.fz[j], inputs.fy[j] - own_change);
+            let axle_saturated = alone[j ^ 1] >= 1.0;
+            let target = if most == Some(j) && !axle_saturated {
+                guard.calm_left = p.hold_distance();
+                -p.guard_max_offset.copysign(inputs.fy[j])
+            } else if axle_saturated {
+                guard.calm_left = 0.0;
+                0.0
+            } else if unguarded < p.guard_release {
+                guard.calm_left -= rolled;
+                if guard.calm_left <= 0.0 {
+                    0.0
+                } else {
+                    guard.offset
+                }
+            } else {
+                guard.calm_left = p.hold_distance();
+                guard.offset
+            };
+            guard.offset = approach(guard.offset, target, max_move);
+        }
+        for j in 0..4 {
+            let wanted = -p.guard_balance * self.guards[j ^ 1].offset;
+            let guard = &mut self.guards[j];
+            let target = if used[j] < p.guard_release {
+                wanted
+            } else if used[j] > 1.0 {
+                0.0
+            } else {
+                guard.balance
+            };
+            let moved = approach(guard.balance, target, max_move);
+            guard.balance = moved.clamp(wanted.min(0.0), wanted.max(0.0));
+        }
     }
 }
 
@@ -488,6 +559,11 @@ mod tests {
         inputs
     }
 
+    /// Degrees of offset moved per sample at the default rate.
+    fn per_sample(p: &FourWsParams) -> f64 {
+        p.guard_rate * p.ts
+    }
+
     #[test]
     fn triggers_only_above_the_threshold() {
         let mut c = FourWsController::new(FourWsParams::default());
@@ -498,93 +574,144 @@ mod tests {
         negative.fy[0] = -negative.fy[0];
         assert_eq!(c.step(&negative).guard, [false; 4]);
         let above = c.step(&loaded(0.1, 20.0, 1e-6));
-        assert_eq!(above.guard, [true, false, false, false]);
+        assert!(above.guard[0] && !above.guard[2] && !above.guard[3]);
         negative.fy[0] -= 1e-6;
         let mut c2 = FourWsController::new(FourWsParams::default());
-        assert_eq!(c2.step(&negative).guard, [true, false, false, false]);
+        assert!(c2.step(&negative).guard[0]);
     }
 
     #[test]
-    fn cut_is_rate_limited_held_for_two_revolutions_and_restored() {
+    fn offset_ramps_to_the_bound_against_the_force_and_holds_while_saturated() {
+        let p = FourWsParams::default();
+        let mut c = FourWsController::new(p);
+        let delta_f = 5.0 * DEG;
+        let out = c.step(&loaded(delta_f, 20.0, 100.0));
+        assert!((out.delta[0] - (delta_f - per_sample(&p))).abs() < 1e-15);
+        // Ten seconds of a wheel that stays saturated: at the bound, never released.
+        let mut last = out;
+        for _ in 0..10_000 {
+            last = c.step(&loaded(delta_f, 20.0, 100.0));
+            assert!(last.guard[0]);
+            assert!(last.delta[0] >= delta_f - p.guard_max_offset - 1e-15);
+        }
+        assert!((last.delta[0] - (delta_f - p.guard_max_offset)).abs() < 1e-12);
+        // A force to the right is relieved by steering to the left.
+        let mut c = FourWsController::new(p);
+        let mut right = loaded(-delta_f, 20.0, 100.0);
+        right.fy[0] = -right.fy[0];
+        assert!(c.step(&right).delta[0] > -delta_f);
+    }
+
+    #[test]
+    fn only_the_wheel_closest_to_saturation_moves() {
+        let mut c = FourWsController::new(FourWsParams::default());
+        let mut inputs = loaded(0.05, 20.0, 50.0);
+        let p = FourWsParams::default();
+        inputs.fy[2] = p.guard_threshold(inputs.mu, inputs.fz[2]) * 1.2;
+        let out = c.step(&inputs);
+        // rl is the more used (1.2 against 1.01): only it gets its own offset.
+        assert_eq!(c.guards[0].offset, 0.0);
+        assert!(c.guards[2].offset < 0.0);
+        assert!(out.delta[2] < out.delta_r_cmd);
+    }
+
+    #[test]
+    fn offset_returns_only_after_the_margin_has_been_back_for_two_revolutions() {
         let p = FourWsParams::default();
         let vx = 20.0;
         let delta_f = 5.0 * DEG;
         let mut c = FourWsController::new(p);
-        assert_eq!(c.step(&quiet(delta_f, vx)).delta[0], delta_f);
-        // Sample 1 triggers: one degree down, the other wheels untouched.
-        let out = c.step(&loaded(delta_f, vx, 1.0));
-        assert!((out.delta[0] - 4.0 * DEG).abs() < 1e-12);
-        assert_eq!(out.delta[1], delta_f);
-        assert_eq!([out.delta[2], out.delta[3]], [out.delta_r_cmd; 2]);
-        assert!(out.guard[0]);
-        // Hold: 2 revolutions = 2 * 2 pi * 0.31 m = 3.896 m at 20 mm per sample: samples
-        // 1..=195 are cut (ceil(194.8)), counted from and including the trigger sample.
-        let hold = (p.hold_distance() / (vx * p.ts)).ceil() as usize;
-        assert_eq!(hold, 195);
-        for k in 2..=hold {
-            let out = c.step(&quiet(delta_f, vx));
-            assert!((out.delta[0] - 3.0 * DEG).abs() < 1e-12, "sample {k}");
-            assert!(out.guard[0]);
+        for _ in 0..200 {
+            c.step(&loaded(delta_f, vx, 100.0));
         }
-        // Back up at one degree per sample; the flag drops with the command reached.
-        let out = c.step(&quiet(delta_f, vx));
-        assert!((out.delta[0] - 4.0 * DEG).abs() < 1e-12);
-        assert!(out.guard[0]);
-        let out = c.step(&quiet(delta_f, vx));
+        assert!((c.guards[0].offset + p.guard_max_offset).abs() < 1e-12);
+        // Just above the threshold with the offset's force added back: the margin has not
+        // returned, so the offset holds, whatever the time.
+        let offset_force = p.c_alpha_f * p.guard_max_offset;
+        let threshold = p.guard_threshold(0.9, 3800.0);
+        let mut near = quiet(delta_f, vx);
+        near.fy[0] = p.guard_release * threshold - offset_force + 1.0;
+        for _ in 0..5000 {
+            let out = c.step(&near);
+            assert!((out.delta[0] - (delta_f - p.guard_max_offset)).abs() < 1e-12);
+        }
+        // Margin back: held for two revolutions (3.896 m at 20 mm per sample), then back at
+        // the rate.
+        near.fy[0] -= 2.0;
+        let hold = (p.hold_distance() / (vx * p.ts)).ceil() as usize;
+        for k in 1..hold {
+            let out = c.step(&near);
+            assert!(
+                (out.delta[0] - (delta_f - p.guard_max_offset)).abs() < 1e-12,
+                "sample {k}"
+            );
+        }
+        let out = c.step(&near);
+        assert!((out.delta[0] - (delta_f - p.guard_max_offset + per_sample(&p))).abs() < 1e-12);
+        let ramp = (p.guard_max_offset / per_sample(&p)).ceil() as usize;
+        let mut out = out;
+        for _ in 0..ramp {
+            out = c.step(&near);
+        }
         assert_eq!(out.delta[0], delta_f);
         assert!(!out.guard[0]);
     }
 
     #[test]
-    fn retrigger_restarts_the_hold() {
+    fn the_axle_partner_takes_up_the_offset_while_it_has_margin() {
         let p = FourWsParams::default();
-        let vx = 20.0;
         let mut c = FourWsController::new(p);
-        for _ in 0..100 {
-            c.step(&loaded(0.02, vx, 1.0));
+        let delta_f = 5.0 * DEG;
+        let mut out = c.step(&loaded(delta_f, 20.0, 100.0));
+        for _ in 0..200 {
+            out = c.step(&loaded(delta_f, 20.0, 100.0));
         }
-        let hold = (p.hold_distance() / (vx * p.ts)).ceil() as usize;
-        let mut cut = 1;
-        while c.step(&quiet(0.02, vx)).delta[0] == 0.6 * 0.02 {
-            cut += 1;
+        // fr (no force: full margin) steers 1 deg more, the rear is untouched.
+        assert!((out.delta[1] - (delta_f + p.guard_max_offset)).abs() < 1e-12);
+        assert!(out.guard[1]);
+        assert_eq!([out.delta[2], out.delta[3]], [out.delta_r_cmd; 2]);
+        // A saturated partner gives its balancing offset back.
+        let mut both = loaded(delta_f, 20.0, 100.0);
+        both.fy[1] = p.guard_threshold(both.mu, both.fz[1]) * 1.005;
+        for _ in 0..200 {
+            out = c.step(&both);
         }
-        assert_eq!(cut, hold);
-    }
-
-    #[test]
-    fn cut_follows_a_moving_command() {
-        let mut c = FourWsController::new(FourWsParams::default());
-        let out = c.step(&loaded(0.01, 20.0, 1.0));
-        assert!(
-            (out.delta[0] - 0.006).abs() < 1e-15,
-            "small cut reached in one step"
-        );
-        let out = c.step(&quiet(0.02, 20.0));
-        assert!((out.delta[0] - 0.012).abs() < 1e-15);
+        assert_eq!(c.guards[1].balance, 0.0);
+        // Never more than the partner's own offset.
+        let p = FourWsParams {
+            guard_balance: 0.5,
+            ..Default::default()
+        };
+        let mut c = FourWsController::new(p);
+        for _ in 0..500 {
+            c.step(&loaded(delta_f, 20.0, 100.0));
+            assert!(c.guards[1].balance.abs() <= 0.5 * c.guards[0].offset.abs() + 1e-15);
+        }
+        assert!((c.guards[1].balance - 0.5 * p.guard_max_offset).abs() < 1e-12);
     }
 
     #[test]
     fn hold_at_stand_still_uses_the_speed_floor() {
         let p = FourWsParams::default();
         let mut c = FourWsController::new(p);
-        c.step(&loaded(0.01, 0.0, 1.0));
+        c.step(&loaded(0.01, 0.0, 100.0));
         let mut n = 1;
         while c.step(&quiet(0.01, 0.0)).delta[0] != 0.01 {
             n += 1;
             assert!(n < 100_000);
         }
         let expected = (p.hold_distance() / (p.v_hold_floor * p.ts)).ceil() as usize;
-        assert!(n >= expected && n <= expected + 1, "{n} vs {expected}");
+        assert!(n >= expected && n <= expected + 2, "{n} vs {expected}");
     }
 
     #[test]
     fn validate_names_the_parameter() {
         assert!(FourWsParams::default().validate().is_ok());
         let p = FourWsParams {
-            guard_factor: 1.5,
+            guard_release: 1.5,
             ..Default::default()
         };
-        assert!(p.validate().unwrap_err().starts_with("guard_factor"));
+        assert!(p.validate().unwrap_err().starts_with("guard_release"));
         let p = FourWsParams {
             rw: f64::NAN,
             ..Default::default()
