@@ -86,9 +86,8 @@
     <!-- 32 --><ScalarVariable name="guard_fr" valueReference="31" causality="output" variability="discrete" initial="calculated" description="the saturation guard is acting on wheel fr"><Boolean/></ScalarVariable>
     <!-- 33 --><ScalarVariable name="guard_rl" valueReference="32" causality="output" variability="discrete" initial="calculated" description="the saturation guard is acting on wheel rl"><Boolean/></ScalarVariable>
     <!-- 34 --><ScalarVariable name="guard_rr" valueReference="33" causality="output" variability="discrete" initial="calculated" description="the saturation guard is acting on wheel rr"><Boolean/></ScalarVariable>
-    <!-- 35 --><ScalarVariable name="delta_r_cmd" valueReference="34" causality="output" variability="discrete" initial="calculated" description="rear steer angle of the 4WS law (from the load-weighted mean of the front wheels' angles), before the rear wheels' guard offsets"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 35 --><ScalarVariable name="delta_r_cmd" valueReference="34" causality="output" variability="discrete" initial="calculated" description="rear steer angle of the 4WS law, before the rear wheels' guard offsets"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
     <!-- 36 --><ScalarVariable name="guard_rate" valueReference="35" causality="parameter" variability="fixed" description="rate at which the guard offsets move (10 deg/s: the full 1 deg in 0.1 s)"><Real unit="rad/s" displayUnit="deg/s" start="0.17453292519943295" min="1e-6" max="10"/></ScalarVariable>
-    <!-- 37 --><ScalarVariable name="guard_balance" valueReference="36" causality="parameter" variability="fixed" description="share of a guarded wheel's offset the other wheel of its axle takes up while it has margin (keeps the axle's force: Horiuchi's balance)"><Real unit="1" start="1" min="0" max="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

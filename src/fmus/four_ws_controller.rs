@@ -50,7 +50,6 @@ impl FourWsControllerFmu {
             guard_release: v(vr::GUARD_RELEASE),
             guard_max_offset: v(vr::GUARD_MAX_OFFSET),
             guard_rate: v(vr::GUARD_RATE),
-            guard_balance: v(vr::GUARD_BALANCE),
             guard_hold_revs: v(vr::GUARD_HOLD_REVS),
             v_hold_floor: v(vr::V_HOLD_FLOOR),
         }

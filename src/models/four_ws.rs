@@ -37,15 +37,15 @@
 //!   cornering stiffness), below `guard_release` (0.9) while the wheel rolls `guard_hold_revs`
 //!   (2) revolutions; then it returns at `guard_rate`. Otherwise it holds. This is the
 //!   hysteresis: no cut, release, cut cycle in a steady turn.
-//! - The other wheel of the same axle takes over the force the guarded wheel gave up:
-//!   `c -> -guard_balance o_partner` while its own `u < guard_release`, held between
-//!   `guard_release` and 1, back to 0 above 1, and never larger than `guard_balance |o|`.
+//! - The other wheel of the same axle takes over the force the guarded wheel gives up:
+//!   `c -> -o_partner Fz_partner / Fz` (the same force if the cornering stiffness grows
+//!   with the load; at most `guard_max_offset`) while its own `u < guard_release`, held
+//!   between `guard_release` and 1, back to 0 above 1, and never beyond that value. The
+//!   guarded wheel's own offset never exceeds what its partner takes up (plus one step, so
+//!   that the pair can start): the axle's force, and with it Horiuchi's balance of the axles,
+//!   stays as far as the tyres allow. Horiuchi's law itself is unchanged.
 //!   The axle's force, and so Horiuchi's balance of the axles, is kept as far as the tyres
 //!   allow.
-//! - Horiuchi's law steers the rear from the front angle the wheels actually get: the
-//!   load-weighted mean of the two front angles with their offsets (the common angle that
-//!   gives the front axle the same force). A driver who steers more to make up for a guarded
-//!   front wheel then does not make the rear counter-steer more than the front axle needs.
 
 use crate::models::memory::MemoryVisitor;
 use std::f64::consts::TAU;
@@ -91,8 +91,6 @@ pub struct FourWsParams {
     pub guard_max_offset: f64,
     /// Rate at which the offsets move [rad/s].
     pub guard_rate: f64,
-    /// Share of a guarded wheel's offset that the other wheel of its axle takes up [1].
-    pub guard_balance: f64,
     /// Tyre revolutions the margin must stay returned before an offset comes back [1].
     pub guard_hold_revs: f64,
     /// Speed floor for counting the hold distance [m/s].
@@ -115,7 +113,6 @@ impl Default for FourWsParams {
             guard_release: 0.9,
             guard_max_offset: 1f64.to_radians(),
             guard_rate: 10f64.to_radians(),
-            guard_balance: 1.0,
             guard_hold_revs: 2.0,
             v_hold_floor: 1.0,
         }
@@ -147,7 +144,6 @@ impl FourWsParams {
             ("v_min", self.v_min, 0.0, 100.0),
             ("guard_release", self.guard_release, 0.0, 1.0),
             ("guard_max_offset", self.guard_max_offset, 0.0, 0.1),
-            ("guard_balance", self.guard_balance, 0.0, 1.0),
             ("guard_hold_revs", self.guard_hold_revs, 0.0, 1000.0),
         ];
         for (name, v, lo, hi) in ranged {
@@ -218,6 +214,18 @@ impl FourWsParams {
         }
     }
 
+    /// The offset with which wheel `j` takes up the side force its axle partner gives up
+    /// with `partner_offset`: the same force if the cornering stiffness grows with the load,
+    /// `-partner_offset Fz_partner / Fz_j`, within `guard_max_offset`.
+    pub fn balancing_offset(&self, j: usize, partner_offset: f64, fz: &[f64; 4]) -> f64 {
+        let (own, partner) = (fz[j].max(0.0), fz[j ^ 1].max(0.0));
+        if own <= 0.0 {
+            return 0.0;
+        }
+        let wanted = -partner_offset * partner / own;
+        wanted.clamp(-self.guard_max_offset, self.guard_max_offset)
+    }
+
     /// Distance the wheel rolls during a hold [m].
     pub fn hold_distance(&self) -> f64 {
         self.guard_hold_revs * TAU * self.rw
@@ -247,8 +255,7 @@ pub struct FourWsOutput {
     pub delta: [f64; 4],
     /// Whether the guard is changing that wheel's angle (its own or a balancing offset).
     pub guard: [bool; 4],
-    /// The rear command of the law, from the front wheels' load-weighted angle, before the rear
-    /// wheels' own offsets [rad].
+    /// The rear command of the law, before the rear wheels' guard offsets [rad].
     pub delta_r_cmd: f64,
 }
 
@@ -279,16 +286,15 @@ impl WheelGuard {
     }
 }
 
-/// The common angle of both front wheels that gives the axle the same side force as the two
-/// angles `front`: their mean weighted by the wheels' loads (a tyre's cornering stiffness
-/// grows with its load). The plain mean when the axle carries no load.
-fn equivalent_front_angle(front: [f64; 2], inputs: &FourWsInputs) -> f64 {
-    let (w0, w1) = (inputs.fz[0].max(0.0), inputs.fz[1].max(0.0));
-    if w0 + w1 > 0.0 {
-        (w0 * front[0] + w1 * front[1]) / (w0 + w1)
-    } else {
-        0.5 * (front[0] + front[1])
+/// The largest own offset of wheel `j` that its partner's `partner_balance` takes up:
+/// `|partner_balance| Fz_partner / Fz_j` (the inverse of
+/// [`FourWsParams::balancing_offset`]).
+fn partner_cover(p: &FourWsParams, j: usize, partner_balance: f64, fz: &[f64; 4]) -> f64 {
+    let (own, partner) = (fz[j].max(0.0), fz[j ^ 1].max(0.0));
+    if own <= 0.0 {
+        return p.guard_max_offset;
     }
+    partner_balance.abs() * partner / own
 }
 
 /// `from` moved towards `to` by at most `max_step`; exactly `to` once within reach.
@@ -345,11 +351,6 @@ impl FourWsController {
         self.guard(inputs);
         let offset = |j: usize| self.guards[j].offset + self.guards[j].balance;
         let front = [inputs.delta_f + offset(0), inputs.delta_f + offset(1)];
-        let delta_r = p.rear_command(
-            equivalent_front_angle(front, inputs),
-            inputs.vx,
-            inputs.yaw_rate,
-        );
         FourWsOutput {
             delta: [front[0], front[1], delta_r + offset(2), delta_r + offset(3)],
             guard: std::array::from_fn(|j| self.guards[j].active()),
@@ -376,6 +377,7 @@ impl FourWsController {
             let fy = inputs.fy[j] - p.stiffness(j) * self.guards[j].balance;
             p.utilisation(inputs.mu, inputs.fz[j], fy)
         });
+        let self_balance: [f64; 4] = std::array::from_fn(|j| self.guards[j].balance);
         for (j, guard) in self.guards.iter_mut().enumerate() {
             let own_change = p.stiffness(j) * (guard.offset + guard.balance);
             let unguarded = p.utilisation(inputs.mu, inputs.fz[j], inputs.fy[j] - own_change);
@@ -397,10 +399,13 @@ impl FourWsController {
                 guard.calm_left = p.hold_distance();
                 guard.offset
             };
-            guard.offset = approach(guard.offset, target, max_move);
+            // Never more than its partner takes up (plus the step that leads it on): the
+            // axle's force stays.
+            let covered = partner_cover(&p, j, self_balance[j ^ 1], &inputs.fz) + max_move;
+            guard.offset = approach(guard.offset, target, max_move).clamp(-covered, covered);
         }
         for j in 0..4 {
-            let wanted = -p.guard_balance * self.guards[j ^ 1].offset;
+            let wanted = p.balancing_offset(j, self.guards[j ^ 1].offset, &inputs.fz);
             let guard = &mut self.guards[j];
             let target = if used[j] < p.guard_release {
                 wanted
@@ -677,17 +682,26 @@ mod tests {
             out = c.step(&both);
         }
         assert_eq!(c.guards[1].balance, 0.0);
-        // Never more than the partner's own offset.
-        let p = FourWsParams {
-            guard_balance: 0.5,
-            ..Default::default()
-        };
+        // With the partner saturated from the start the guarded wheel gets no more than the
+        // one leading step: a cut nobody takes up would only lower the axle's force.
         let mut c = FourWsController::new(p);
         for _ in 0..500 {
-            c.step(&loaded(delta_f, 20.0, 100.0));
-            assert!(c.guards[1].balance.abs() <= 0.5 * c.guards[0].offset.abs() + 1e-15);
+            out = c.step(&both);
         }
-        assert!((c.guards[1].balance - 0.5 * p.guard_max_offset).abs() < 1e-12);
+        assert!((out.delta[0] - delta_f).abs() <= per_sample(&p) + 1e-15);
+        // Unequal loads: the lighter partner steers Fz ratio times as much (the same force),
+        // so the heavy wheel's cut stops at half the bound when the partner reaches it.
+        let mut c = FourWsController::new(p);
+        let mut uneven = loaded(delta_f, 20.0, 0.0);
+        uneven.fz = [5000.0, 2500.0, 3900.0, 3900.0];
+        uneven.fy[0] = p.guard_threshold(uneven.mu, 5000.0) + 100.0;
+        for _ in 0..500 {
+            c.step(&uneven);
+            let balance = c.guards[1].balance;
+            assert!(c.guards[0].offset.abs() <= 0.5 * balance.abs() + per_sample(&p) + 1e-15);
+        }
+        assert!((c.guards[1].balance - p.guard_max_offset).abs() < 1e-12);
+        assert!((c.guards[0].offset + 0.5 * p.guard_max_offset).abs() <= per_sample(&p) + 1e-12);
     }
 
     #[test]
