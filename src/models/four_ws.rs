@@ -404,12 +404,12 @@ impl FourWsController {
             let covered = partner_cover(&p, j, self_balance[j ^ 1], &inputs.fz) + max_move;
             guard.offset = approach(guard.offset, target, max_move).clamp(-covered, covered);
         }
-        for j in 0..4 {
-            let wanted = p.balancing_offset(j, self.guards[j ^ 1].offset, &inputs.fz);
-            let guard = &mut self.guards[j];
-            let target = if used[j] < p.guard_release {
+        let own: [f64; 4] = std::array::from_fn(|j| self.guards[j].offset);
+        for (j, (guard, &u)) in self.guards.iter_mut().zip(&used).enumerate() {
+            let wanted = p.balancing_offset(j, own[j ^ 1], &inputs.fz);
+            let target = if u < p.guard_release {
                 wanted
-            } else if used[j] > 1.0 {
+            } else if u > 1.0 {
                 0.0
             } else {
                 guard.balance
