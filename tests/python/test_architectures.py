@@ -10,28 +10,30 @@ feels.
 
 Measured on the current build of dist/ (1 ms macro step, output every 10 ms):
 
-step steer 1.5 deg, 72 km/h           Mechanical   SteerByWire
-  delta_f steady [deg]                    1.283        1.498     (target 1.500)
-  T_hum steady [N m]                     13.04        14.57
-  T_hum / delta_f (least squares)         571          550      [N m/rad]
-  delta_f RMS difference / peak              0.113
-  delta_f max difference / peak              0.147
+step steer 1.5 deg, 72 km/h           Mechanical   SteerByWire (Q = n / eta)
+  delta_f steady [deg]                    1.413        1.500     (target 1.500)
+  T_hum steady [N m]                      5.24         5.40
+  T_hum / delta_f                          213          206      [N m/rad]
+  delta_f RMS difference / peak              0.047
+  delta_f max difference / peak              0.083
 sine 1.5 deg, 0.5 Hz
-  delta_f RMS difference / peak              0.108
-  T_hum peak [N m]                       11.35        11.25
-  T_hum correlation                          0.990
+  delta_f RMS difference / peak              0.056
+  T_hum peak [N m]                        4.35         4.29
+  T_hum correlation                          0.9994
 
-Why the road-wheel angles differ by about 11 % RMS (not below 10 %): the mechanical column
-is a spring, K_col = 172 N m/rad. Holding 13 N m twists it by 13.04 / 172 = 0.076 rad at the
-hand wheel, 0.22 deg at the road wheel (n = 20), so the mechanical car steers 1.28 deg for a
-1.5 deg hand-wheel angle. The LQG has an integral on theta2 - theta1 and holds the road wheel
+Why the road-wheel angles differ by about 5 % RMS: the mechanical column is a spring,
+K_col = 172 N m/rad. Holding 5.2 N m twists it by 5.24 / 172 = 0.030 rad at the hand wheel,
+0.087 deg at the road wheel (n = 20), so the mechanical car steers 1.41 deg for a 1.5 deg
+hand-wheel angle. The LQG has an integral on theta2 - theta1 and holds the road wheel
 at theta1 / n exactly, whatever the load. That difference is physics, not an error, so the
-tests bound it at 15 % of the peak (measured 11 %, margin about 1.3x) and check separately
+tests bound it at 15 % of the peak (measured 5 %) and check separately
 that the mechanical deficit *is* the column's twist.
 
-The torque the driver feels: same sign (a left steer is held with a positive, leftward
-torque against the tyres' aligning moment), 12 % more in SteerByWire because its road
-wheel is steered 17 % further; per radian of road-wheel angle the two agree to 4 %.
+The torque the driver feels: the column passes the road's torque to the pinion as
+``eta T_ext / n`` (docs/steer_by_wire.md); the steer-by-wire feels it at the designer's
+feel ratio, ``T_ext / Q``. These tests set ``Q = n / eta`` (22.2) so that the SBW is meant
+to feel like the column and check that it does; with the default ``Q = 10`` it feels the
+road 2.2 times as heavily, by choice (docs/results.md §7).
 """
 
 from __future__ import annotations
@@ -52,10 +54,14 @@ SPEED_KMH = 72.0
 AMPLITUDE_DEG = 1.5
 N = 20.0  # steering ratio (SteerByWire and Driver default)
 K_COL = 172.0  # column stiffness, Table 4.1 (SteerByWire default)
+ETA = 0.9  # linkage efficiency (SteerByWire default)
+#: the feel ratio that gives the steer-by-wire the column's feel of the road, n / eta
+Q_COLUMN = N / ETA
 
 
 def _scenario(architecture: str, maneuver: str) -> Scenario:
-    overrides = (("driver", "frequency", 0.5),) if maneuver == "Sine" else ()
+    feel = tuple((c, "Q", Q_COLUMN) for c in ("sbw", "lqg"))
+    overrides = ((("driver", "frequency", 0.5),) if maneuver == "Sine" else ()) + feel
     return Scenario(maneuver=maneuver, speed_kmh=SPEED_KMH, road="dry_asphalt",
                     architecture=architecture, mode="FrontOnly", amplitude_deg=AMPLITUDE_DEG,
                     duration=5.0, overrides=overrides)
@@ -90,7 +96,7 @@ def test_every_signal_is_finite(step, sine) -> None:
 
 def test_step_road_wheel_angle_nearly_the_same(step) -> None:
     m, s = step["Mechanical"]["sbw.delta_f"], step["SteerByWire"]["sbw.delta_f"]
-    # measured 0.113 (RMS) and 0.147 (max): the column's twist, see the module docstring
+    # measured 0.047 (RMS) and 0.083 (max): the column's twist, see the module docstring
     assert _rms_difference_over_peak(m, s) < 0.15
     assert np.max(np.abs(m - s)) / np.max(np.abs(s)) < 0.20
 
@@ -105,19 +111,19 @@ def test_step_steer_by_wire_holds_the_commanded_angle(step) -> None:
 def test_step_mechanical_deficit_is_the_column_twist(step) -> None:
     m = step["Mechanical"]
     # steady state: T_hum = K_col (theta1 - theta2), so delta_f = (theta1 - T_hum / K_col) / n;
-    # the deficit is measured 0.217 deg and predicted to 0.1 %
+    # the deficit is measured 0.087 deg and predicted to 0.1 %
     deficit = _late(m, "sbw.theta1") / N - _late(m, "sbw.delta_f")
     assert deficit == pytest.approx(_late(m, "driver.T_hum") / (K_COL * N), rel=0.02)
-    assert math.degrees(deficit) == pytest.approx(0.217, abs=0.03)
+    assert math.degrees(deficit) == pytest.approx(0.087, abs=0.02)
 
 
 def test_step_driver_feels_a_torque_of_the_same_sign_and_size(step) -> None:
     tm, ts = _late(step["Mechanical"], "driver.T_hum"), _late(step["SteerByWire"], "driver.T_hum")
-    # a left steer is held with a leftward (positive) torque in both: measured 13.04 and 14.57 N m
-    assert tm > 5.0 and ts > 5.0
-    # measured ratio 1.118 (the SBW's road wheel is steered 17 % further); band 0.8-1.4
+    # a left steer is held with a leftward (positive) torque in both: measured 5.24 and 5.40 N m
+    assert tm > 2.0 and ts > 2.0
+    # measured ratio 1.03 (the SBW's road wheel is steered 6 % further); band 0.8-1.4
     assert 0.8 < ts / tm < 1.4
-    # steering stiffness felt, per radian of road-wheel angle: measured 571 and 550 N m/rad
+    # steering stiffness felt, per radian of road-wheel angle: measured 213 and 206 N m/rad
     km = tm / _late(step["Mechanical"], "sbw.delta_f")
     ks = ts / _late(step["SteerByWire"], "sbw.delta_f")
     assert ks / km == pytest.approx(1.0, abs=0.15)
@@ -135,10 +141,10 @@ def test_step_feedback_motor_carries_the_reaction_in_steer_by_wire_only(step) ->
 
 def test_sine_road_wheel_angle_and_torque_agree(sine) -> None:
     m, s = sine["Mechanical"], sine["SteerByWire"]
-    # measured 0.108 RMS / peak; same column-twist reason as for the step
+    # measured 0.056 RMS / peak; same column-twist reason as for the step
     assert _rms_difference_over_peak(m["sbw.delta_f"], s["sbw.delta_f"]) < 0.15
     tm, ts = m["driver.T_hum"], s["driver.T_hum"]
-    # measured correlation 0.990, peaks 11.35 and 11.25 N m
+    # measured correlation 0.9994, peaks 4.35 and 4.29 N m
     assert np.corrcoef(tm, ts)[0, 1] > 0.95
     assert 0.8 < np.max(np.abs(ts)) / np.max(np.abs(tm)) < 1.25
     # same sign wherever the torque is more than 20 % of its peak (measured: everywhere)
@@ -156,7 +162,7 @@ def test_sine_road_wheel_angle_and_torque_agree(sine) -> None:
 #
 # Measured: starting, vx = 1.22 / 5.67 / 13.94 m/s at t = 2 / 4 / 8 s (v_ref 2, 6, 14: the
 # PI lags by about 0.4 s of ramp); stopping, vx < 0.01 m/s from t = 6 s, x frozen at 30.41 m,
-# the hand wheel still held at 3 deg road-wheel angle (T_hum 6.4 N m at rest).
+# the hand wheel still held at 3 deg road-wheel angle (against the feel spring g K2 at rest).
 
 
 def _start_stop(v_kmh: float, v_ramp: float) -> np.ndarray:
