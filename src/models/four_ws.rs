@@ -32,6 +32,9 @@
 //!   balancing offset below 1). When both wheels of an axle are saturated the axle's force
 //!   cannot be moved to a wheel with margin; cutting would only lower the axle's force and
 //!   break the balance of the axles, so the offsets of that axle return at `guard_rate`.
+//! - While the car yaws faster than any steady turn on the road allows, `|r vx| > mu g`, the
+//!   tyres are past their peak and `|Fy| / B` no longer says which wheel has margin (a
+//!   sliding tyre's force falls): every offset returns at `guard_rate`.
 //! - A wheel's offset comes back only once its margin has returned: the utilisation it would
 //!   have without its offsets, `|Fy - C (o + c)| / B` (a linear estimate, `C` the tyre's
 //!   cornering stiffness), below `guard_release` (0.9) while the wheel rolls `guard_hold_revs`
@@ -377,11 +380,14 @@ impl FourWsController {
             let fy = inputs.fy[j] - p.stiffness(j) * self.guards[j].balance;
             p.utilisation(inputs.mu, inputs.fz[j], fy)
         });
+        // Yawing faster than any steady turn on this road allows: the tyres are past their
+        // peak and |Fy| / B no longer says which wheel has margin.
+        let sliding = inputs.yaw_rate.abs() * inputs.vx.abs() > inputs.mu * GRAVITY;
         let self_balance: [f64; 4] = std::array::from_fn(|j| self.guards[j].balance);
         for (j, guard) in self.guards.iter_mut().enumerate() {
             let own_change = p.stiffness(j) * (guard.offset + guard.balance);
             let unguarded = p.utilisation(inputs.mu, inputs.fz[j], inputs.fy[j] - own_change);
-            let axle_saturated = alone[j ^ 1] >= 1.0;
+            let axle_saturated = alone[j ^ 1] >= 1.0 || sliding;
             let target = if most == Some(j) && !axle_saturated {
                 guard.calm_left = p.hold_distance();
                 -p.guard_max_offset.copysign(inputs.fy[j])
@@ -407,7 +413,9 @@ impl FourWsController {
         let own: [f64; 4] = std::array::from_fn(|j| self.guards[j].offset);
         for (j, (guard, &u)) in self.guards.iter_mut().zip(&used).enumerate() {
             let wanted = p.balancing_offset(j, own[j ^ 1], &inputs.fz);
-            let target = if u < p.guard_release {
+            let target = if sliding {
+                0.0
+            } else if u < p.guard_release {
                 wanted
             } else if u > 1.0 {
                 0.0
@@ -702,6 +710,28 @@ mod tests {
         }
         assert!((c.guards[1].balance - p.guard_max_offset).abs() < 1e-12);
         assert!((c.guards[0].offset + 0.5 * p.guard_max_offset).abs() <= per_sample(&p) + 1e-12);
+    }
+
+    #[test]
+    fn a_sliding_car_gets_no_guard() {
+        // 20 m/s and 0.3 rad/s: 6 m/s2 of yaw-rate acceleration on mu 0.5 (4.9 m/s2).
+        let p = FourWsParams::default();
+        let mut c = FourWsController::new(p);
+        for _ in 0..200 {
+            c.step(&loaded(0.05, 20.0, 100.0));
+        }
+        assert!(c.guards[0].offset != 0.0);
+        let mut sliding = loaded(0.05, 20.0, 100.0);
+        sliding.mu = 0.5;
+        sliding.fy[0] = p.guard_threshold(0.5, sliding.fz[0]) + 100.0;
+        sliding.yaw_rate = 0.3;
+        let ramp = (p.guard_max_offset / per_sample(&p)).ceil() as usize;
+        let mut out = c.step(&sliding);
+        for _ in 0..ramp {
+            out = c.step(&sliding);
+        }
+        assert_eq!(out.guard, [false; 4]);
+        assert_eq!(out.delta[0], 0.05);
     }
 
     #[test]

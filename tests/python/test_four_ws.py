@@ -28,12 +28,12 @@ Tolerances and why:
   within 1 % (measured 0.09 % and 0.38 %; the rest grows with ay^2).
 * Limit manoeuvre: a fixed manoeuvre (FMVSS 126-style sine with dwell, 0.7 Hz, 500 ms
   dwell at the second peak, front amplitude 0.06 rad, 20 m/s, mu 0.5): the guard must act
-  in HoriuchiGuard and never in the other modes. Over the amplitudes 0.04, 0.06, 0.07 rad,
-  where the car stays controllable (Horiuchi's peak sideslip below 4 deg), the guard's peak
-  sideslip is at most 1 % (+ 1e-4 rad) above Horiuchi's (measured +0.20 %, -0.02 %,
-  -0.0 %): the guard moves side force between the two wheels of an axle and leaves the
-  axle's force, so it neither buys nor costs stability. In the spins beyond (0.08, 0.10 rad,
-  Horiuchi's sideslip 14-41 deg) it is 2-6 % larger: docs/results.md §5 (not a test).
+  in HoriuchiGuard and never in the other modes. Over the amplitudes 0.04, 0.06, 0.08 rad
+  (0.08: Horiuchi's car spins, peak sideslip 14 deg) the guard's peak sideslip is at most
+  1 % (+ 1e-4 rad) above Horiuchi's (measured +0.20 %, -0.02 %, +0.6 %): the guard moves
+  side force between the two wheels of an axle and leaves the axle's force, and withdraws
+  while the car slides, so it neither buys nor costs stability (docs/results.md §5 has the
+  sweep 0.03-0.10 rad at 20 and 25 m/s).
 """
 
 from __future__ import annotations
@@ -291,7 +291,7 @@ def test_guard_acts_only_in_its_mode_on_the_limit_manoeuvre(limit_runs: dict[str
     assert table["Horiuchi"]["beta"] < table["FrontOnly"]["beta"]
 
 
-@pytest.mark.parametrize("amplitude", [0.04, 0.07])
+@pytest.mark.parametrize("amplitude", [0.04, 0.08])
 def test_guard_never_makes_peak_sideslip_worse_than_horiuchi(
     vehicle: Vehicle, fws: Importer, limit_runs: dict[str, Trace], amplitude: float
 ) -> None:
