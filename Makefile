@@ -17,9 +17,10 @@ HAVE_WIN := $(shell rustup target list --installed 2>/dev/null | grep -q $(WIN_T
 
 all: run
 
-$(VENV)/.installed: requirements.txt
+$(VENV)/.installed: requirements.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps -e .
 	touch $@
 
 fmus:
@@ -35,9 +36,11 @@ endif
 run: fmus $(VENV)/.installed
 	$(PY) -m sbw4ws_sim --out out
 
-lint:
+lint: $(VENV)/.installed
 	cargo fmt --check
 	cargo clippy --all-targets -- -D warnings
+	$(VENV)/bin/ruff check sbw4ws_sim tests/python examples
+	$(VENV)/bin/mypy
 
 rust-test: fmus
 	cargo test --release

@@ -18,7 +18,7 @@ sys.path.insert(0, str(REPO))
 
 from fmpy.ssp.simulation import simulate_ssp  # noqa: E402
 
-from sbw4ws_sim.scenarios import Scenario, run  # noqa: E402
+from sbw4ws_sim import Scenario, run  # noqa: E402
 
 
 def time_master(seconds: float) -> float:

@@ -46,10 +46,9 @@ import numpy as np  # noqa: E402
 from fmpy import read_model_description  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "tests" / "python"))
-from cosim import CoSim, Trace, open_stage, sine_with_dwell  # noqa: E402
-from fmi_importer import Importer  # noqa: E402
-from vehicle_helpers import WHEELS, Vehicle, speed_hold, unzip_fmu  # noqa: E402
+from sbw4ws_sim.cosim import CoSim, Trace, open_stage, sine_with_dwell  # noqa: E402
+from sbw4ws_sim.importer import Importer  # noqa: E402
+from sbw4ws_sim.vehicle import WHEELS, Vehicle, speed_hold, unzip_fmu  # noqa: E402
 
 H = 1e-3
 MODES = {"FrontOnly": 1, "Horiuchi": 2, "HoriuchiGuard": 3}

@@ -52,9 +52,8 @@ from fmpy import read_model_description  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "tests" / "python"))
-from cosim import CoSim, Trace, open_stage  # noqa: E402
-from fmi_importer import Importer  # noqa: E402
+from sbw4ws_sim.cosim import CoSim, Trace, open_stage  # noqa: E402
+from sbw4ws_sim.importer import Importer  # noqa: E402
 
 DESIGN = REPO / "target" / "release" / "examples" / "lqg_design"
 H = 1e-3

@@ -48,7 +48,8 @@ import numpy as np  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from sbw4ws_sim.scenarios import WHEELS, Scenario, run  # noqa: E402
+from sbw4ws_sim import Scenario, run  # noqa: E402
+from sbw4ws_sim.scenarios import WHEELS  # noqa: E402
 
 COLUMNS = ["time", "vehicle.x", "vehicle.y", "vehicle.vx", "vehicle.yaw_rate", "vehicle.beta",
            "vehicle.ay", "vehicle.T_kingpin_f", "driver.T_hum", "sbw.theta1", "sbw.theta2",

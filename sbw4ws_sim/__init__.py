@@ -1,14 +1,25 @@
-"""sbw4ws_sim: the project's Python master for the steer-by-wire, four-wheel-steered car.
+"""sbw4ws_sim: the Python side of the steer-by-wire, four-wheel-steered car.
 
-It reads the system's wiring from ``modelDescription/SbwVehicle.ssd`` (the single place where
-the connections are written), instantiates the five FMUs of ``dist/`` with fmpy, steps them
-at a fixed macro step in a documented order, records every connected signal and writes CSV.
+It runs the whole car through ``SbwVehicle.fmu`` (one FMU) or through the five FMUs wired
+by ``SbwVehicle.ssd`` (:class:`~sbw4ws_sim.master.Master`, a Gauss–Seidel master in the
+signal-flow order), with one car definition (the ties of ``SbwVehicle.ties``), and gives
+the same :class:`~sbw4ws_sim.results.Result` either way::
 
     from sbw4ws_sim import Scenario, run
     result = run(Scenario(maneuver="DoubleLaneChange", speed_kmh=60, road="dry_asphalt"))
+    print(result.summary())
+
+The command line is ``sbw4ws-sim --help`` (or ``python -m sbw4ws_sim --help``).
 """
 
+from .errors import InputError, SimulationError
+from .results import Result
 from .roads import ROADS, Road
+from .runner import Setup, run, setup
+from .scenarios import Scenario
 from .ssd import Connection, SystemDescription, read_ssd
 
-__all__ = ["ROADS", "Road", "Connection", "SystemDescription", "read_ssd"]
+__all__ = [
+    "ROADS", "Road", "Connection", "SystemDescription", "read_ssd", "Scenario", "Result", "run", "setup",
+    "Setup", "InputError", "SimulationError",
+]  # fmt: skip

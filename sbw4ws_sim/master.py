@@ -1,189 +1,269 @@
-"""The fixed-step Co-Simulation master: instantiates every component of the system
-description with fmpy, applies parameters, and steps the FMUs at one macro step.
+"""The fixed-step Co-Simulation master of a system of FMUs (the five-FMU car of
+``SbwVehicle.ssd``, or any other wiring): instantiates every component, applies parameters
+and steps the FMUs at one macro step.
 
-Coupling scheme (Gauss–Seidel in signal-flow order): at each macro step from ``t`` to
-``t + h`` the components are stepped one after another in :data:`ORDER`; before its step
+Coupling scheme (Gauss–Seidel in signal-flow order, :mod:`sbw4ws_sim.order`): at each macro
+step from ``t`` to ``t + h`` the components are stepped one after another; before its step
 each component's inputs are set from the latest outputs of the components it is connected
-to — the outputs at ``t + h`` of those already stepped in this macro step, the outputs at
-``t`` of the others. The order follows the signal flow of the steering chain: the driver
-acts on the vehicle state at ``t``; the LQG controller reads the steering angles at ``t``;
-the steering then moves under the new driver torque and motor voltages; the 4WS controller
-reads the new road-wheel angle; the vehicle moves last under the new steer angles and
-torques. fmpy's ``simulate_ssp`` instead steps every component with the outputs at ``t``
-(Jacobi), which delays each signal by one more macro step.
+to: the outputs at ``t + h`` of those already stepped in this macro step, the outputs at
+``t`` of the others. fmpy's ``simulate_ssp`` instead steps every component with the outputs
+at ``t`` (Jacobi), which delays each signal by one more macro step.
 
-An FMU call that fails stops the run with :class:`SimulationError`, whose message carries the
-FMU's own log lines.
+Per component and macro step the master makes one ``fmi2SetReal`` (all its connected
+inputs), one ``fmi2DoStep`` and one ``fmi2GetReal`` (all its connected outputs, into one
+signal bus); the inputs are gathered from the bus with one numpy ``take``.
+
+Everything the master opens (unpacked FMUs in temporary folders, instances) is released by
+:meth:`Master.close`, also when the constructor fails half-way. An FMU call that fails stops
+the run with :class:`SimulationError`, whose message carries the FMU's own log lines.
 """
 
 from __future__ import annotations
 
-import itertools
+import ctypes
 import shutil
 import sys
-from ctypes import byref
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import extract
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-from fmpy.logging import addLoggerProxy
 
+from .errors import InputError, SimulationError
+from .fmus import Model, check_connectors, open_model
+from .importer import Importer, Instance, get_value, set_value, variable_table
+from .order import signal_flow_order
 from .ssd import SystemDescription
+from .ssv import Parameters, Value
 
-#: The stepping order of the components (see the module documentation).
-ORDER = ["driver", "lqg", "sbw", "fourws", "vehicle"]
-
-Value = float | int | bool
+_STATUS_WARNING = 1
 
 
-class SimulationError(RuntimeError):
-    """An FMU refused a call; the message holds the component, the call and its log."""
+class _Calls:
+    """The raw FMI 2.0 functions of one instance (fmpy's ctypes prototypes, no wrapper)."""
+
+    def __init__(self, instance: Instance) -> None:
+        functions = instance.fmu._functions
+        self.component = instance.fmu.component
+        self.get_real = functions["fmi2GetReal"]
+        self.set_real = functions["fmi2SetReal"]
+        self.get_boolean = functions["fmi2GetBoolean"]
+        self.do_step = functions["fmi2DoStep"]
 
 
-@dataclass
-class _Log:
-    lines: list[str] = field(default_factory=list)
+def _vr_array(vrs: list[int]) -> ctypes.Array[ctypes.c_uint]:
+    return (ctypes.c_uint * len(vrs))(*vrs)
 
 
-_LOGS: dict[int, _Log] = {}
-_ENVIRONMENTS = itertools.count(1)
+def _pointer(values: np.ndarray) -> ctypes._Pointer[ctypes.c_double]:
+    return values.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
 
 
-def _log_message(environment: int | None, name: bytes, status: int, category: bytes, message: bytes) -> None:
-    text = f"[{(category or b'').decode()}] {(message or b'').decode('utf-8', 'replace')}"
-    _LOGS.setdefault(environment or 0, _Log()).lines.append(text)
+class Part:
+    """One instance in a :class:`Coupling`: its connected outputs live in a slice of the
+    coupling's signal bus, its connected inputs are gathered from the bus."""
+
+    def __init__(self, name: str, instance: Instance) -> None:
+        self.name = name
+        self.instance = instance
+        self.calls = _Calls(instance)
+        self.variables = variable_table(instance.md)
+        self.output_vrs = _vr_array([])
+        self.output_slot: ctypes.Array[ctypes.c_double] = (ctypes.c_double * 0)()
+        self.input_names: list[str] = []
+        self.sources: list[str] = []
+        self.input_vrs = _vr_array([])
+        self.input_index = np.zeros(0, dtype=np.intp)
+        self.input_values = np.zeros(0)
+        self.input_pointer = _pointer(self.input_values)
+
+    def vr(self, variable: str, where: str) -> int:
+        if variable not in self.variables:
+            raise InputError(f"{where}: {self.name} ({self.instance.md.modelName}) has no variable {variable!r}")
+        return self.variables[variable][0]
+
+    def fail(self, function: str, status: int, time: float) -> None:
+        lines = [f"{self.name}: [{r.category}] {r.message}" for r in self.instance.log[-5:]]
+        raise SimulationError(f"{self.name}.{function} failed at t = {time:.6g} s (status {status})" + "".join(f"\n{line}" for line in lines))
+
+    def read_outputs(self, time: float) -> None:
+        """Copies the connected outputs into the bus (one ``fmi2GetReal``)."""
+        calls = self.calls
+        status = calls.get_real(calls.component, self.output_vrs, len(self.output_vrs), self.output_slot)
+        if status > _STATUS_WARNING:
+            self.fail("fmi2GetReal", status, time)
+
+    def pull(self, bus: np.ndarray, time: float) -> None:
+        """Sets the connected inputs from the bus (one ``fmi2SetReal``)."""
+        if len(self.input_vrs):
+            np.take(bus, self.input_index, out=self.input_values)
+            calls = self.calls
+            status = calls.set_real(calls.component, self.input_vrs, len(self.input_vrs), self.input_pointer)
+            if status > _STATUS_WARNING:
+                self.fail("fmi2SetReal", status, time)
+
+    def do_step(self, time: float, h: float) -> None:
+        calls = self.calls
+        status = calls.do_step(calls.component, time, h, 1)
+        if status > _STATUS_WARNING:
+            self.fail("fmi2DoStep", status, time)
 
 
-_LOGGER = fmi2CallbackLoggerTYPE(_log_message)
+#: ``(source part, source output, target part, target input)``
+Link = tuple[str, str, str, str]
 
 
-@dataclass
-class Component:
-    """One instantiated FMU of the system."""
+class Coupling:
+    """Gauss–Seidel stepping of ``parts`` in their order, wired by ``links``: before its
+    step each part's inputs are set from the bus, after it its outputs are read into the
+    bus, so a part sees the new outputs of the parts before it and the old ones of the
+    parts after it."""
 
-    name: str
-    fmu: FMU2Slave
-    variables: dict[str, tuple[int, str]]
-    unzipdir: str
-    log: _Log
-    callbacks: fmi2CallbackFunctions
+    def __init__(self, parts: list[Part], links: list[Link]) -> None:
+        self.parts = parts
+        self.by_name = {p.name: p for p in parts}
+        outputs: dict[str, list[str]] = {p.name: [] for p in parts}
+        for source, output, target, variable in links:
+            if source not in self.by_name or target not in self.by_name:
+                raise InputError(f"connection {source}.{output} -> {target}.{variable}: no such component")
+            self.by_name[source].vr(output, "connection")
+            self.by_name[target].vr(variable, "connection")
+            if output not in outputs[source]:
+                outputs[source].append(output)
+        offsets: dict[str, int] = {}
+        width = 0
+        for p in parts:
+            offsets[p.name] = width
+            width += len(outputs[p.name])
+        self.bus = np.zeros(width)
+        for p in parts:
+            names = outputs[p.name]
+            p.output_vrs = _vr_array([p.variables[o][0] for o in names])
+            p.output_slot = (ctypes.c_double * len(names)).from_address(self.bus.ctypes.data + 8 * offsets[p.name])
+        for p in parts:
+            mine = [(s, o, v) for s, o, t, v in links if t == p.name]
+            p.input_names = [v for _, _, v in mine]
+            p.sources = [s for s, _, _ in mine]
+            p.input_vrs = _vr_array([p.variables[v][0] for v in p.input_names])
+            p.input_index = np.array([offsets[s] + outputs[s].index(o) for s, o, _ in mine], dtype=np.intp)
+            p.input_values = np.zeros(len(mine))
+            p.input_pointer = _pointer(p.input_values)
 
-    def set(self, name: str, value: Value) -> None:
-        vr, kind = self._variable(name)
-        if kind == "Real":
-            self.fmu.setReal([vr], [float(value)])
-        elif kind == "Boolean":
-            self.fmu.setBoolean([vr], [bool(value)])
-        else:
-            self.fmu.setInteger([vr], [int(value)])
+    def pull_ready(self, part: Part, ready: set[str], time: float) -> None:
+        """Sets the inputs of ``part`` whose sources are in ``ready`` (initialization)."""
+        picked = [i for i, s in enumerate(part.sources) if s in ready]
+        if picked:
+            values = self.bus[part.input_index[picked]]
+            part.instance.fmu.setReal([part.variables[part.input_names[i]][0] for i in picked], list(values))
 
-    def get(self, name: str) -> float:
-        vr, kind = self._variable(name)
-        if kind == "Real":
-            return float(self.fmu.getReal([vr])[0])
-        if kind == "Boolean":
-            return float(bool(self.fmu.getBoolean([vr])[0]))
-        return float(self.fmu.getInteger([vr])[0])
-
-    def _variable(self, name: str) -> tuple[int, str]:
-        try:
-            return self.variables[name]
-        except KeyError:
-            raise SimulationError(f"{self.name} has no variable {name!r}") from None
-
-
-def _instantiate(name: str, fmu_path: Path) -> Component:
-    md = read_model_description(str(fmu_path))
-    unzipdir = extract(str(fmu_path))
-    environment = next(_ENVIRONMENTS)
-    log = _LOGS.setdefault(environment, _Log())
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = _LOGGER
-    callbacks.componentEnvironment = environment
-    addLoggerProxy(byref(callbacks))
-    fmu = FMU2Slave(
-        guid=md.guid,
-        unzipDirectory=unzipdir,
-        modelIdentifier=md.coSimulation.modelIdentifier,
-        instanceName=name,
-    )
-    fmu.instantiate(callbacks=callbacks)
-    variables = {v.name: (v.valueReference, v.type) for v in md.modelVariables}
-    return Component(name, fmu, variables, unzipdir, log, callbacks)
+    def advance(self, time: float, h: float, external: Callable[[Part], None] | None = None) -> None:
+        """One macro step of every part from ``time``; ``external(part)`` may set further
+        inputs after the connected ones and before the part's step."""
+        bus = self.bus
+        for part in self.parts:
+            part.pull(bus, time)
+            if external is not None:
+                external(part)
+            part.do_step(time, h)
+            part.read_outputs(time)
 
 
 class Master:
-    """The system of :class:`SystemDescription` at a fixed macro step."""
+    """The system of :class:`SystemDescription` at a fixed macro step.
+
+    ``fmu_paths[component]`` is the FMU file of each component; ``parameters`` are set in
+    the instantiated state (``{component: {parameter: value}}``)."""
 
     def __init__(
         self,
         system: SystemDescription,
-        dist: Path,
-        parameters: dict[str, dict[str, Value]],
+        fmu_paths: dict[str, Path],
+        parameters: Parameters,
         step: float = 1e-3,
+        models: dict[str, Model] | None = None,
     ) -> None:
         unknown = set(parameters) - set(system.components)
         if unknown:
-            raise ValueError(f"parameters for unknown components: {sorted(unknown)}")
-        if set(ORDER) != set(system.components):
-            raise ValueError(f"the system's components {sorted(system.components)} are not {ORDER}")
+            raise InputError(f"parameters for components the system does not have: {', '.join(sorted(unknown))}")
         self.system = system
         self.step_size = step
-        self.components: dict[str, Component] = {}
-        for name in ORDER:
-            path = dist / f"{system.components[name]}.fmu"
-            if not path.is_file():
-                raise FileNotFoundError(f"{path} is missing: run `make fmus`")
-            self.components[name] = _instantiate(name, path)
-        self.inputs_of: dict[str, list[tuple[str, str, str]]] = {n: [] for n in ORDER}
-        for c in system.connections:
-            self.inputs_of[c.end_element].append((c.end_connector, c.start_element, c.start_connector))
         self.time = 0.0
-        self._call("initialization", lambda: self._initialize(parameters))
+        self.parts: dict[str, Part] = {}
+        self.models: dict[str, Model] = {}
+        self.order: list[str] = []
+        self._importers: list[Importer] = []
+        self._folders: list[str] = []
+        try:
+            self._open(fmu_paths, dict(models or {}))
+            self._call("initialization", lambda: self._initialize(parameters))
+        except BaseException:
+            self.close()
+            raise
+
+    def _open(self, fmu_paths: dict[str, Path], models: dict[str, Model]) -> None:
+        system = self.system
+        for name, identifier in system.components.items():
+            if name not in models:
+                if name not in fmu_paths:
+                    raise InputError(f"no FMU file for component {name!r}")
+                models[name] = open_model(fmu_paths[name], identifier)
+            check_connectors(models[name], name, system.connectors[name])
+        self.models = models
+        self.order = signal_flow_order(system, {n: m.discrete_outputs() for n, m in models.items()})
+        for name in self.order:
+            folder = extract(str(models[name].path))
+            self._folders.append(folder)
+            importer = Importer(Path(folder), models[name].md)
+            self._importers.append(importer)
+            self.parts[name] = Part(name, importer.instantiate("CoSimulation", name))
+        links = [(c.start_element, c.start_connector, c.end_element, c.end_connector) for c in system.connections]
+        self.coupling = Coupling([self.parts[n] for n in self.order], links)
+
+    def _initialize(self, parameters: Parameters) -> None:
+        for name in self.order:
+            part = self.parts[name]
+            part.instance.fmu.setupExperiment(startTime=0.0)
+            for variable, value in parameters.get(name, {}).items():
+                set_value(part.instance, variable, value, part.name)
+            part.instance.fmu.enterInitializationMode()
+        for name in self.order:
+            self.parts[name].instance.fmu.exitInitializationMode()
+        for part in self.coupling.parts:
+            part.read_outputs(0.0)
 
     def _call(self, what: str, action: Callable[[], None], component: str | None = None) -> None:
         try:
             action()
         except FMICallException as error:
-            names = [component] if component else ORDER
-            lines = [f"{n}: {line}" for n in names for line in self.components[n].log.lines[-5:]]
-            raise SimulationError(f"{what} failed at t = {self.time:.6g} s: {error}\n" + "\n".join(lines)) from error
+            names = [component] if component else list(self.parts)
+            lines = [f"{n}: [{r.category}] {r.message}" for n in names for r in self.parts[n].instance.log[-5:]]
+            raise SimulationError(f"{what} failed at t = {self.time:.6g} s: {error}" + "".join(f"\n{line}" for line in lines)) from error
 
-    def _initialize(self, parameters: dict[str, dict[str, Value]]) -> None:
-        for name in ORDER:
-            component = self.components[name]
-            component.fmu.setupExperiment(startTime=0.0)
-            for variable, value in parameters.get(name, {}).items():
-                component.set(variable, value)
-            component.fmu.enterInitializationMode()
-        for name in ORDER:
-            self.components[name].fmu.exitInitializationMode()
+    def _split(self, path: str) -> tuple[Part, str]:
+        name, _, variable = path.partition(".")
+        if name not in self.parts:
+            raise InputError(f"no component {name!r} in the system (it has {', '.join(self.parts)})")
+        self.parts[name].vr(variable, path)
+        return self.parts[name], variable
 
     def value(self, path: str) -> float:
         """The current value of ``component.variable``."""
-        name, variable = path.split(".", 1)
-        return self.components[name].get(variable)
+        part, variable = self._split(path)
+        return float(get_value(part.instance, variable))
 
     def set(self, path: str, value: Value) -> None:
         """Sets an unconnected input, e.g. ``vehicle.mu_fl``, between steps."""
-        name, variable = path.split(".", 1)
-        self._call(f"setting {path}", lambda: self.components[name].set(variable, value), name)
+        part, variable = self._split(path)
+        self._call(f"setting {path}", lambda: set_value(part.instance, variable, value, part.name), part.name)
+
+    def unit(self, path: str) -> str:
+        part, variable = self._split(path)
+        return self.models[part.name].unit(variable)
 
     def advance(self) -> None:
-        """One macro step of every component, in :data:`ORDER`."""
-        for name in ORDER:
-            component = self.components[name]
-
-            def step() -> None:
-                for input_name, source, output in self.inputs_of[name]:
-                    component.set(input_name, self.components[source].get(output))
-                component.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=self.step_size)
-
-            self._call(f"{name}.doStep", step, name)
+        """One macro step of every component, in signal-flow order."""
+        self.coupling.advance(self.time, self.step_size)
         self.time = round(self.time + self.step_size, 12)
 
     def run(
@@ -195,35 +275,40 @@ class Master:
         progress: bool = False,
     ) -> np.ndarray:
         """Steps to ``stop_time``; records ``record`` (``component.variable``) every
-        ``every`` macro steps. ``events`` is called before each step (e.g. to change the
-        road's friction mid-manoeuvre)."""
+        ``every`` macro steps (one ``fmi2GetReal`` and one ``fmi2GetBoolean`` per component).
+        ``events`` is called before each step (e.g. to change the road's friction)."""
         names = list(record)
-        rows = [[0.0] + [self.value(p) for p in names]]
+        reader = Recorder([self._split(p) for p in names])
+        rows = [reader.read(0.0)]
         steps = int(round(stop_time / self.step_size))
+        bar = Progress(steps) if progress else None
         for k in range(1, steps + 1):
             if events is not None:
                 events(self)
             self.advance()
             if k % every == 0 or k == steps:
-                rows.append([self.time] + [self.value(p) for p in names])
-            if progress and sys.stderr.isatty() and k % max(1, steps // 50) == 0:
-                done = k / steps
-                sys.stderr.write(f"\r  [{'#' * int(40 * done):<40}] {100 * done:5.1f} %")
-                sys.stderr.flush()
-        if progress and sys.stderr.isatty():
-            sys.stderr.write("\n")
+                rows.append(reader.read(self.time))
+            if bar is not None:
+                bar.update(k)
+        if bar is not None:
+            bar.done()
         dtype = [("time", float)] + [(p, float) for p in names]
-        return np.array([tuple(r) for r in rows], dtype=dtype)
+        return np.array(rows, dtype=dtype)
 
     def close(self) -> None:
-        """Terminates and frees every FMU and removes their unpacked folders."""
-        for component in self.components.values():
+        """Terminates and frees every instance and removes the unpacked folders."""
+        for part in self.parts.values():
             try:
-                component.fmu.terminate()
+                part.instance.fmu.terminate()
             except FMICallException:
                 pass
-            component.fmu.freeInstance()
-            shutil.rmtree(component.unzipdir, ignore_errors=True)
+        for importer in self._importers:
+            importer.close()
+        self._importers.clear()
+        self.parts.clear()
+        for folder in self._folders:
+            shutil.rmtree(folder, ignore_errors=True)
+        self._folders.clear()
 
     def __enter__(self) -> "Master":
         return self
@@ -232,9 +317,59 @@ class Master:
         self.close()
 
 
+class Recorder:
+    """Reads recorded variables of parts: one call per part and type."""
+
+    def __init__(self, columns: list[tuple[Part, str]]) -> None:
+        self.width = len(columns)
+        groups: dict[tuple[str, str], tuple[Part, list[int], list[int]]] = {}
+        for column, (part, variable) in enumerate(columns):
+            vr, kind = part.variables[variable]
+            if kind not in ("Real", "Boolean"):
+                raise InputError(f"{part.name}.{variable}: only Real and Boolean variables can be recorded")
+            _, vrs, where = groups.setdefault((part.name, kind), (part, [], []))
+            vrs.append(vr)
+            where.append(column)
+        self.plan = [(part, kind, _vr_array(vrs), where) for (_, kind), (part, vrs, where) in groups.items()]
+
+    def read(self, time: float) -> tuple[float, ...]:
+        row = [time] + [0.0] * self.width
+        for part, kind, vrs, where in self.plan:
+            calls, n = part.calls, len(vrs)
+            values: ctypes.Array = (ctypes.c_double * n)() if kind == "Real" else (ctypes.c_int * n)()
+            getter = calls.get_real if kind == "Real" else calls.get_boolean
+            status = getter(calls.component, vrs, n, values)
+            if status > _STATUS_WARNING:
+                part.fail(f"fmi2Get{kind}", status, time)
+            for column, value in zip(where, values):
+                row[1 + column] = float(value)
+        return tuple(row)
+
+
+class Progress:
+    """A progress bar on stderr when it is a terminal."""
+
+    def __init__(self, steps: int) -> None:
+        self.steps = steps
+        self.every = max(1, steps // 50)
+        self.shown = sys.stderr.isatty()
+
+    def update(self, k: int) -> None:
+        if self.shown and k % self.every == 0:
+            done = k / self.steps
+            sys.stderr.write(f"\r  [{'#' * int(40 * done):<40}] {100 * done:5.1f} %")
+            sys.stderr.flush()
+
+    def done(self) -> None:
+        if self.shown:
+            sys.stderr.write("\n")
+
+
 def connected_signals(system: SystemDescription) -> list[str]:
     """Every connected output, once, as ``component.connector``."""
-    seen: dict[str, None] = {}
-    for c in system.connections:
-        seen.setdefault(c.start, None)
-    return list(seen)
+    return list(dict.fromkeys(c.start for c in system.connections))
+
+
+def fmu_paths(system: SystemDescription, dist: Path) -> dict[str, Path]:
+    """``<dist>/<model identifier>.fmu`` for every component of ``system``."""
+    return {name: dist / f"{identifier}.fmu" for name, identifier in system.components.items()}

@@ -1,45 +1,64 @@
 """Scenarios of the whole car: a manoeuvre, a speed, a road of Table 4.3, a steering
-architecture and a 4WS mode, turned into FMU parameters and run by :class:`Master`."""
+architecture and a 4WS mode, checked and turned into FMU parameters by component.
+
+A course manoeuvre (the ISO 3888-1 double lane change) runs until the car's body has left
+the course: without an explicit duration, the run lasts the time to the course end at the
+target speed plus :data:`RUN_OUT`; a run that ends before the body is past the last cones
+is reported as not finished (:mod:`sbw4ws_sim.results`).
+"""
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass, replace
-from pathlib import Path
 
-import numpy as np
-
-from .master import Master, connected_signals
+from .course import course_end_x
+from .errors import InputError
 from .roads import road
-from .ssd import read_ssd
+from .ssv import Parameters
 
-REPO = Path(__file__).resolve().parents[1]
-SSD = REPO / "modelDescription" / "SbwVehicle.ssd"
-DIST = REPO / "dist"
 WHEELS = ["fl", "fr", "rl", "rr"]
 
 #: Enumeration values of the FMUs' parameters (their XML TypeDefinitions).
 MANEUVERS = {"StepSteer": 1, "Sine": 2, "SineWithDwell": 3, "DoubleLaneChange": 4, "ConstantRadius": 5, "Straight": 6}
 ARCHITECTURES = {"Mechanical": 1, "SteerByWire": 2}
 MODES = {"FrontOnly": 1, "Horiuchi": 2, "HoriuchiGuard": 3}
+#: Manoeuvres on a course of finite length, run until the course is done.
+COURSE_MANEUVERS = frozenset({"DoubleLaneChange"})
+#: Manoeuvres whose steering follows a path (a path error means something for them).
+CLOSED_LOOP_MANEUVERS = frozenset({"DoubleLaneChange", "ConstantRadius"})
 
-#: Signals recorded besides the connected ones.
-EXTRA = [
-    "vehicle.vy", "vehicle.beta", "vehicle.ay", "vehicle.roll",
-    "driver.theta1_target", "driver.lateral_error", "driver.cone_hit",
-    "sbw.T_m1", "sbw.T_m2",
-] + [f"fourws.guard_{w}" for w in WHEELS]
+#: Speeds a scenario accepts [km/h].
+SPEED_RANGE = (0.0, 300.0)
+#: Longest run [s].
+MAX_DURATION = 3600.0
+#: Time after the course end at the target speed that a course run goes on [s].
+RUN_OUT = 1.0
+#: Length of a run that is not on a course, when no duration is given [s].
+DEFAULT_DURATION = 10.0
+
+
+def _finite(value: float, what: str) -> float:
+    if not math.isfinite(value):
+        raise InputError(f"{what} must be a finite number, got {value}")
+    return value
 
 
 @dataclass(frozen=True)
 class Scenario:
-    """One run of the whole car. ``amplitude_deg`` is the road-wheel amplitude of the
-    open-loop manoeuvres (the Driver's default when None); ``mu_change`` switches every
+    """One run of the whole car.
+
+    ``amplitude_deg`` is the road-wheel amplitude of the open-loop manoeuvres (the Driver's
+    default when None); ``duration`` is the simulated time [s] (None: the course's time for
+    a course manoeuvre, else :data:`DEFAULT_DURATION`); ``mu_change`` switches every
     wheel's friction to a new value at a time, e.g. ``(2.0, 0.2)``. ``preview_time`` is the
     driver's preview: 0.7 s rather than the Driver FMU's 0.6 s (tuned on an ideal
     steering), because the steering chain (LQG and steer-by-wire between the hand wheel
-    and the road wheels) adds lag; with 0.6 s the 2WS car touches a cone at 60 km/h."""
+    and the road wheels) adds lag; with 0.6 s the 2WS car touches a cone at 60 km/h.
+
+    ``overrides`` are further FMU parameters as ``(component, parameter, value)``
+    triples, e.g. ``overrides=(("vehicle", "m", 2000.0), ("driver", "preview_time", 0.8))``;
+    they win over the scenario's own values and over the car's ties."""
 
     maneuver: str = "DoubleLaneChange"
     speed_kmh: float = 60.0
@@ -47,21 +66,61 @@ class Scenario:
     architecture: str = "SteerByWire"
     mode: str = "HoriuchiGuard"
     amplitude_deg: float | None = None
-    duration: float = 10.0
+    duration: float | None = None
     mu_change: tuple[float, float] | None = None
     preview_time: float = 0.7
-    #: Extra FMU parameters by component, e.g. ``{"driver": {"preview_time": 0.8}}``.
-    overrides: tuple[tuple[str, str, float], ...] = ()
+    overrides: tuple[tuple[str, str, float | int | bool], ...] = ()
 
     @property
     def label(self) -> str:
+        """A file-name-safe name of the run."""
         return f"{self.maneuver}_{self.speed_kmh:g}kmh_{self.road}_{self.architecture}_{self.mode}"
 
-    def parameters(self) -> dict[str, dict[str, float | int | bool]]:
-        """The FMU parameters of this scenario, by component."""
-        for table, key in ((MANEUVERS, self.maneuver), (ARCHITECTURES, self.architecture), (MODES, self.mode)):
+    @property
+    def is_course(self) -> bool:
+        return self.maneuver in COURSE_MANEUVERS
+
+    @property
+    def starts_from_rest(self) -> bool:
+        """Speed 0 with a rising speed ramp of the driver (``driver.v_ramp`` > 0)."""
+        ramps = [float(v) for c, n, v in self.overrides if (c, n) == ("driver", "v_ramp")]
+        return self.speed_kmh == 0.0 and bool(ramps) and ramps[-1] > 0.0
+
+    @property
+    def is_closed_loop(self) -> bool:
+        return self.maneuver in CLOSED_LOOP_MANEUVERS
+
+    def check(self) -> None:
+        """An InputError for the first value a run cannot use."""
+        for what, table, key in (("maneuver", MANEUVERS, self.maneuver), ("architecture", ARCHITECTURES, self.architecture), ("mode", MODES, self.mode)):
             if key not in table:
-                raise ValueError(f"unknown {key!r}; choose one of {', '.join(table)}")
+                raise InputError(f"unknown {what} {key!r}; choose one of {', '.join(table)}")
+        road(self.road)
+        low, high = SPEED_RANGE
+        if not low < _finite(self.speed_kmh, "the speed") <= high and not self.starts_from_rest:
+            raise InputError(
+                f"the speed must be above {low:g} and at most {high:g} km/h, got {self.speed_kmh:g} km/h "
+                "(to start from rest, give the driver a speed ramp: --set driver.v_ramp=2)"
+            )
+        if self.starts_from_rest and self.is_course and self.duration is None:
+            raise InputError("a course started from rest needs an explicit duration")
+        if self.duration is not None and not 0.0 < _finite(self.duration, "the duration") <= MAX_DURATION:
+            raise InputError(f"the duration must be above 0 and at most {MAX_DURATION:g} s, got {self.duration:g} s")
+        if self.amplitude_deg is not None:
+            _finite(self.amplitude_deg, "the amplitude")
+        if self.mu_change is not None:
+            at, mu = self.mu_change
+            if not 0.0 <= _finite(at, "the friction change time") or not 0.0 <= _finite(mu, "the new friction") <= 2.0:
+                raise InputError(f"the friction change needs a time >= 0 and a friction in [0, 2], got {at:g} s, {mu:g}")
+        _finite(self.preview_time, "the preview time")
+        for override in self.overrides:
+            if len(override) != 3 or not all(isinstance(part, str) for part in override[:2]):
+                raise InputError(f"an override is (component, parameter, value), got {override!r}")
+
+    def parameters(self) -> Parameters:
+        """The FMU parameters of this scenario by component, overrides included (the car's
+        ties are applied later, by the runner)."""
+        self.check()
         mu = road(self.road).mu
         speed = self.speed_kmh / 3.6
         driver: dict[str, float | int | bool] = {
@@ -72,7 +131,7 @@ class Scenario:
         if self.amplitude_deg is not None:
             driver["amplitude"] = math.radians(self.amplitude_deg)
         architecture = ARCHITECTURES[self.architecture]
-        parameters: dict[str, dict[str, float | int | bool]] = {
+        parameters: Parameters = {
             "driver": driver,
             "sbw": {"architecture": architecture},
             "lqg": {"architecture": architecture},
@@ -83,49 +142,18 @@ class Scenario:
             parameters.setdefault(component, {})[name] = value
         return parameters
 
-
-@dataclass
-class Result:
-    scenario: Scenario
-    data: np.ndarray
-
-    def summary(self) -> dict[str, float]:
-        """Peak sideslip [deg], peak yaw rate [deg/s], peak lateral acceleration [m/s2],
-        cones hit (0/1), largest path error [m]."""
-        d = self.data
-        return {
-            "peak sideslip [deg]": float(np.degrees(np.max(np.abs(d["vehicle.beta"])))),
-            "peak yaw rate [deg/s]": float(np.degrees(np.max(np.abs(d["vehicle.yaw_rate"])))),
-            "peak ay [m/s2]": float(np.max(np.abs(d["vehicle.ay"]))),
-            "cones hit": float(np.max(d["driver.cone_hit"])),
-            "path error [m]": float(np.max(np.abs(d["driver.lateral_error"]))),
-        }
-
-    def write_csv(self, path: Path) -> None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with path.open("w", newline="") as f:
-            writer = csv.writer(f)
-            writer.writerow(self.data.dtype.names)
-            writer.writerows(self.data.tolist())
-
-
-def run(scenario: Scenario, dist: Path = DIST, step: float = 1e-3, every: int = 10, progress: bool = False) -> Result:
-    """Runs ``scenario`` with the FMUs of ``dist`` and records every connected signal."""
-    system = read_ssd(SSD)
-    record = list(dict.fromkeys(connected_signals(system) + EXTRA))
-    events = None
-    if scenario.mu_change is not None:
-        at, mu = scenario.mu_change
-
-        def events(master: Master) -> None:
-            if abs(master.time - at) < 0.5 * master.step_size:
-                for w in WHEELS:
-                    master.set(f"vehicle.mu_{w}", mu)
-                master.set("fourws.mu", mu)
-
-    with Master(system, dist, scenario.parameters(), step) as master:
-        data = master.run(scenario.duration, record, every=every, events=events, progress=progress)
-    return Result(scenario, data)
+    def stop_time(self, parameter: dict[str, float]) -> float:
+        """The simulated time of this run; ``parameter`` maps ``component.parameter`` to
+        the value the run uses (for the course's position and the car's length)."""
+        if self.duration is not None:
+            return self.duration
+        if not self.is_course:
+            return DEFAULT_DURATION
+        distance = course_end_x(parameter) - parameter.get("vehicle.x0", 0.0)
+        time = math.ceil(10.0 * (distance / (self.speed_kmh / 3.6) + RUN_OUT)) / 10.0
+        if time > MAX_DURATION:
+            raise InputError(f"the course takes {time:g} s at {self.speed_kmh:g} km/h, more than the {MAX_DURATION:g} s a run may last")
+        return time
 
 
 def default_set() -> list[Scenario]:

@@ -44,9 +44,8 @@ import pytest
 
 from conftest import REPO_ROOT
 
-sys.path.insert(0, str(REPO_ROOT))
 
-from sbw4ws_sim.scenarios import Scenario, run  # noqa: E402
+from sbw4ws_sim import Scenario, run
 
 SPEED_KMH = 72.0
 AMPLITUDE_DEG = 1.5

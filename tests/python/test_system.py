@@ -3,7 +3,6 @@ dist/SbwVehicle.ssp), fmpy's simulate_ssp on it, and the project's master (sbw4w
 
 from __future__ import annotations
 
-import sys
 import zipfile
 from pathlib import Path
 
@@ -14,12 +13,10 @@ from fmpy.ssp.simulation import simulate_ssp
 
 from conftest import REPO_ROOT
 
-sys.path.insert(0, str(REPO_ROOT))
-
-from sbw4ws_sim.master import Master, SimulationError  # noqa: E402
-from sbw4ws_sim.roads import ROADS, road  # noqa: E402
-from sbw4ws_sim.scenarios import Scenario, run  # noqa: E402
-from sbw4ws_sim.ssd import read_ssd  # noqa: E402
+from sbw4ws_sim import InputError, Scenario, SimulationError, run
+from sbw4ws_sim.master import Master, fmu_paths
+from sbw4ws_sim.roads import ROADS, road
+from sbw4ws_sim.ssd import read_ssd
 
 SSD = REPO_ROOT / "modelDescription" / "SbwVehicle.ssd"
 SSP = REPO_ROOT / "dist" / "SbwVehicle.ssp"
@@ -61,13 +58,18 @@ def test_the_master_runs_a_step_steer_with_the_chain_following_the_driver() -> N
     target = d["driver.theta1_target"][late] / 20.0
     assert np.allclose(d["sbw.delta_f"][late], target, rtol=0.1)
     assert d["vehicle.yaw_rate"][late].min() > 0.05  # a left step steer turns left
-    assert r.summary()["cones hit"] == 0.0
+    assert r.summary()["cones hit"] is None  # no course, no cones
 
 
 def test_a_refused_parameter_stops_the_run_with_the_fmu_message() -> None:
-    with pytest.raises((SimulationError, ValueError)) as info:
+    with pytest.raises(SimulationError) as info:
+        run(Scenario(road="ice", duration=0.1, maneuver="Straight", overrides=(("vehicle", "Iz", -5.0),)))
+    assert "Iz" in str(info.value)
+
+
+def test_a_negative_speed_is_refused_before_any_fmu_is_loaded() -> None:
+    with pytest.raises(InputError, match="speed"):
         run(Scenario(road="ice", duration=0.1, maneuver="Straight", speed_kmh=-10))
-    assert "v_target" in str(info.value) or "vx0" in str(info.value)
 
 
 def test_road_presets_lie_inside_their_range() -> None:
@@ -79,7 +81,9 @@ def test_road_presets_lie_inside_their_range() -> None:
 
 def test_the_lane_change_at_60_kmh_on_dry_asphalt_hits_no_cone_in_any_mode() -> None:
     for mode in ["FrontOnly", "Horiuchi", "HoriuchiGuard"]:
-        summary = run(Scenario(mode=mode, duration=9.0)).summary()
+        result = run(Scenario(mode=mode))
+        summary = result.summary()
+        assert result.finished, result.note
         assert summary["cones hit"] == 0.0, (mode, summary)
         assert summary["path error [m]"] < 0.5, (mode, summary)
 
@@ -124,7 +128,7 @@ def test_simulate_ssp_and_the_master_agree_within_their_coupling_difference() ->
     names = ["vehicle.yaw_rate", "vehicle.y", "sbw.delta_f"]
     ssp = simulate_ssp(str(SSP), stop_time=3.0, step_size=h)
     system = read_ssd(SSD)
-    with Master(system, REPO_ROOT / "dist", {}, h) as master:
+    with Master(system, fmu_paths(system, REPO_ROOT / "dist"), {}, h) as master:
         ours = master.run(3.0, names, every=1)
     n = min(len(ssp), len(ours) - 1)
     for name in names:

@@ -1,0 +1,91 @@
+"""Opening one ``.fmu`` file for a component, with the checks a user's mistake needs: the
+file exists, is a complete zip archive with a readable ``modelDescription.xml`` (FMI 2.0
+section 2.3), describes the model the system expects (model name and Co-Simulation model
+identifier, so a ``SteerByWire.fmu`` copied over ``Driver.fmu`` is refused before it is
+loaded) and has every connector the system wires.
+
+Also the facts about a model the master needs: variable types, units, start values, and
+which outputs are sampled commands (discrete variability).
+"""
+
+from __future__ import annotations
+
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from fmpy import read_model_description
+from fmpy.model_description import ModelDescription
+
+from .errors import InputError
+
+
+@dataclass(frozen=True)
+class Model:
+    """The checked description of one FMU file."""
+
+    path: Path
+    md: ModelDescription
+
+    @property
+    def variables(self) -> dict[str, tuple[int, str]]:
+        """Name -> (value reference, type); enumerations are ``"Integer"``."""
+        return {v.name: (v.valueReference, "Integer" if v.type == "Enumeration" else v.type) for v in self.md.modelVariables}
+
+    def unit(self, name: str) -> str:
+        """The variable's unit (its own or its declared type's), ``""`` if none."""
+        for v in self.md.modelVariables:
+            if v.name == name:
+                unit = v.unit or (v.declaredType.unit if v.declaredType is not None else None)
+                return unit or ""
+        return ""
+
+    def starts(self) -> dict[str, float]:
+        """Start values of the parameters, as numbers."""
+        out: dict[str, float] = {}
+        for v in self.md.modelVariables:
+            if v.causality == "parameter" and v.start is not None and v.type != "String":
+                out[v.name] = float(v.start in ("true", True)) if v.type == "Boolean" else float(v.start)
+        return out
+
+    def discrete_outputs(self) -> set[str]:
+        """Outputs of discrete variability: a sampled controller's commands, held between
+        its samples (FMI 2.0 section 2.2.7)."""
+        return {v.name for v in self.md.modelVariables if v.causality == "output" and v.variability == "discrete"}
+
+
+def open_model(path: Path, model_name: str | None = None) -> Model:
+    """Reads and checks ``path``; ``model_name`` is the model the caller expects in it."""
+    if not path.is_file():
+        raise InputError(f"{path} is missing (a checkout builds it with `make fmus`)")
+    if not zipfile.is_zipfile(path):
+        raise InputError(f"{path} is not a complete FMU archive (truncated or not a zip file)")
+    try:
+        with zipfile.ZipFile(path) as archive:
+            bad = archive.testzip()
+        if bad is not None:
+            raise InputError(f"{path} is damaged: its entry {bad} fails the CRC check")
+        md = read_model_description(str(path), validate=False)
+    except (zipfile.BadZipFile, OSError, EOFError) as error:
+        raise InputError(f"{path} is not a complete FMU archive ({error})") from None
+    except InputError:
+        raise
+    except Exception as error:  # noqa: BLE001 - fmpy raises bare Exceptions for bad XML
+        raise InputError(f"{path}: unreadable modelDescription.xml ({error})") from None
+    if md.coSimulation is None:
+        raise InputError(f"{path} has no Co-Simulation interface")
+    if model_name is not None and (md.modelName != model_name or md.coSimulation.modelIdentifier != model_name):
+        raise InputError(
+            f"{path} holds the model {md.modelName!r} (identifier {md.coSimulation.modelIdentifier!r}, "
+            f"GUID {md.guid}), not {model_name!r}: was another FMU copied over it?"
+        )
+    return Model(path, md)
+
+
+def check_connectors(model: Model, component: str, connectors: dict[str, str]) -> None:
+    """Every connector of the system's ``component`` exists in ``model`` with its kind."""
+    causality = {v.name: v.causality for v in model.md.modelVariables}
+    for name, kind in connectors.items():
+        if causality.get(name) != kind:
+            found = causality.get(name, "no such variable")
+            raise InputError(f"{model.path}: the system wires {component}.{name} as {kind}, the FMU has {found}")

@@ -1,0 +1,52 @@
+"""The stepping order of a Gauss–Seidel master, derived from the system's signal flow.
+
+Rule (applied to the SSD's connections and the variability of the FMUs' outputs):
+
+1. A connection from an output of discrete variability (a sampled controller's command,
+   held between its samples) orders its source before its target: the target integrates
+   the macro step under the command sampled in it. A continuous output (a plant's motion,
+   a tyre force) orders nothing: its consumers read it as the last step left it.
+2. Among the components whose sources of rule 1 have all been placed, the next is the one
+   with the most connections from components already placed (it reads their new values);
+   then the one with the fewest connections from components not yet placed (its stale
+   inputs are the fewest); then the first in the SSD.
+3. A cycle of rule-1 connections (controllers commanding each other in a ring) has no
+   order: an error naming the components.
+
+For the steer-by-wire car this gives lqg, driver, sbw, fourws, vehicle: the two sampled
+controllers that read the plants act on the state at ``t`` (they are independent of each
+other, so their mutual order does not change a bit), the steering moves under their new
+torque and voltages, the 4WS controller reads the new road-wheel angle, and the vehicle
+moves last under the new steer angles and wheel torques.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+from .errors import InputError
+from .ssd import SystemDescription
+
+
+def signal_flow_order(system: SystemDescription, commands: Mapping[str, set[str]]) -> list[str]:
+    """The components of ``system`` in stepping order; ``commands[c]`` are the outputs of
+    ``c`` of discrete variability."""
+    names = list(system.components)
+    must_follow: dict[str, set[str]] = {n: set() for n in names}
+    for c in system.connections:
+        if c.start_connector in commands.get(c.start_element, set()) and c.start_element != c.end_element:
+            must_follow[c.end_element].add(c.start_element)
+    placed: list[str] = []
+    while len(placed) < len(names):
+        ready = [n for n in names if n not in placed and must_follow[n] <= set(placed)]
+        if not ready:
+            loop = sorted(n for n in names if n not in placed)
+            raise InputError(f"{system.name}: the sampled commands of {', '.join(loop)} form a ring, which has no stepping order")
+
+        def rank(name: str) -> tuple[int, int, int]:
+            inputs = [c.start_element for c in system.connections if c.end_element == name]
+            fresh = sum(source in placed for source in inputs)
+            return (-fresh, len(inputs) - fresh, names.index(name))
+
+        placed.append(min(ready, key=rank))
+    return placed

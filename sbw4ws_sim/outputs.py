@@ -1,0 +1,63 @@
+"""The output folder of a command: checked before any run, written all or nothing.
+
+Each file is first written under a hidden temporary name in the folder; :meth:`commit`
+renames them all once every run has completed. Leaving the ``with`` block without a commit
+(an error, Ctrl-C) removes the temporary files, so the folder never holds a partial set
+that looks complete.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Callable
+
+from .errors import InputError
+from .results import Result
+
+
+class OutputFolder:
+    """``folder``, created if needed and checked to be writable at construction."""
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            with tempfile.NamedTemporaryFile(dir=folder, prefix=".sbw4ws-check-"):
+                pass
+        except OSError as error:
+            raise InputError(f"--out {folder}: cannot write there ({error.strerror or error})") from None
+        self.staged: list[tuple[Path, Path]] = []
+        self.committed: list[str] = []
+
+    def stage(self, name: str, write: Callable[[Path], None]) -> None:
+        """Calls ``write(path)`` with the temporary path of ``name``."""
+        handle, temporary = tempfile.mkstemp(dir=self.folder, prefix=f".{name}.", suffix=".partial")
+        os.close(handle)
+        self.staged.append((Path(temporary), self.folder / name))
+        try:
+            write(Path(temporary))
+        except OSError as error:
+            raise InputError(f"--out {self.folder}: writing {name} failed ({error.strerror or error})") from None
+
+    def stage_csv(self, result: Result, name: str) -> None:
+        self.stage(name, result.write_csv)
+
+    def commit(self) -> None:
+        """Renames every staged file to its name."""
+        mask = os.umask(0)
+        os.umask(mask)
+        for temporary, final in self.staged:
+            os.chmod(temporary, 0o666 & ~mask)
+            os.replace(temporary, final)
+            self.committed.append(final.name)
+        self.staged.clear()
+
+    def __enter__(self) -> "OutputFolder":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for temporary, _ in self.staged:
+            temporary.unlink(missing_ok=True)
+        self.staged.clear()

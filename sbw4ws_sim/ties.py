@@ -1,0 +1,146 @@
+"""One car definition: the ties of ``SbwVehicle.ties`` (the same file the whole-car FMU is
+built from) say which component parameters follow which others, e.g. the 4WS controller's
+mass follows the vehicle's and the driver's wheelbase is the vehicle's ``lf + lr``.
+
+Format: one tie a line, ``target = expression``; ``#`` starts a comment. The target is a
+``component.parameter``; the expression is arithmetic (``+ - * /``, parentheses, numbers)
+over ``component.parameter`` names. The ties are applied in file order, so a tie may use a
+parameter another tie set above it.
+
+An explicit value of a tied parameter (a scenario override, ``--set``, ``--params``) wins
+over its tie; :func:`apply_ties` says which ties were overridden so the output can show it.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+from .errors import InputError
+from .ssv import Parameters, Value
+
+_OPERATORS = {ast.Add: float.__add__, ast.Sub: float.__sub__, ast.Mult: float.__mul__, ast.Div: float.__truediv__}
+
+
+@dataclass(frozen=True)
+class Tie:
+    """``target`` follows ``expression``, which reads the parameters ``sources``."""
+
+    target: str
+    expression: str
+    sources: tuple[str, ...]
+    tree: ast.expr
+
+
+@dataclass(frozen=True)
+class TiedValue:
+    """The outcome of one tie for a run: its value, or the explicit value that won."""
+
+    tie: Tie
+    value: float
+    overridden: bool
+
+    def describe(self) -> str:
+        if self.overridden:
+            return f"{self.tie.target} = {self.value:g} (set explicitly; its tie {self.tie.expression} is not applied)"
+        return f"{self.tie.target} = {self.value:g} (follows {self.tie.expression})"
+
+
+def _names(tree: ast.AST, where: str) -> list[str]:
+    """The ``component.parameter`` names of an expression; rejects anything but arithmetic."""
+    names: list[str] = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute):
+            if not isinstance(node.value, ast.Name):
+                raise InputError(f"{where}: {ast.unparse(node)} is not a component.parameter name")
+            names.append(f"{node.value.id}.{node.attr}")
+        elif isinstance(node, ast.Name):
+            continue
+        elif isinstance(node, ast.Constant):
+            if not isinstance(node.value, (int, float)) or isinstance(node.value, bool):
+                raise InputError(f"{where}: {node.value!r} is not a number")
+        elif not isinstance(node, (ast.Expression, ast.BinOp, ast.UnaryOp, ast.Load, ast.USub, ast.UAdd, *_OPERATORS)):
+            raise InputError(f"{where}: only + - * / of numbers and component.parameter names are allowed")
+    bare = [n for n in ast.walk(tree) if isinstance(n, ast.Name)]
+    attributes = {id(n.value) for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
+    for node in bare:
+        if id(node) not in attributes:
+            raise InputError(f"{where}: {node.id!r} is not a component.parameter name")
+    return list(dict.fromkeys(names))
+
+
+def parse_ties(text: str, where: str) -> list[Tie]:
+    """The ties of a ``.ties`` document; ``where`` names it in errors."""
+    ties: list[Tie] = []
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        at = f"{where}:{number}"
+        target, equals, expression = (part.strip() for part in line.partition("="))
+        component, dot, parameter = target.partition(".")
+        if not equals or not dot or not component.isidentifier() or not parameter.isidentifier():
+            raise InputError(f"{at}: expected 'component.parameter = expression', got {raw.strip()!r}")
+        try:
+            tree = ast.parse(expression, mode="eval").body
+        except SyntaxError:
+            raise InputError(f"{at}: {expression!r} is not an arithmetic expression") from None
+        ties.append(Tie(target, expression, tuple(_names(tree, at)), tree))
+    return ties
+
+
+def read_ties(path: Path) -> list[Tie]:
+    try:
+        text = path.read_text()
+    except OSError as error:
+        raise InputError(f"{path}: cannot read the car's ties ({error.strerror})") from None
+    return parse_ties(text, str(path))
+
+
+def _evaluate(node: ast.expr, values: Mapping[str, float], tie: Tie) -> float:
+    if isinstance(node, ast.Constant):
+        return float(node.value)
+    if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name):
+        name = f"{node.value.id}.{node.attr}"
+        if name not in values:
+            raise InputError(f"tie {tie.target} = {tie.expression}: the system has no parameter {name}")
+        return float(values[name])
+    if isinstance(node, ast.UnaryOp):
+        operand = _evaluate(node.operand, values, tie)
+        return -operand if isinstance(node.op, ast.USub) else operand
+    if isinstance(node, ast.BinOp):
+        left, right = _evaluate(node.left, values, tie), _evaluate(node.right, values, tie)
+        try:
+            return _OPERATORS[type(node.op)](left, right)
+        except ZeroDivisionError:
+            raise InputError(f"tie {tie.target} = {tie.expression}: division by zero") from None
+    raise InputError(f"tie {tie.target} = {tie.expression}: cannot evaluate {ast.unparse(node)}")
+
+
+def apply_ties(
+    ties: list[Tie], explicit: Parameters, defaults: Mapping[str, Value]
+) -> tuple[Parameters, list[TiedValue]]:
+    """``explicit`` plus the value of every tie whose target was not given explicitly.
+    ``defaults`` (``component.parameter`` -> start value) fills what a tie reads and
+    nobody set. Returns the parameters and the outcome of each tie."""
+    values: dict[str, float] = {k: float(v) for k, v in defaults.items()}
+    for component, group in explicit.items():
+        for name, value in group.items():
+            values[f"{component}.{name}"] = float(value)
+    out: Parameters = {c: dict(group) for c, group in explicit.items()}
+    outcomes: list[TiedValue] = []
+    for tie in ties:
+        component, parameter = tie.target.split(".", 1)
+        if parameter in explicit.get(component, {}):
+            outcomes.append(TiedValue(tie, float(explicit[component][parameter]), True))
+            continue
+        value = _evaluate(tie.tree, values, tie)
+        if not math.isfinite(value):
+            raise InputError(f"tie {tie.target} = {tie.expression} gives {value}")
+        values[tie.target] = value
+        out.setdefault(component, {})[parameter] = value
+        outcomes.append(TiedValue(tie, value, False))
+    return out, outcomes
