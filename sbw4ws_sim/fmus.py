@@ -61,10 +61,6 @@ def open_model(path: Path, model_name: str | None = None) -> Model:
     if not zipfile.is_zipfile(path):
         raise InputError(f"{path} is not a complete FMU archive (truncated or not a zip file)")
     try:
-        with zipfile.ZipFile(path) as archive:
-            bad = archive.testzip()
-        if bad is not None:
-            raise InputError(f"{path} is damaged: its entry {bad} fails the CRC check")
         md = read_model_description(str(path), validate=False)
     except (zipfile.BadZipFile, OSError, EOFError) as error:
         raise InputError(f"{path} is not a complete FMU archive ({error})") from None

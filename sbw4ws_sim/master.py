@@ -38,18 +38,28 @@ from .ssd import SystemDescription
 from .ssv import Parameters, Value
 
 _STATUS_WARNING = 1
+#: fmi2True, for ``noSetFMUStatePriorToCurrentPoint``
+_TRUE = ctypes.c_int(1)
 
 
 class _Calls:
-    """The raw FMI 2.0 functions of one instance (fmpy's ctypes prototypes, no wrapper)."""
+    """The FMI 2.0 functions of one instance for the hot loop, called without ctypes
+    argument conversion: a second handle on the FMU's already loaded library, whose
+    functions have no ``argtypes``, so every argument is passed as the ctypes object it is
+    (``c_void_p`` instance, ``c_uint``/``c_double`` arrays, ``c_size_t``, ``c_double``,
+    ``c_int``), matching the C prototypes of ``fmi2Functions.h``. Each call costs about
+    half of fmpy's checked prototype."""
 
     def __init__(self, instance: Instance) -> None:
-        functions = instance.fmu._functions
-        self.component = instance.fmu.component
-        self.get_real = functions["fmi2GetReal"]
-        self.set_real = functions["fmi2SetReal"]
-        self.get_boolean = functions["fmi2GetBoolean"]
-        self.do_step = functions["fmi2DoStep"]
+        loaded = instance.fmu.dll
+        library = ctypes.CDLL(loaded._name, handle=loaded._handle)
+        self.component = ctypes.c_void_p(instance.fmu.component)
+        self.get_real = library.fmi2GetReal
+        self.set_real = library.fmi2SetReal
+        self.get_boolean = library.fmi2GetBoolean
+        self.do_step = library.fmi2DoStep
+        for function in (self.get_real, self.set_real, self.get_boolean, self.do_step):
+            function.restype = ctypes.c_int
 
 
 def _vr_array(vrs: list[int]) -> ctypes.Array[ctypes.c_uint]:
@@ -90,22 +100,22 @@ class Part:
     def read_outputs(self, time: float) -> None:
         """Copies the connected outputs into the bus (one ``fmi2GetReal``)."""
         calls = self.calls
-        status = calls.get_real(calls.component, self.output_vrs, len(self.output_vrs), self.output_slot)
+        status = calls.get_real(calls.component, self.output_vrs, ctypes.c_size_t(len(self.output_vrs)), self.output_slot)
         if status > _STATUS_WARNING:
             self.fail("fmi2GetReal", status, time)
 
     def pull(self, bus: np.ndarray, time: float) -> None:
         """Sets the connected inputs from the bus (one ``fmi2SetReal``)."""
         if len(self.input_vrs):
-            np.take(bus, self.input_index, out=self.input_values)
+            bus.take(self.input_index, out=self.input_values)
             calls = self.calls
-            status = calls.set_real(calls.component, self.input_vrs, len(self.input_vrs), self.input_pointer)
+            status = calls.set_real(calls.component, self.input_vrs, ctypes.c_size_t(len(self.input_vrs)), self.input_pointer)
             if status > _STATUS_WARNING:
                 self.fail("fmi2SetReal", status, time)
 
     def do_step(self, time: float, h: float) -> None:
         calls = self.calls
-        status = calls.do_step(calls.component, time, h, 1)
+        status = calls.do_step(calls.component, ctypes.c_double(time), ctypes.c_double(h), _TRUE)
         if status > _STATUS_WARNING:
             self.fail("fmi2DoStep", status, time)
 
@@ -149,6 +159,12 @@ class Coupling:
             p.input_index = np.array([offsets[s] + outputs[s].index(o) for s, o, _ in mine], dtype=np.intp)
             p.input_values = np.zeros(len(mine))
             p.input_pointer = _pointer(p.input_values)
+        self._plan = [
+            (p, p.calls.component, p.calls.set_real, p.input_vrs, ctypes.c_size_t(len(p.input_vrs)) if len(p.input_vrs) else None,
+             p.input_pointer, p.input_index, p.input_values, p.calls.do_step, p.calls.get_real, p.output_vrs,
+             ctypes.c_size_t(len(p.output_vrs)), p.output_slot)
+            for p in parts
+        ]  # fmt: skip
 
     def pull_ready(self, part: Part, ready: set[str], time: float) -> None:
         """Sets the inputs of ``part`` whose sources are in ``ready`` (initialization)."""
@@ -160,13 +176,28 @@ class Coupling:
     def advance(self, time: float, h: float, external: Callable[[Part], None] | None = None) -> None:
         """One macro step of every part from ``time``; ``external(part)`` may set further
         inputs after the connected ones and before the part's step."""
-        bus = self.bus
-        for part in self.parts:
-            part.pull(bus, time)
-            if external is not None:
+        if external is not None:
+            for part in self.parts:
+                part.pull(self.bus, time)
                 external(part)
-            part.do_step(time, h)
-            part.read_outputs(time)
+                part.do_step(time, h)
+                part.read_outputs(time)
+            return
+        # the hot loop: the raw calls of each part, unpacked once (about 1 us per call)
+        take = self.bus.take
+        step = ctypes.c_double(h)
+        for part, component, set_real, inputs, n_in, pointer, index, values, do_step, get_real, outputs, n_out, slot in self._plan:
+            if n_in is not None:
+                take(index, out=values)
+                status = set_real(component, inputs, n_in, pointer)
+                if status > _STATUS_WARNING:
+                    part.fail("fmi2SetReal", status, time)
+            status = do_step(component, ctypes.c_double(time), step, _TRUE)
+            if status > _STATUS_WARNING:
+                part.fail("fmi2DoStep", status, time)
+            status = get_real(component, outputs, n_out, slot)
+            if status > _STATUS_WARNING:
+                part.fail("fmi2GetReal", status, time)
 
 
 class Master:
@@ -338,7 +369,7 @@ class Recorder:
             calls, n = part.calls, len(vrs)
             values: ctypes.Array = (ctypes.c_double * n)() if kind == "Real" else (ctypes.c_int * n)()
             getter = calls.get_real if kind == "Real" else calls.get_boolean
-            status = getter(calls.component, vrs, n, values)
+            status = getter(calls.component, vrs, ctypes.c_size_t(n), values)
             if status > _STATUS_WARNING:
                 part.fail(f"fmi2Get{kind}", status, time)
             for column, value in zip(where, values):
