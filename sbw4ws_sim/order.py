@@ -7,17 +7,17 @@ Rule (applied to the SSD's connections and the variability of the FMUs' outputs)
    the macro step under the command sampled in it. A continuous output (a plant's motion,
    a tyre force) orders nothing: its consumers read it as the last step left it.
 2. Among the components whose sources of rule 1 have all been placed, the next is the one
-   with the most connections from components already placed (it reads their new values);
-   then the one with the fewest connections from components not yet placed (its stale
-   inputs are the fewest); then the first in the SSD.
+   with the most connections from components already placed (it reads their new values),
+   then the first in the SSD.
 3. A cycle of rule-1 connections (controllers commanding each other in a ring) has no
    order: an error naming the components.
 
-For the steer-by-wire car this gives lqg, driver, sbw, fourws, vehicle: the two sampled
-controllers that read the plants act on the state at ``t`` (they are independent of each
-other, so their mutual order does not change a bit), the steering moves under their new
-torque and voltages, the 4WS controller reads the new road-wheel angle, and the vehicle
-moves last under the new steer angles and wheel torques.
+For the steer-by-wire car this gives driver, lqg, sbw, fourws, vehicle: the driver and the
+LQG controller act on the plants' state at ``t`` (neither reads the other, so their mutual
+order does not change a bit), the steering moves under their new torque and voltages, the
+4WS controller reads the new road-wheel angle, and the vehicle moves last under the new
+steer angles and wheel torques. ``SbwVehicle.ssd`` lists its elements in this order, which
+the whole-car FMU steps in; a test checks that the two agree.
 """
 
 from __future__ import annotations
@@ -43,10 +43,9 @@ def signal_flow_order(system: SystemDescription, commands: Mapping[str, set[str]
             loop = sorted(n for n in names if n not in placed)
             raise InputError(f"{system.name}: the sampled commands of {', '.join(loop)} form a ring, which has no stepping order")
 
-        def rank(name: str) -> tuple[int, int, int]:
-            inputs = [c.start_element for c in system.connections if c.end_element == name]
-            fresh = sum(source in placed for source in inputs)
-            return (-fresh, len(inputs) - fresh, names.index(name))
+        def rank(name: str) -> tuple[int, int]:
+            fresh = sum(c.start_element in placed for c in system.connections if c.end_element == name)
+            return (-fresh, names.index(name))
 
         placed.append(min(ready, key=rank))
     return placed
