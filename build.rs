@@ -14,6 +14,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+#[path = "build/sbw_vehicle.rs"]
+mod sbw_vehicle;
+
 fn main() {
     let dir = PathBuf::from(env("CARGO_MANIFEST_DIR")).join("modelDescription");
     let out = PathBuf::from(env("OUT_DIR"));
@@ -26,15 +29,21 @@ fn main() {
     files.sort();
     for file in files {
         println!("cargo:rerun-if-changed={}", file.display());
-        let text = std::fs::read_to_string(&file)
-            .unwrap_or_else(|e| fail(&file, 0, &format!("cannot read: {e}")));
-        let md = parse(&file, &text);
-        check(&file, &md);
-        let code = generate(&file, &md);
-        let target = out.join(format!("{}.rs", md.identifier));
-        std::fs::write(&target, code)
-            .unwrap_or_else(|e| fail(&target, 0, &format!("cannot write: {e}")));
+        process(&file, &out);
     }
+    process(&sbw_vehicle::generate(&dir, &out), &out);
+}
+
+/// Checks one model description and writes its generated Rust.
+fn process(file: &Path, out: &Path) {
+    let text = std::fs::read_to_string(file)
+        .unwrap_or_else(|e| fail(file, 0, &format!("cannot read: {e}")));
+    let md = parse(file, &text);
+    check(file, &md);
+    let code = generate(file, &md);
+    let target = out.join(format!("{}.rs", md.identifier));
+    std::fs::write(&target, code)
+        .unwrap_or_else(|e| fail(&target, 0, &format!("cannot write: {e}")));
 }
 
 fn env(name: &str) -> String {

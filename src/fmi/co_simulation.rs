@@ -6,8 +6,8 @@
 use super::instance::Instance;
 use super::model::Model;
 use super::state::{ModelState, allowed};
+use super::submodel::{StepFailure, time_tolerance};
 use super::types::{FMI2_FALSE, FMI2_TRUE, Fmi2Boolean, Interface, Status, StatusKind};
-use crate::solver::Ode;
 
 /// The Co-Simulation functions on safe arguments (`None` = a NULL pointer).
 pub trait CoSimulation {
@@ -26,65 +26,24 @@ pub trait CoSimulation {
     fn get_string_status(&mut self, kind: Option<StatusKind>) -> Status;
 }
 
-/// The model seen as an ODE in its continuous states, inputs frozen over the step.
-struct ModelOde<'a, M>(&'a mut M);
-
-impl<M: Model> Ode for ModelOde<'_, M> {
-    fn dimension(&self) -> usize {
-        M::DESCRIPTION.states.len()
-    }
-    fn derivatives(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
-        self.0.set_continuous_states(x);
-        self.0.derivatives(t, dx);
-    }
-}
-
-/// How far the master's communication point may lie from the instance's time: a millionth
-/// of the step, plus rounding of the time itself.
-fn time_tolerance(time: f64, step: f64) -> f64 {
-    1e-6 * step + 8.0 * f64::EPSILON * time.abs()
-}
-
 impl<M: Model> Instance<M> {
-    /// Time of the next sample of a sampled model.
-    fn next_sample(&self) -> Option<f64> {
-        let period = self.model.sample_period()?;
-        Some(self.clock.sample_origin + self.clock.samples_taken as f64 * period)
-    }
-
-    /// Integrates the continuous states from the instance time to `target`. When a state
-    /// turns non-finite, stops at the last good sub-step, enters `StepFailed` and returns
-    /// the `fmi2Discard` to report.
-    fn advance(&mut self, target: f64) -> Result<(), Status> {
-        let start = self.clock.time;
-        let duration = target - start;
-        if !self.x.is_empty() && duration > 0.0 {
-            self.model.continuous_states(&mut self.x);
-            let max_step = self.model.solver_step();
-            let result = {
-                let mut ode = ModelOde(&mut self.model);
-                self.solver
-                    .integrate(&mut ode, start, duration, max_step, &mut self.x)
-            };
-            self.model.set_continuous_states(&self.x);
-            self.dirty = true;
-            if let Err((reached, _)) = result {
-                self.clock.time = reached;
-                self.clock.last_successful_time = reached;
-                self.state = ModelState::StepFailed;
-                self.log.warning(
-                    Status::Discard,
-                    &format!(
-                        "fmi2DoStep: a state became non-finite after t = {reached}; \
-                         the step stops there instead of at {target}"
-                    ),
-                );
-                return Err(Status::Discard);
+    /// Logs a step that stopped early, enters `StepFailed` and gives the status to return.
+    fn step_failed(&mut self, failure: StepFailure, target: f64) -> Status {
+        self.state = ModelState::StepFailed;
+        let why = match failure {
+            StepFailure::NonFinite(reached) => {
+                format!("a state became non-finite after t = {reached}")
             }
-        }
-        self.clock.time = target;
-        self.clock.last_successful_time = target;
-        Ok(())
+            StepFailure::Sample(time, why) => format!("the update at t = {time} failed: {why}"),
+        };
+        self.log.warning(
+            Status::Discard,
+            &format!(
+                "fmi2DoStep: {why}; the step stops at t = {} instead of {target}",
+                self.clock.time
+            ),
+        );
+        Status::Discard
     }
 }
 
@@ -125,19 +84,11 @@ impl<M: Model> CoSimulation for Instance<M> {
                         s.clock.time
                     ));
                 }
-                let end = t + step;
-                let tolerance = time_tolerance(end, step);
-                while let Some(sample_time) = s.next_sample().filter(|&ts| ts <= end + tolerance) {
-                    if let Err(status) = s.advance(sample_time.max(s.clock.time)) {
-                        return Ok(status);
-                    }
-                    s.model.sample(sample_time);
-                    s.clock.samples_taken += 1;
-                    s.dirty = true;
-                }
-                match s.advance(end) {
+                let result = s.integrator.step(&mut s.model, &mut s.clock, t, step);
+                s.dirty = true;
+                match result {
                     Ok(()) => Ok(Status::Ok),
-                    Err(status) => Ok(status),
+                    Err(failure) => Ok(s.step_failed(failure, t + step)),
                 }
             },
         )

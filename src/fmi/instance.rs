@@ -13,7 +13,7 @@ use super::snapshot::{self, Clock, Snapshot, SnapshotStore};
 use super::state::{ModelState, States, allowed};
 use super::types::{Fmi2Boolean, Interface, Status};
 use super::variables::{Kind, ModelDescription, VariableInfo};
-use crate::solver::Rk4;
+use super::submodel::{Integrator, start_sampling};
 use std::ffi::CStr;
 
 /// What a call body returns: the status to hand back, or why the call is refused.
@@ -28,9 +28,8 @@ pub struct Instance<M: Model> {
     pub(super) model: M,
     /// States and inputs changed since the model last computed its outputs.
     pub(super) dirty: bool,
-    pub(super) solver: Rk4,
-    /// Work vector for the continuous states.
-    pub(super) x: Vec<f64>,
+    /// RK4 work space of `fmi2DoStep`.
+    pub(super) integrator: Integrator,
     snapshots: SnapshotStore<M>,
 }
 
@@ -48,7 +47,6 @@ impl<M: Model> Instance<M> {
                 description.identifier
             ));
         }
-        let n = description.states.len();
         Ok(Self {
             interface,
             log,
@@ -56,8 +54,7 @@ impl<M: Model> Instance<M> {
             clock: Clock::default(),
             model: M::new(),
             dirty: true,
-            solver: Rk4::new(n),
-            x: vec![0.0; n],
+            integrator: Integrator::new::<M>(),
             snapshots: SnapshotStore::default(),
         })
     }
@@ -305,13 +302,7 @@ impl<M: Model> Common for Instance<M> {
             |s| {
                 s.model.exit_initialization()?;
                 s.dirty = true;
-                s.clock.last_successful_time = s.clock.time;
-                s.clock.sample_origin = s.clock.time;
-                s.clock.samples_taken = 0;
-                if s.model.sample_period().is_some() {
-                    s.model.sample(s.clock.time);
-                    s.clock.samples_taken = 1;
-                }
+                start_sampling(&mut s.model, &mut s.clock)?;
                 s.state = match s.interface {
                     Interface::ModelExchange => ModelState::EventMode,
                     Interface::CoSimulation => ModelState::StepComplete,

@@ -9,6 +9,7 @@ pub mod model;
 pub mod model_exchange;
 pub mod snapshot;
 pub mod state;
+pub mod submodel;
 pub mod types;
 pub mod values;
 pub mod variables;

@@ -5,9 +5,11 @@
 pub mod driver;
 pub mod four_ws_controller;
 pub mod lqg_controller;
+pub mod sbw_vehicle;
 pub mod steer_by_wire;
 pub mod vehicle_4ws;
 
+use crate::fmi::submodel::{Submodel, new_submodel};
 use crate::fmi::variables::ModelDescription;
 use crate::fmi::{Component, InstantiateArgs, Model, StateVisitor, instantiate};
 use crate::models::memory::MemoryVisitor;
@@ -19,6 +21,8 @@ pub struct Registration {
     pub instantiate: fn(&InstantiateArgs) -> Option<Box<dyn Component>>,
     /// HTML fragment with the model in short and its equations, for `documentation/index.html`.
     pub documentation: &'static str,
+    /// Creates the model as a part of a composite FMU (`sbw_vehicle`).
+    pub submodel: fn() -> Box<dyn Submodel>,
 }
 
 const fn register<M: Model>(documentation: &'static str) -> Registration {
@@ -26,6 +30,7 @@ const fn register<M: Model>(documentation: &'static str) -> Registration {
         description: M::DESCRIPTION,
         instantiate: instantiate::<M>,
         documentation,
+        submodel: new_submodel::<M>,
     }
 }
 
@@ -38,6 +43,7 @@ pub static REGISTRY: &[Registration] = &[
         "../../docs/fmu/FourWsController.html"
     )),
     register::<driver::DriverFmu>(include_str!("../../docs/fmu/Driver.html")),
+    register::<sbw_vehicle::SbwVehicleFmu>(include_str!("../../docs/fmu/SbwVehicle.html")),
 ];
 
 /// The registration whose GUID is `guid`.
