@@ -57,7 +57,7 @@ COLUMNS = ["time", "vehicle.x", "vehicle.y", "vehicle.vx", "vehicle.yaw_rate", "
 
 
 def _mu(mu: float) -> tuple[tuple[str, str, float], ...]:
-    return tuple(("vehicle", f"mu_{w}", mu) for w in WHEELS) + (("fourws", "mu", mu),)
+    return tuple(("vehicle", f"mu_{w}", mu) for w in WHEELS)
 
 
 def _scenario(speed_kmh: float, mu: float, steer_deg: float, duration: float,

@@ -27,7 +27,7 @@ from .results import Result
 from .scenarios import WHEELS, Scenario
 from .ssd import SystemDescription, read_ssd
 from .ssv import Parameters
-from .ties import Tie, apply_ties, parse_ties, read_ties
+from .ties import Tie, apply_ties, evaluate, followers_of, parse_ties, read_ties
 
 #: Backends: the whole-car FMU, the five FMUs under the Python master.
 BACKENDS = ("auto", "composite", "fmus")
@@ -105,7 +105,12 @@ def _check_names(parameters: Parameters, known: dict[str, set[str]]) -> None:
                 raise InputError(f"{component} has no variable {name!r}{hint}")
 
 
-def _models(system: SystemDescription, dist: Path) -> dict[str, Model]:
+def integer_parameters(models: dict[str, Model]) -> frozenset[str]:
+    """``component.parameter`` of every Integer or Enumeration variable."""
+    return frozenset(f"{n}.{v}" for n, m in models.items() for v, (_, kind) in m.variables.items() if kind == "Integer")
+
+
+def models_of(system: SystemDescription, dist: Path) -> dict[str, Model]:
     return {name: open_model(dist / f"{identifier}.fmu", identifier) for name, identifier in system.components.items()}
 
 
@@ -115,11 +120,12 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
     scenario.check()
     where = where or setup()
     system = read_ssd(where.ssd or where.dist / SSP_NAME)
-    models = _models(system, where.dist)
+    models = models_of(system, where.dist)
     explicit = scenario.parameters()
     _check_names(explicit, {n: set(m.variables) for n, m in models.items()})
     defaults = {f"{n}.{p}": v for n, m in models.items() for p, v in m.starts().items()}
-    resolved, outcomes = apply_ties(car_ties(where.dist), explicit, defaults)
+    ties = car_ties(where.dist)
+    resolved, outcomes = apply_ties(ties, explicit, defaults, integer_parameters(models))
     values = dict(defaults)
     values.update({f"{c}.{p}": float(v) for c, group in resolved.items() for p, v in group.items()})
     stop = scenario.stop_time(values)
@@ -127,7 +133,7 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
     events = []
     if scenario.mu_change is not None:
         at, mu = scenario.mu_change
-        events.append((at, {**{f"vehicle.mu_{w}": mu for w in WHEELS}, "fourws.mu": mu}))
+        events.append((at, {f"vehicle.mu_{w}": mu for w in WHEELS}))
     if where.backend == "composite":
         composite = open_model(where.dist / COMPOSITE_NAME, "SbwVehicle")
         data = run_composite(composite, explicit, stop, record, where.every * where.step, events, progress)
@@ -140,6 +146,12 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
                 if abs(master.time - at) < 0.5 * master.step_size:
                     for name, value in change.items():
                         master.set(name, value)
+                        values[name] = float(value)
+                    for tie in followers_of(ties, set(change)):
+                        component, parameter = tie.target.split(".", 1)
+                        if parameter not in explicit.get(component, {}):
+                            values[tie.target] = evaluate(tie, values)
+                            master.set(tie.target, values[tie.target])
 
         with Master(system, paths, resolved, where.step, models) as master:
             data = master.run(stop, record, every=where.every, events=apply if events else None, progress=progress)

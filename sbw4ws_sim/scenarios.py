@@ -118,8 +118,9 @@ class Scenario:
                 raise InputError(f"an override is (component, parameter, value), got {override!r}")
 
     def parameters(self) -> Parameters:
-        """The FMU parameters of this scenario by component, overrides included (the car's
-        ties are applied later, by the runner)."""
+        """The FMU parameters of this scenario by component, overrides included. The car's
+        ties (applied by the runner) carry them on: ``lqg.architecture`` follows
+        ``sbw.architecture``, ``fourws.mu`` the lowest of the wheels' friction."""
         self.check()
         mu = road(self.road).mu
         speed = self.speed_kmh / 3.6
@@ -134,8 +135,7 @@ class Scenario:
         parameters: Parameters = {
             "driver": driver,
             "sbw": {"architecture": architecture},
-            "lqg": {"architecture": architecture},
-            "fourws": {"mode": MODES[self.mode], "mu": mu},
+            "fourws": {"mode": MODES[self.mode]},
             "vehicle": {"vx0": speed, **{f"mu_{w}": mu for w in WHEELS}},
         }
         for component, name, value in self.overrides:

@@ -2,10 +2,13 @@
 built from) say which component parameters follow which others, e.g. the 4WS controller's
 mass follows the vehicle's and the driver's wheelbase is the vehicle's ``lf + lr``.
 
-Format: one tie a line, ``target = expression``; ``#`` starts a comment. The target is a
-``component.parameter``; the expression is arithmetic (``+ - * /``, parentheses, numbers)
-over ``component.parameter`` names. The ties are applied in file order, so a tie may use a
-parameter another tie set above it.
+Format (defined with the whole-car FMU's build, see the file's header): one tie a line,
+``follower = expression``; ``#`` starts a comment. The follower is a ``component.parameter``
+(a parameter or an unconnected input); the expression is arithmetic (``+ - * /``, unary
+``-``, parentheses, numbers, ``min(a, b, ...)``) over ``component.parameter`` names,
+evaluated in IEEE double precision left to right as written (Python's own evaluation order
+of the same expression, so the bits equal the Rust build's). A follower is never the source
+of another tie, so the order of the lines does not matter.
 
 An explicit value of a tied parameter (a scenario override, ``--set``, ``--params``) wins
 over its tie; :func:`apply_ties` says which ties were overridden so the output can show it.
@@ -62,12 +65,15 @@ def _names(tree: ast.AST, where: str) -> list[str]:
         elif isinstance(node, ast.Constant):
             if not isinstance(node.value, (int, float)) or isinstance(node.value, bool):
                 raise InputError(f"{where}: {node.value!r} is not a number")
-        elif not isinstance(node, (ast.Expression, ast.BinOp, ast.UnaryOp, ast.Load, ast.USub, ast.UAdd, *_OPERATORS)):
-            raise InputError(f"{where}: only + - * / of numbers and component.parameter names are allowed")
-    bare = [n for n in ast.walk(tree) if isinstance(n, ast.Name)]
-    attributes = {id(n.value) for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
-    for node in bare:
-        if id(node) not in attributes:
+        elif isinstance(node, ast.Call):
+            if not (isinstance(node.func, ast.Name) and node.func.id == "min" and node.args and not node.keywords):
+                raise InputError(f"{where}: the only function is min(a, b, ...), got {ast.unparse(node)}")
+        elif not isinstance(node, (ast.Expression, ast.BinOp, ast.UnaryOp, ast.Load, ast.USub, *_OPERATORS)):
+            raise InputError(f"{where}: only + - * /, unary -, min() of numbers and component.parameter names are allowed")
+    allowed = {id(n.value) for n in ast.walk(tree) if isinstance(n, ast.Attribute)}
+    allowed |= {id(n.func) for n in ast.walk(tree) if isinstance(n, ast.Call)}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Name) and id(node) not in allowed:
             raise InputError(f"{where}: {node.id!r} is not a component.parameter name")
     return list(dict.fromkeys(names))
 
@@ -92,6 +98,16 @@ def parse_ties(text: str, where: str) -> list[Tie]:
     return ties
 
 
+def followers_of(ties: list[Tie], changed: set[str]) -> list[Tie]:
+    """The ties that read any of the ``changed`` names."""
+    return [t for t in ties if changed & set(t.sources)]
+
+
+def evaluate(tie: Tie, values: Mapping[str, float]) -> float:
+    """The value of ``tie`` for the parameter values ``values``."""
+    return _evaluate(tie.tree, values, tie)
+
+
 def read_ties(path: Path) -> list[Tie]:
     try:
         text = path.read_text()
@@ -109,8 +125,9 @@ def _evaluate(node: ast.expr, values: Mapping[str, float], tie: Tie) -> float:
             raise InputError(f"tie {tie.target} = {tie.expression}: the system has no parameter {name}")
         return float(values[name])
     if isinstance(node, ast.UnaryOp):
-        operand = _evaluate(node.operand, values, tie)
-        return -operand if isinstance(node.op, ast.USub) else operand
+        return -_evaluate(node.operand, values, tie)
+    if isinstance(node, ast.Call):
+        return min(_evaluate(a, values, tie) for a in node.args)
     if isinstance(node, ast.BinOp):
         left, right = _evaluate(node.left, values, tie), _evaluate(node.right, values, tie)
         try:
@@ -121,11 +138,12 @@ def _evaluate(node: ast.expr, values: Mapping[str, float], tie: Tie) -> float:
 
 
 def apply_ties(
-    ties: list[Tie], explicit: Parameters, defaults: Mapping[str, Value]
+    ties: list[Tie], explicit: Parameters, defaults: Mapping[str, Value], integers: frozenset[str] = frozenset()
 ) -> tuple[Parameters, list[TiedValue]]:
-    """``explicit`` plus the value of every tie whose target was not given explicitly.
+    """``explicit`` plus the value of every tie whose follower was not given explicitly.
     ``defaults`` (``component.parameter`` -> start value) fills what a tie reads and
-    nobody set. Returns the parameters and the outcome of each tie."""
+    nobody set; a follower named in ``integers`` (an Integer or Enumeration parameter) gets
+    the tie's value as an int. Returns the parameters and the outcome of each tie."""
     values: dict[str, float] = {k: float(v) for k, v in defaults.items()}
     for component, group in explicit.items():
         for name, value in group.items():
@@ -137,10 +155,10 @@ def apply_ties(
         if parameter in explicit.get(component, {}):
             outcomes.append(TiedValue(tie, float(explicit[component][parameter]), True))
             continue
-        value = _evaluate(tie.tree, values, tie)
+        value = evaluate(tie, values)
         if not math.isfinite(value):
             raise InputError(f"tie {tie.target} = {tie.expression} gives {value}")
         values[tie.target] = value
-        out.setdefault(component, {})[parameter] = value
+        out.setdefault(component, {})[parameter] = int(round(value)) if tie.target in integers else value
         outcomes.append(TiedValue(tie, value, False))
     return out, outcomes

@@ -5,7 +5,10 @@
 //! table the code uses.
 //!
 //! It then writes `dist/SbwVehicle.ssp` (SSP 1.0): `SystemStructure.ssd` from
-//! `modelDescription/SbwVehicle.ssd` and every FMU it references under `resources/`.
+//! `modelDescription/SbwVehicle.ssd`, every FMU it references under `resources/`, the
+//! parameter set its ParameterBinding references (`resources/SbwVehicle.ssv`, the default
+//! lane change, SSP 1.0 section 7) and the car's ties (`resources/SbwVehicle.ties`), so
+//! that the SSP alone carries everything a master needs.
 //!
 //! The archives are deterministic: entries in sorted order, fixed timestamps (1980-01-01) and
 //! permissions, so two builds from the same sources give byte-identical files.
@@ -90,6 +93,17 @@ fn run(options: &Options) -> Result<(), String> {
 
 /// The system structure of the whole car.
 const SYSTEM: &str = include_str!("../../modelDescription/SbwVehicle.ssd");
+/// Its parameter set (the default lane change) and the car's ties, shipped beside it.
+const SYSTEM_FILES: [(&str, &str); 2] = [
+    (
+        "resources/SbwVehicle.ssv",
+        include_str!("../../modelDescription/SbwVehicle.ssv"),
+    ),
+    (
+        "resources/SbwVehicle.ties",
+        include_str!("../../modelDescription/SbwVehicle.ties"),
+    ),
+];
 
 /// Writes `SbwVehicle.ssp` with the SSD and the FMUs its components reference.
 fn write_system(out: &Path, fmus: &[(&str, PathBuf)]) -> Result<(), String> {
@@ -97,8 +111,17 @@ fn write_system(out: &Path, fmus: &[(&str, PathBuf)]) -> Result<(), String> {
         "SystemStructure.ssd".to_string(),
         SYSTEM.as_bytes().to_vec(),
     )];
+    for (name, text) in SYSTEM_FILES {
+        entries.push((name.to_string(), text.as_bytes().to_vec()));
+    }
     for source in SYSTEM.split("source=\"resources/").skip(1) {
         let file = source.split('"').next().unwrap_or("");
+        if SYSTEM_FILES
+            .iter()
+            .any(|(name, _)| name.strip_prefix("resources/") == Some(file))
+        {
+            continue;
+        }
         let identifier = file.trim_end_matches(".fmu");
         let (_, path) = fmus
             .iter()

@@ -106,7 +106,7 @@ def test_a_left_and_a_right_step_steer_are_mirror_images() -> None:
 
 
 def test_friction_dropping_mid_manoeuvre_keeps_everything_finite() -> None:
-    dry = tuple(("vehicle", f"mu_{w}", 0.9) for w in ["fl", "fr", "rl", "rr"]) + (("fourws", "mu", 0.9),)
+    dry = tuple(("vehicle", f"mu_{w}", 0.9) for w in ["fl", "fr", "rl", "rr"])
     r = run(Scenario(maneuver="SineWithDwell", speed_kmh=80, amplitude_deg=4.0, duration=5.0,
                      mu_change=(1.5, 0.2), overrides=dry))
     assert r.data["vehicle.ay"].max() > 0.3 * 9.81, "the manoeuvre must load the tyres"
