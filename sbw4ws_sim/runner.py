@@ -37,7 +37,7 @@ TIES_IN_CHECKOUT = CHECKOUT / "modelDescription" / "SbwVehicle.ties"
 
 #: Signals recorded besides the connected ones.
 EXTRA = [
-    "vehicle.vy", "vehicle.beta", "vehicle.ay", "vehicle.roll",
+    "vehicle.vy", "vehicle.beta", "vehicle.ay", "vehicle.roll", "vehicle.mu_fl",
     "driver.theta1_target", "driver.lateral_error", "driver.cone_hit",
     "sbw.T_m1", "sbw.T_m2",
 ] + [f"fourws.guard_{w}" for w in WHEELS]  # fmt: skip

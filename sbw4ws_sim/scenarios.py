@@ -30,7 +30,8 @@ CLOSED_LOOP_MANEUVERS = frozenset({"DoubleLaneChange", "ConstantRadius"})
 
 #: Speeds a scenario accepts [km/h].
 SPEED_RANGE = (0.0, 300.0)
-#: Longest run [s].
+#: Shortest and longest run [s]: at least one recording interval (10 macro steps).
+MIN_DURATION = 0.01
 MAX_DURATION = 3600.0
 #: Time after the course end at the target speed that a course run goes on [s].
 RUN_OUT = 1.0
@@ -104,8 +105,8 @@ class Scenario:
             )
         if self.starts_from_rest and self.is_course and self.duration is None:
             raise InputError("a course started from rest needs an explicit duration")
-        if self.duration is not None and not 0.0 < _finite(self.duration, "the duration") <= MAX_DURATION:
-            raise InputError(f"the duration must be above 0 and at most {MAX_DURATION:g} s, got {self.duration:g} s")
+        if self.duration is not None and not MIN_DURATION <= _finite(self.duration, "the duration") <= MAX_DURATION:
+            raise InputError(f"the duration must be at least {MIN_DURATION:g} s and at most {MAX_DURATION:g} s, got {self.duration:g} s")
         if self.amplitude_deg is not None:
             _finite(self.amplitude_deg, "the amplitude")
         if self.mu_change is not None:
