@@ -8,7 +8,8 @@ Rule (applied to the SSD's connections and the variability of the FMUs' outputs)
    a tyre force) orders nothing: its consumers read it as the last step left it.
 2. Among the components whose sources of rule 1 have all been placed, the next is the one
    with the most connections from components already placed (it reads their new values),
-   then the first in the SSD.
+   then the first in the SSD: the SSD's element order is the author's preference, which
+   the rules check and, where it breaks rule 1, correct.
 3. A cycle of rule-1 connections (controllers commanding each other in a ring) has no
    order: an error naming the components.
 

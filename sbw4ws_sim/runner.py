@@ -18,7 +18,7 @@ import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from .composite import run_composite
+from .composite import composite_name, run_composite
 from .errors import InputError
 from .fmus import Model, open_model
 from .master import Master, connected_signals
@@ -137,7 +137,7 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
     if where.backend == "composite":
         composite = open_model(where.dist / COMPOSITE_NAME, "SbwVehicle")
         data = run_composite(composite, explicit, stop, record, where.every * where.step, events, progress)
-        units = {p: composite.unit(p) for p in record}
+        units = {p: composite.unit(composite_name(p, composite.variables)) for p in record}
     else:
         paths = {n: m.path for n, m in models.items()}
 
