@@ -15,8 +15,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from sbw4ws_sim.roads import ROADS, road  # noqa: E402
 from sbw4ws_sim import Scenario, run  # noqa: E402
+from sbw4ws_sim.roads import ROADS, road  # noqa: E402
 from sbw4ws_sim.scenarios import MODES  # noqa: E402
 
 

@@ -5,7 +5,7 @@ subcommand ``NAME``."""
 from __future__ import annotations
 
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 from .cli import dispatch
 

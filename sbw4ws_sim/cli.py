@@ -15,9 +15,10 @@ import argparse
 import difflib
 import importlib
 import sys
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import Callable, Iterable, NoReturn, Sequence
+from typing import NoReturn
 
 from .errors import InputError, SimulationError
 from .outputs import OutputFolder

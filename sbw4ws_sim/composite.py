@@ -9,8 +9,8 @@ communication points, so both give the same :class:`~sbw4ws_sim.results.Result`.
 from __future__ import annotations
 
 import shutil
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 import numpy as np
 from fmpy import extract

@@ -30,8 +30,8 @@ rounding). All values in connections are Real; recorded outputs may be Real or B
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 from fmpy.model_description import ModelDescription
@@ -53,7 +53,7 @@ def open_stage(
     name: str,
     parameters: Mapping[str, float | int | bool] | None = None,
     inputs: Mapping[str, tuple[str, str]] | None = None,
-) -> "Stage":
+) -> Stage:
     """Instantiates a Co-Simulation instance of ``importer``'s FMU and sets ``parameters``
     (any type); initialization is left to ``CoSim.initialize``."""
     inst = importer.instantiate("CoSimulation", name)

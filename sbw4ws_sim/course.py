@@ -12,8 +12,8 @@ Used to end a course run (the body past the last cones) and to draw cones and la
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 #: Section lengths [m], sections 1 to 6.
 SECTION_LENGTHS = (15.0, 30.0, 25.0, 25.0, 15.0, 15.0)

@@ -13,10 +13,10 @@ That also checks that the FMU hands ``componentEnvironment`` back unchanged.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Sequence
 from ctypes import byref
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 from fmpy import calloc, free

@@ -23,8 +23,8 @@ from __future__ import annotations
 import ctypes
 import shutil
 import sys
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Callable, Iterable
 
 import numpy as np
 from fmpy import extract
@@ -302,7 +302,7 @@ class Master:
         stop_time: float,
         record: Iterable[str],
         every: int = 10,
-        events: Callable[["Master"], None] | None = None,
+        events: Callable[[Master], None] | None = None,
         progress: bool = False,
     ) -> np.ndarray:
         """Steps to ``stop_time``; records ``record`` (``component.variable``) every
@@ -341,7 +341,7 @@ class Master:
             shutil.rmtree(folder, ignore_errors=True)
         self._folders.clear()
 
-    def __enter__(self) -> "Master":
+    def __enter__(self) -> Master:
         return self
 
     def __exit__(self, *exc: object) -> None:

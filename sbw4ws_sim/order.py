@@ -23,7 +23,7 @@ the whole-car FMU steps in; a test checks that the two agree.
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from .errors import InputError
 from .ssd import SystemDescription

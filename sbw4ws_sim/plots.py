@@ -98,7 +98,7 @@ def plot_runs(results: list[Result], path: Path) -> None:
         _draw(ax, [(r.scenario.mode, r.data["time"], panel.scale * r.data[panel.signal]) for r in results])
         ax.set(xlabel="time [s]", ylabel=panel.ylabel, title=panel.title)
     guard = axes[len(_PANELS)]
-    _draw(guard, [(r.scenario.mode, r.data["time"], sum(r.data[g] for g in _GUARDS)) for r in results])
+    _draw(guard, [(r.scenario.mode, r.data["time"], np.sum([r.data[g] for g in _GUARDS], axis=0)) for r in results])
     guard.set(xlabel="time [s]", ylabel="wheels cut", title="4WS saturation guard: wheels cut back")
     for ax in axes:
         ax.grid(True, alpha=0.3)

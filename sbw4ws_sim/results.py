@@ -66,7 +66,8 @@ class Result:
 
     def header(self) -> list[str]:
         """CSV column names with units: ``time [s]``, ``vehicle.x [m]``, ..."""
-        return [f"{n} [{self.units[n]}]" if self.units.get(n) else n for n in self.data.dtype.names]
+        names = self.data.dtype.names or ()
+        return [f"{n} [{self.units[n]}]" if self.units.get(n) else n for n in names]
 
     def write_csv(self, path: Path) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -18,7 +18,7 @@ import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from .composite import composite_name, run_composite
+from .composite import Event, composite_name, run_composite
 from .errors import InputError
 from .fmus import Model, open_model
 from .master import Master, connected_signals
@@ -130,7 +130,7 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
     values.update({f"{c}.{p}": float(v) for c, group in resolved.items() for p, v in group.items()})
     stop = scenario.stop_time(values)
     record = list(dict.fromkeys(connected_signals(system) + EXTRA))
-    events = []
+    events: list[Event] = []
     if scenario.mu_change is not None:
         at, mu = scenario.mu_change
         events.append((at, {f"vehicle.mu_{w}": mu for w in WHEELS}))

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ElementTree
 import zipfile
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Mapping
 
 from .errors import InputError
 

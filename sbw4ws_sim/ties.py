@@ -18,9 +18,9 @@ from __future__ import annotations
 
 import ast
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
 
 from .errors import InputError
 from .ssv import Parameters, Value
@@ -117,7 +117,7 @@ def read_ties(path: Path) -> list[Tie]:
 
 
 def _evaluate(node: ast.expr, values: Mapping[str, float], tie: Tie) -> float:
-    if isinstance(node, ast.Constant):
+    if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
         return float(node.value)
     if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name):
         name = f"{node.value.id}.{node.attr}"

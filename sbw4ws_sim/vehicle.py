@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import math
 import zipfile
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 from fmpy import read_model_description
@@ -94,7 +94,7 @@ class CarGeometry:
     rw: float
 
     @staticmethod
-    def of(p: Mapping[str, float]) -> "CarGeometry":
+    def of(p: Mapping[str, float]) -> CarGeometry:
         L = p["lf"] + p["lr"]
         m_us = p["m_us_f"] + p["m_us_r"]
         ms = p["m"] - m_us

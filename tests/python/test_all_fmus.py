@@ -7,10 +7,9 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from conftest import REPO_ROOT
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
-
-from conftest import REPO_ROOT
 from test_packaging import variable_rows
 
 IDENTIFIERS = sorted(p.stem for p in (REPO_ROOT / "modelDescription").glob("*.xml"))

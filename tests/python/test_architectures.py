@@ -37,13 +37,9 @@ wheel is steered 17 % further; per radian of road-wheel angle the two agree to 4
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 import pytest
-
-from conftest import REPO_ROOT
-
 
 from sbw4ws_sim import Scenario, run
 

@@ -11,9 +11,8 @@ from types import ModuleType
 
 import numpy as np
 import pytest
-from fmpy.model_description import ModelDescription
-
 import sbw_reference as ref
+from fmpy.model_description import ModelDescription
 
 
 def load_example(repo_root: Path, name: str) -> ModuleType:

@@ -9,17 +9,16 @@ then goes on as if the refused call had never been made (bit-identical to a clea
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Callable, Iterator
 
 import numpy as np
 import pytest
+import sbw_reference as ref
+from fmi_importer import UNROUTED, Importer, Instance
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2LastSuccessfulTime
 from fmpy.model_description import ModelDescription
-
-import sbw_reference as ref
-from fmi_importer import UNROUTED, Importer, Instance
 
 FMI2_ERROR = 3
 H = 1e-3
@@ -553,9 +552,8 @@ def test_model_exchange_non_finite_states_refused(importer: Importer) -> None:
 
 
 def test_unknown_guid_is_refused(sbw_unzipped: Path, sbw_md: ModelDescription) -> None:
-    from fmpy.fmi2 import FMU2Slave
-
     from fmi_importer import _ROUTES, make_callbacks
+    from fmpy.fmi2 import FMU2Slave
 
     fmu = FMU2Slave(
         guid="{00000000-0000-0000-0000-000000000000}",

@@ -37,18 +37,17 @@ from __future__ import annotations
 
 import math
 import zipfile
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Callable, Iterator
 
 import numpy as np
 import pytest
+from cosim import CoSim, Trace, open_stage, set_value, sine_with_dwell
+from fmi_importer import Importer, Instance
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
-
-from cosim import CoSim, Trace, open_stage, set_value, sine_with_dwell
-from fmi_importer import Importer, Instance
 from vehicle_helpers import WHEELS, Vehicle, speed_hold, start_values, unzip_fmu
 
 REPO_ROOT = Path(__file__).resolve().parents[2]

@@ -44,19 +44,18 @@ import json
 import math
 import subprocess
 import zipfile
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import Iterator, Mapping, Sequence
 
 import numpy as np
 import pytest
 import scipy.linalg as sl
+from cosim import CoSim, Stage, Trace, open_stage, set_value
+from fmi_importer import Importer, Instance
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
-
-from cosim import CoSim, Stage, Trace, open_stage, set_value
-from fmi_importer import Importer, Instance
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 LQG_FMU = REPO_ROOT / "dist" / "LqgController.fmu"
@@ -109,7 +108,7 @@ def sbw(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Importer]:
     importer.close()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def xml_defaults() -> dict[str, float]:
     """Start values of LqgController.xml (Real, Integer, Boolean as float; architecture
     as its enumeration value)."""
@@ -130,7 +129,7 @@ def run_design(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([str(DESIGN_EXAMPLE), *args], capture_output=True, text=True, timeout=30)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def report(*args: str) -> dict[str, object]:
     """The design report for ``LqgParams::default()`` with ``NAME=VALUE`` overrides, with
     every matrix as a float ndarray."""

@@ -5,15 +5,14 @@ voltages do act)."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 import pytest
-from fmpy.model_description import ModelDescription
-
 import sbw_reference as ref
 from fmi_importer import Importer, Instance
+from fmpy.model_description import ModelDescription
 
 
 @pytest.fixture

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from conftest import REPO_ROOT
+
 from sbw4ws_sim import cli
 from sbw4ws_sim.__main__ import SUBCOMMANDS
 from sbw4ws_sim.__main__ import main as entry

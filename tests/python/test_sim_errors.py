@@ -13,8 +13,8 @@ import time
 from pathlib import Path
 
 import pytest
-
 from conftest import REPO_ROOT
+
 from sbw4ws_sim import InputError, Scenario, SimulationError, cli, run, setup
 from sbw4ws_sim.runner import car_ties
 from sbw4ws_sim.scenarios import MAX_DURATION

@@ -10,10 +10,10 @@ import zipfile
 
 import numpy as np
 import pytest
+from conftest import REPO_ROOT
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd as fmpy_read_ssd
 
-from conftest import REPO_ROOT
 from sbw4ws_sim import InputError, Scenario, run, setup
 from sbw4ws_sim.fmus import open_model
 from sbw4ws_sim.order import signal_flow_order

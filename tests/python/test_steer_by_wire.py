@@ -27,11 +27,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import sbw_reference as ref
 from fmpy import simulate_fmu
 from fmpy.model_description import ModelDescription
 from fmpy.validation import validate_fmu
-
-import sbw_reference as ref
 
 T_STEP = 2.0  # N.m hand-wheel torque step
 T_ON = 0.05  # s, time the step is switched on (an input event for ME, a grid point for CS)

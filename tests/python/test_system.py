@@ -4,14 +4,12 @@ dist/SbwVehicle.ssp), fmpy's simulate_ssp on it, and the project's master (sbw4w
 from __future__ import annotations
 
 import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import REPO_ROOT
 from fmpy import read_model_description
 from fmpy.ssp.simulation import simulate_ssp
-
-from conftest import REPO_ROOT
 
 from sbw4ws_sim import InputError, Scenario, SimulationError, run
 from sbw4ws_sim.master import Master, fmu_paths

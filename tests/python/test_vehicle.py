@@ -36,8 +36,8 @@ Tolerances and why (each is stated again at its test):
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Iterator, Mapping
 
 import numpy as np
 import pytest
@@ -45,7 +45,6 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Discard, fmi2Error, fmi2LastSuccessfulTime
 from fmpy.validation import validate_fmu
-
 from vehicle_helpers import (
     DUGOFF,
     GRAVITY,

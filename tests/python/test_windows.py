@@ -20,9 +20,8 @@ import zipfile
 from pathlib import Path
 
 import pytest
-from fmpy import read_model_description
-
 from conftest import REPO_ROOT
+from fmpy import read_model_description
 
 WINE = Path("/usr/lib/wine/wine64")
 HARNESS = REPO_ROOT / "tests" / "windows" / "harness.c"
