@@ -48,6 +48,7 @@ from fmpy import read_model_description  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 from sbw4ws_sim.cosim import CoSim, Trace, open_stage, sine_with_dwell  # noqa: E402
 from sbw4ws_sim.importer import Importer  # noqa: E402
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 from sbw4ws_sim.vehicle import WHEELS, Vehicle, speed_hold, unzip_fmu  # noqa: E402
 
 H = 1e-3
@@ -197,12 +198,10 @@ def figures(runs: dict[str, Trace], out: Path) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--figures", type=Path, default=REPO / "docs" / "figures")
-    parser.add_argument("--data", type=Path, default=REPO / "docs" / "data")
+    add_output_options(parser, "four_ws_figures")
     parser.add_argument("--no-sweep", action="store_true", help="skip the amplitude sweep")
     args = parser.parse_args(argv)
-    args.figures.mkdir(parents=True, exist_ok=True)
-    args.data.mkdir(parents=True, exist_ok=True)
+    args.figures, args.data = output_folders(args, "four_ws_figures")
     with tempfile.TemporaryDirectory() as tmp:
         vehicle = Vehicle(unzip_fmu(REPO / "dist" / "Vehicle4WS.fmu", Path(tmp) / "Vehicle4WS"))
         target = Path(tmp) / "FourWsController"

@@ -16,6 +16,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from sbw4ws_sim import Scenario, run  # noqa: E402
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 from sbw4ws_sim.roads import ROADS, road  # noqa: E402
 from sbw4ws_sim.scenarios import MODES  # noqa: E402
 
@@ -25,7 +26,7 @@ def sweep(road_name: str, speeds: list[float]) -> list[dict[str, float | str]]:
     rows: list[dict[str, float | str]] = []
     for speed in speeds:
         for mode in MODES:
-            summary = run(Scenario(speed_kmh=speed, road=road_name, mode=mode, duration=9.0)).summary()
+            summary = run(Scenario(speed_kmh=speed, road=road_name, mode=mode, )).summary()
             rows.append({"speed [km/h]": speed, "mode": mode, **summary})
             print(f"{speed:6.0f} km/h  {mode:<14} cones hit {summary['cones hit']:.0f}  "
                   f"path error {summary['path error [m]']:.2f} m  peak sideslip {summary['peak sideslip [deg]']:.2f} deg",
@@ -37,12 +38,12 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--road", choices=ROADS, default="wet_asphalt")
     p.add_argument("--speeds", type=float, nargs="+", default=[50, 60, 70, 80])
-    p.add_argument("--out", type=Path, default=REPO / "docs" / "data")
+    add_output_options(p, "lane_change_limits")
     a = p.parse_args()
     print(f"ISO 3888-1 lane change on {a.road} (mu {road(a.road).mu:.3f})")
     rows = sweep(a.road, a.speeds)
-    a.out.mkdir(parents=True, exist_ok=True)
-    path = a.out / f"lane_change_{a.road}.csv"
+    _, data = output_folders(a, "lane_change_limits")
+    path = data / f"lane_change_{a.road}.csv"
     with path.open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()

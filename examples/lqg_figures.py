@@ -54,6 +54,7 @@ from matplotlib.patches import Rectangle  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 from sbw4ws_sim.cosim import CoSim, Trace, open_stage  # noqa: E402
 from sbw4ws_sim.importer import Importer  # noqa: E402
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 
 DESIGN = REPO / "target" / "release" / "examples" / "lqg_design"
 H = 1e-3
@@ -287,12 +288,10 @@ def fmt(x: float) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--figures", type=Path, default=REPO / "docs" / "figures")
-    parser.add_argument("--data", type=Path, default=REPO / "docs" / "data")
+    add_output_options(parser, "lqg_figures")
     parser.add_argument("--stop-time", type=float, default=2.0, help="noisy runs [s]")
     args = parser.parse_args(argv)
-    args.figures.mkdir(parents=True, exist_ok=True)
-    args.data.mkdir(parents=True, exist_ok=True)
+    args.figures, args.data = output_folders(args, "lqg_figures")
 
     rows: list[list[object]] = []
     for name, sets in pole_zero_sets().items():

@@ -28,6 +28,8 @@ sys.path.insert(0, str(REPO / "examples"))
 
 from lqg_figures import THETA2, kalman_loop, report  # noqa: E402
 
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
+
 
 def sbw_locus(gains: np.ndarray) -> np.ndarray:
     """Poles of Ad - k Bd[:, u2] e_theta2' for each gain k (rows)."""
@@ -81,9 +83,9 @@ def plot(locus: np.ndarray, parameter: np.ndarray, mark: int, title: str, label:
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--figures", type=Path, default=REPO / "docs" / "figures")
-    p.add_argument("--data", type=Path, default=REPO / "docs" / "data")
+    add_output_options(p, "lqg_root_loci")
     a = p.parse_args()
+    a.figures, a.data = output_folders(a, "lqg_root_loci")
     gains = np.linspace(0.0, 20.0, 201)
     scales = np.linspace(0.05, 1.5, 146)
     sbw, lqg = sbw_locus(gains), lqg_locus(scales)

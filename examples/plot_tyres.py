@@ -30,6 +30,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[1]
 MODELS = ("MagicFormula", "Dugoff")
 STYLE = {"MagicFormula": "-", "Dugoff": "--"}
@@ -131,9 +133,9 @@ def plot_fy_mu(data: Path, out: Path) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--data", type=Path, default=REPO / "docs" / "data", help="directory with the tyre_*.csv files")
-    parser.add_argument("--out", type=Path, default=REPO / "docs" / "figures", help="directory for the PNGs")
+    add_output_options(parser, "plot_tyres", data=False)
     args = parser.parse_args(argv)
-    args.out.mkdir(parents=True, exist_ok=True)
+    args.out, _ = output_folders(args, "plot_tyres")
     missing = [n for n in ("tyre_fy_alpha_load.csv", "tyre_fx_kappa_load.csv", "tyre_mz_alpha_load.csv", "tyre_fy_alpha_mu.csv") if not (args.data / n).is_file()]
     if missing:
         parser.error(f"missing {missing} in {args.data}: run `cargo run --release --example tyre_curves` first")

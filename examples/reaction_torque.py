@@ -48,6 +48,8 @@ from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from fmpy.model_description import ModelDescription  # noqa: E402
 
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[1]
 WHEELS = ("fl", "fr", "rl", "rr")
 DEG = math.pi / 180.0
@@ -241,8 +243,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     add = parser.add_argument
     add("--fmu", type=Path, default=REPO / "dist" / "Vehicle4WS.fmu")
-    add("--data", type=Path, default=REPO / "docs" / "data", help="directory for the CSVs")
-    add("--figures", type=Path, default=REPO / "docs" / "figures", help="directory for the PNGs")
+    add_output_options(parser, "reaction_torque")
     add("--rate", type=float, default=1.0, help="steer ramp rate [deg/s] (default 1)")
     add("--max-angle", type=float, default=30.0, help="end of the ramp [deg] (default 30)")
     add("--speed", type=float, default=20.0, help="speed of figure 3.10 [km/h] (default 20)")
@@ -272,8 +273,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         fmu=args.fmu, h=args.step, rate_deg_s=args.rate, max_angle_deg=args.max_angle, lead_in=1.0,
         settle=args.settle, kp=args.kp, torque_limit=2000.0, drive=WHEELS if args.drive == "all" else ("rl", "rr"),
     )  # fmt: skip
-    args.data.mkdir(parents=True, exist_ok=True)
-    args.figures.mkdir(parents=True, exist_ok=True)
+    args.figures, args.data = output_folders(args, "reaction_torque")
     started = time.perf_counter()
     car = Car(args.fmu)
     try:

@@ -49,6 +49,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from sbw4ws_sim import Scenario, run  # noqa: E402
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 from sbw4ws_sim.scenarios import WHEELS  # noqa: E402
 
 COLUMNS = ["time", "vehicle.x", "vehicle.y", "vehicle.vx", "vehicle.yaw_rate", "vehicle.beta",
@@ -163,10 +164,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--case1-steer", type=float, default=10.0, help="road-wheel step of case 1 [deg] (default 10)")
     p.add_argument("--case2-steer", type=float, default=3.0, help="road-wheel step of cases 2 and 3 [deg] (default 3)")
     p.add_argument("--sigma", type=float, default=1e-3, help="sensor noise sigma_theta [rad] (default 1e-3)")
-    p.add_argument("--figures", type=Path, default=REPO / "docs" / "figures", help="folder for the PNG files")
-    p.add_argument("--data", type=Path, default=REPO / "docs" / "data", help="folder for the CSV files")
+    add_output_options(p, "thesis_cases")
     p.add_argument("--cases", default="123", help="which cases to run, e.g. 13 (default 123)")
     a = p.parse_args(argv)
+    a.figures, a.data = output_folders(a, "thesis_cases")
     started = time.time()
     summary: list[dict[str, object]] = []
 

@@ -8,6 +8,7 @@ nothing but that folder.
 
 from __future__ import annotations
 
+import argparse
 import os
 from pathlib import Path
 
@@ -40,3 +41,22 @@ def dist_dir(explicit: Path | None = None) -> Path:
             f"holding {SSP_NAME} and the .fmu files (a checkout builds them with `make fmus`)"
         )
     return folder
+
+
+def add_output_options(parser: argparse.ArgumentParser, example: str, data: bool = True) -> None:
+    """``--figures DIR``, ``--data DIR`` and ``--docs`` for an example: by default it writes
+    under ``out/<example>/``; ``--docs`` regenerates the committed files under ``docs/``."""
+    parser.add_argument("--figures", type=Path, default=None, help=f"folder for the PNG files (default: out/{example}/, or docs/figures with --docs)")
+    if data:
+        parser.add_argument("--data", type=Path, default=None, help=f"folder for the CSV files (default: out/{example}/, or docs/data with --docs)")
+    parser.add_argument("--docs", action="store_true", help="regenerate the committed figures and data under docs/")
+
+
+def output_folders(args: argparse.Namespace, example: str) -> tuple[Path, Path]:
+    """The (figures, data) folders of an example's options, created."""
+    default = CHECKOUT / "out" / example
+    figures = args.figures or (CHECKOUT / "docs" / "figures" if args.docs else default)
+    data = getattr(args, "data", None) or (CHECKOUT / "docs" / "data" if args.docs else default)
+    figures.mkdir(parents=True, exist_ok=True)
+    data.mkdir(parents=True, exist_ok=True)
+    return figures, data
