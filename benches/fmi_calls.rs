@@ -1,5 +1,7 @@
-//! Cost of the FMI hot paths of every plant FMU, through the exported C functions:
-//! `fmi2DoStep` over 1 ms and `fmi2GetReal` of all outputs.
+//! Cost of the FMI hot paths of every FMU, through the exported C functions: `fmi2DoStep`
+//! over 1 ms and `fmi2GetReal` of all outputs; the full step of Vehicle4WS as a master
+//! takes it (inputs set, step, all outputs read); and the whole car, SbwVehicle, through
+//! its 10 s default lane change (its real-time factor is 10 s over the time per iteration).
 
 #[path = "../tests/linked/mod.rs"]
 mod linked;
@@ -8,12 +10,13 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use linked::*;
 use std::hint::black_box;
 
-const FMUS: [&str; 5] = [
+const FMUS: [&str; 6] = [
     "SteerByWire",
     "Vehicle4WS",
     "LqgController",
     "FourWsController",
     "Driver",
+    "SbwVehicle",
 ];
 
 fn do_step(c: &mut Criterion) {
@@ -94,5 +97,83 @@ fn lane_change(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, do_step, get_outputs, lane_change);
+/// One step of Vehicle4WS as a master drives it: `fmi2SetReal` of its 12 inputs,
+/// `fmi2DoStep` over 1 ms, `fmi2GetReal` of every output.
+fn full_step(c: &mut Criterion) {
+    let id = "Vehicle4WS";
+    let instance = initialized(id, 1);
+    let outputs = output_vrs(id);
+    let inputs = input_vrs(id);
+    let mut values = vec![0.0; outputs.len()];
+    let mut t = 0.0;
+    let mut k = 0u32;
+    c.bench_function(
+        "Vehicle4WS/full step: SetReal inputs + DoStep 1 ms + GetReal all",
+        |b| {
+            b.iter(|| {
+                k += 1;
+                let steer = 0.02 * (f64::from(k % 2000) * 3.1416e-3).sin();
+                let u = [
+                    steer, steer, 0.0, 0.0, 20.0, 20.0, 0.0, 0.0, 0.85, 0.85, 0.85, 0.85,
+                ];
+                // SAFETY: a live CS instance and arrays of the given lengths.
+                let status = unsafe {
+                    fmi2SetReal(instance, inputs.as_ptr(), inputs.len(), u.as_ptr());
+                    fmi2DoStep(instance, t, 1e-3, 1);
+                    fmi2GetReal(
+                        instance,
+                        outputs.as_ptr(),
+                        outputs.len(),
+                        values.as_mut_ptr(),
+                    )
+                };
+                t += 1e-3;
+                black_box(status)
+            })
+        },
+    );
+    // SAFETY: freed once.
+    unsafe { fmi2FreeInstance(instance) };
+}
+
+/// The whole car's default experiment natively: the ISO 3888-1 lane change at 60 km/h over
+/// 10 s, `fmi2DoStep` of 10 ms and every output read after each, as fmpy's
+/// `simulate_fmu(output_interval=0.01)` drives it.
+fn whole_car(c: &mut Criterion) {
+    let id = "SbwVehicle";
+    let outputs = output_vrs(id);
+    let mut values = vec![0.0; outputs.len()];
+    let mut group = c.benchmark_group("SbwVehicle");
+    group.sample_size(10);
+    group.bench_function("10 s lane change, 10 ms communication steps", |b| {
+        b.iter(|| {
+            let instance = initialized(id, 1);
+            for k in 0..1000 {
+                // SAFETY: a live CS instance and arrays of the given lengths.
+                unsafe {
+                    fmi2DoStep(instance, f64::from(k) * 1e-2, 1e-2, 1);
+                    fmi2GetReal(
+                        instance,
+                        outputs.as_ptr(),
+                        outputs.len(),
+                        values.as_mut_ptr(),
+                    );
+                }
+            }
+            // SAFETY: freed once.
+            unsafe { fmi2FreeInstance(instance) };
+            black_box(values[0])
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    do_step,
+    get_outputs,
+    full_step,
+    lane_change,
+    whole_car
+);
 criterion_main!(benches);

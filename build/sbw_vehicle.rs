@@ -310,8 +310,7 @@ fn tokenize(text: &str) -> Result<Vec<String>, String> {
             i += 1;
         } else if c.is_ascii_alphanumeric() || c == '_' || c == '.' {
             let start = i;
-            while i < chars.len() && (chars[i].is_ascii_alphanumeric() || "_.".contains(chars[i]))
-            {
+            while i < chars.len() && (chars[i].is_ascii_alphanumeric() || "_.".contains(chars[i])) {
                 let exponent = i + 1 < chars.len()
                     && "eE".contains(chars[i])
                     && "+-".contains(chars[i + 1])
@@ -455,15 +454,26 @@ impl Wiring {
         for c in connections {
             let (fp, fv) = variable(ssd, c.line, &c.from);
             let (tp, tv) = variable(ssd, c.line, &c.to);
-            let (from, to) = (&components[fp].md.variables[fv], &components[tp].md.variables[tv]);
+            let (from, to) = (
+                &components[fp].md.variables[fv],
+                &components[tp].md.variables[tv],
+            );
             if from.causality != "output" || to.causality != "input" {
-                fail(ssd, c.line, "a connection must lead from an output to an input");
+                fail(
+                    ssd,
+                    c.line,
+                    "a connection must lead from an output to an input",
+                );
             }
             if from.kind != "Real" || to.kind != "Real" {
                 fail(ssd, c.line, "only Real connections are supported");
             }
             if !connected.insert((tp, tv)) {
-                fail(ssd, c.line, &format!("{}.{} is connected twice", c.to.0, c.to.1));
+                fail(
+                    ssd,
+                    c.line,
+                    &format!("{}.{} is connected twice", c.to.0, c.to.1),
+                );
             }
             wires.push((fp, fv, tp, tv));
         }
@@ -475,7 +485,11 @@ impl Wiring {
             let (p, v) = variable(ties_file, tie.line, &tie.follower);
             let follower = &components[p].md.variables[v];
             if follower.causality != "parameter" && follower.causality != "input" {
-                fail(ties_file, tie.line, "a follower must be a parameter or an input");
+                fail(
+                    ties_file,
+                    tie.line,
+                    "a follower must be a parameter or an input",
+                );
             }
             if followers.insert((p, v), k).is_some() {
                 fail(ties_file, tie.line, "the follower is tied twice");
@@ -486,12 +500,20 @@ impl Wiring {
                 let (sp, sv) = variable(ties_file, tie.line, name);
                 let source = &components[sp].md.variables[sv];
                 if (source.kind == "Real") != (follower.kind == "Real") {
-                    fail(ties_file, tie.line, "a tie must not mix Real and Integer values");
+                    fail(
+                        ties_file,
+                        tie.line,
+                        "a tie must not mix Real and Integer values",
+                    );
                 }
                 sources.insert((sp, sv));
             }
             if follower.kind != "Real" && !matches!(tie.expr, Expr::Name(..)) {
-                fail(ties_file, tie.line, "an Integer or Enumeration follower takes one name");
+                fail(
+                    ties_file,
+                    tie.line,
+                    "an Integer or Enumeration follower takes one name",
+                );
             }
         }
         if let Some(&(p, v)) = sources.iter().find(|s| followers.contains_key(s)) {
@@ -574,7 +596,10 @@ impl Wiring {
                 if var.causality == "output" {
                     variables.push(CompositeVariable {
                         xml: renamed(&c.raw[v], &format!("{}.{}", c.name, var.name)),
-                        route: format!("Route::Output {{ part: {p}, vr: {} }}", var.value_reference),
+                        route: format!(
+                            "Route::Output {{ part: {p}, vr: {} }}",
+                            var.value_reference
+                        ),
                     });
                 }
             }
@@ -632,7 +657,14 @@ impl Wiring {
         let _ = writeln!(
             x,
             "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{IDENTIFIER}\" guid=\"{guid}\" description=\"{}\" author=\"sbw4ws developers\" version=\"0.1.0\" generationTool=\"sbw4ws\" variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">",
-            escape(&format!("the whole car: {description} ({}), coupled in-process", components.iter().map(|c| format!("{} {}", c.name, c.identifier)).collect::<Vec<_>>().join(", ")))
+            escape(&format!(
+                "the whole car: {description} ({}), coupled in-process",
+                components
+                    .iter()
+                    .map(|c| format!("{} {}", c.name, c.identifier))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
         );
         let _ = writeln!(
             x,
@@ -733,11 +765,7 @@ impl Wiring {
             r,
             "/// Where each composite variable lives, by composite value reference."
         );
-        let _ = writeln!(
-            r,
-            "pub const ROUTES: [Route; {}] = [",
-            self.variables.len()
-        );
+        let _ = writeln!(r, "pub const ROUTES: [Route; {}] = [", self.variables.len());
         for v in &self.variables {
             let _ = writeln!(r, "    {},", v.route);
         }

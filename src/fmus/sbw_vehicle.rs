@@ -279,7 +279,13 @@ mod tests {
     fn ties_follow_and_an_explicit_value_wins() {
         let mut fmu = SbwVehicleFmu::new();
         let fourws = PARTS.iter().position(|p| p.0 == "fourws").unwrap();
-        let m = fmu.parts[fourws].description().variables.iter().find(|v| v.name == "m").unwrap().value_reference;
+        let m = fmu.parts[fourws]
+            .description()
+            .variables
+            .iter()
+            .find(|v| v.name == "m")
+            .unwrap()
+            .value_reference;
         assert_eq!(fmu.parts[fourws].get_real(m), 1573.0);
         fmu.set_real(value_reference("vehicle.m"), 1800.0);
         assert_eq!(fmu.parts[fourws].get_real(m), 1800.0);
@@ -295,7 +301,13 @@ mod tests {
     fn the_road_feeds_the_vehicle_and_the_controllers_estimate() {
         let mut fmu = SbwVehicleFmu::new();
         let fourws = PARTS.iter().position(|p| p.0 == "fourws").unwrap();
-        let mu = fmu.parts[fourws].description().variables.iter().find(|v| v.name == "mu").unwrap().value_reference;
+        let mu = fmu.parts[fourws]
+            .description()
+            .variables
+            .iter()
+            .find(|v| v.name == "mu")
+            .unwrap()
+            .value_reference;
         assert_eq!(fmu.parts[fourws].get_real(mu), 0.675);
         fmu.set_real(value_reference("mu_rl"), 0.3);
         assert_eq!(fmu.parts[fourws].get_real(mu), 0.3);

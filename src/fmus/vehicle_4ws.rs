@@ -2,10 +2,15 @@
 //! `modelDescription/Vehicle4WS.xml`: parameters and inputs come from the value store, the
 //! 16 states are those of `models::vehicle::state` in `Derivatives` order, and every output
 //! and derivative is written back by `update`.
+//!
+//! The model with what follows from its parameters alone (geometry, axle tyres) is kept
+//! between calls and rebuilt only when a parameter changes; inputs are copied into it when
+//! they are set. So a right-hand side of the RK4 step costs one evaluation of the equations,
+//! and the outputs after a step one more.
 
-use crate::fmi::Model;
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::ModelDescription;
+use crate::fmi::variables::{Causality, ModelDescription};
+use crate::fmi::{Model, StateVisitor};
 use crate::models::tyre::TyreModel;
 use crate::models::vehicle::{
     N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state, nominals,
@@ -39,6 +44,8 @@ const TIRE_MODEL_DUGOFF: i32 = 2;
 #[derive(Clone)]
 pub struct Vehicle4WsFmu {
     values: ValueStore,
+    /// The model at the stored parameters and inputs.
+    vehicle: Vehicle,
 }
 
 impl Vehicle4WsFmu {
@@ -107,14 +114,33 @@ impl Vehicle4WsFmu {
         vrs.map(|vr| self.values.real(vr))
     }
 
-    fn vehicle(&self) -> Vehicle {
-        Vehicle {
-            params: self.params(),
-            inputs: VehicleInputs {
-                delta: self.wheels(DELTA),
-                torque: self.wheels(TORQUE),
-                mu: self.wheels(MU),
-            },
+    fn inputs(&self) -> VehicleInputs {
+        VehicleInputs {
+            delta: self.wheels(DELTA),
+            torque: self.wheels(TORQUE),
+            mu: self.wheels(MU),
+        }
+    }
+
+    /// Rebuilds the model from the stored parameters and inputs.
+    fn rebuild(&mut self) {
+        self.vehicle = Vehicle::new(self.params());
+        self.vehicle.inputs = self.inputs();
+    }
+
+    /// Brings the model up to date after the variable `vr` was written.
+    fn changed(&mut self, vr: u32) {
+        let wheel = |vrs: Wheels| vrs.iter().position(|&w| w == vr);
+        let inputs = &mut self.vehicle.inputs;
+        let value = self.values.real(vr);
+        if let Some(j) = wheel(DELTA) {
+            inputs.delta[j] = value;
+        } else if let Some(j) = wheel(TORQUE) {
+            inputs.torque[j] = value;
+        } else if let Some(j) = wheel(MU) {
+            inputs.mu[j] = value;
+        } else if md::DESCRIPTION.variables[vr as usize].causality == Causality::Parameter {
+            self.rebuild();
         }
     }
 
@@ -154,24 +180,30 @@ impl Model for Vehicle4WsFmu {
     fn new() -> Self {
         let mut fmu = Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
+            vehicle: Vehicle::default(),
         };
+        fmu.rebuild();
         fmu.start_rolling();
         fmu
     }
 
     fn set_real(&mut self, vr: u32, value: f64) {
         self.values.set_real(vr, value);
+        self.changed(vr);
         if vr == vr::VX0 || vr == vr::RW {
             self.start_rolling();
         }
     }
 
-    fn update(&mut self, time: f64) {
-        let mut vehicle = self.vehicle();
+    fn set_integer(&mut self, vr: u32, value: i32) {
+        self.values.set_integer(vr, value);
+        self.changed(vr);
+    }
+
+    fn update(&mut self, _time: f64) {
         let x = self.states();
-        let out = vehicle.outputs(&x);
         let mut dx = [0.0; N_STATES];
-        vehicle.derivatives(time, &x, &mut dx);
+        let out = self.vehicle.outputs_and_derivatives(&x, &mut dx);
         self.values.scatter(&md::DERIVATIVE_VRS, &dx);
         self.values.set_real(vr::BETA, out.beta);
         self.values.set_real(vr::AX, out.ax);
@@ -200,7 +232,7 @@ impl Model for Vehicle4WsFmu {
 
     fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
         let x = self.states();
-        self.vehicle().derivatives(time, &x, dx);
+        self.vehicle.derivatives(time, &x, dx);
     }
 
     fn nominals(&self, nominal: &mut [f64]) {
@@ -209,5 +241,10 @@ impl Model for Vehicle4WsFmu {
 
     fn solver_step(&self) -> f64 {
         self.values.real(vr::SOLVER_STEP)
+    }
+
+    fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
+        self.values.visit(visitor);
+        self.rebuild();
     }
 }

@@ -169,7 +169,7 @@ impl Tyre for MagicFormula {
         let kappa = input.kappa + s.sh_x;
         let rho_x = kappa / kappa_m;
         let rho_y = alpha / alpha_m;
-        let rho = rho_x.hypot(rho_y);
+        let rho = (rho_x * rho_x + rho_y * rho_y).sqrt();
         let (fx, fy) = if rho > 1e-9 {
             let fx0 = magic_formula(bx, s.c_x, d, s.e_x, rho * kappa_m);
             let fy0 = magic_formula(by, s.c_y, d, s.e_y, rho * alpha_m);
@@ -185,7 +185,7 @@ impl Tyre for MagicFormula {
             fx,
             fy,
             mz: self.aligning.moment(fx, fy, trail),
-            grip: ((fx / d).hypot(fy / d)).min(1.0),
+            grip: ((fx * fx + fy * fy).sqrt() / d).min(1.0),
         }
     }
 }

@@ -59,18 +59,20 @@ fn sum4(a: [f64; 4]) -> f64 {
     (a[0] + a[1]) + (a[2] + a[3])
 }
 
-/// Evaluates slips, loads and forces for state `x` and `inputs`.
+/// Evaluates slips, loads and forces for state `x` and `inputs`; `steer` holds
+/// `inputs.delta[j].sin_cos()`, computed once for the step by the caller.
 pub fn evaluate(
     params: &VehicleParams,
     geometry: &Geometry,
     tyres: &[AnyTyre; 2],
     inputs: &VehicleInputs,
+    steer: &[(f64, f64); 4],
     x: &[f64],
 ) -> Evaluation {
     let p = params;
     let g = geometry;
     let omega = [x[OMEGA[0]], x[OMEGA[1]], x[OMEGA[2]], x[OMEGA[3]]];
-    let slip = wheel_slip(p, g, (x[VX], x[VY], x[R]), &inputs.delta, &omega);
+    let slip = wheel_slip(p, g, (x[VX], x[VY], x[R]), steer, &omega);
     let loads = vertical_loads(
         p,
         g,
@@ -97,7 +99,7 @@ pub fn evaluate(
             mu: inputs.mu[j],
             vx_wheel: slip.vx_w[j],
         });
-        let (sin_d, cos_d) = inputs.delta[j].sin_cos();
+        let (sin_d, cos_d) = steer[j];
         fxb[j] = f.fx * cos_d - f.fy * sin_d;
         fyb[j] = f.fx * sin_d + f.fy * cos_d;
         yaw[j] = (g.x[j] * fyb[j] - g.y[j] * fxb[j]) + f.mz;
@@ -117,7 +119,7 @@ pub fn evaluate(
         ay: sum4(fyb) / p.m,
         yaw_moment: sum4(yaw),
         wheel_torque: torque,
-        kingpin_torque: kingpin_torque_front(p, &inputs.delta, &fx, &fy, &loads.fz, &mz),
+        kingpin_torque: kingpin_torque_front(p, &steer.map(|(s, _)| s), &fx, &fy, &loads.fz, &mz),
     }
 }
 

@@ -27,7 +27,7 @@ use super::params::VehicleParams;
 /// Moment of the road on the front wheels about their kingpins [N m], left positive.
 pub fn kingpin_torque_front(
     params: &VehicleParams,
-    delta: &[f64; 4],
+    sin_delta: &[f64; 4],
     fx: &[f64; 4],
     fy: &[f64; 4],
     fz: &[f64; 4],
@@ -36,7 +36,7 @@ pub fn kingpin_torque_front(
     let d = params.scrub_radius;
     let lift = d * params.kingpin_incl.sin();
     let wheel = |j: usize, side: f64| {
-        mz[j] - params.caster_trail * fy[j] - side * d * fx[j] - fz[j] * lift * delta[j].sin()
+        mz[j] - params.caster_trail * fy[j] - side * d * fx[j] - fz[j] * lift * sin_delta[j]
     };
     wheel(0, 1.0) + wheel(1, -1.0)
 }
@@ -52,14 +52,21 @@ mod tests {
         let fz = [4000.0, 4600.0, 3400.0, 3400.0];
         let fy = [2000.0, 2300.0, 1800.0, 1800.0];
         let mz = [-40.0, -45.0, -30.0, -30.0];
-        let t = kingpin_torque_front(&p, &delta, &[0.0; 4], &fy, &fz, &mz);
+        let t = kingpin_torque_front(&p, &delta.map(f64::sin), &[0.0; 4], &fy, &fz, &mz);
         assert!(t < 0.0);
         let expected = -85.0 - 0.02 * 4300.0 - 8600.0 * 0.01 * 0.2f64.sin() * 0.05f64.sin();
         assert!((t - expected).abs() < 1e-9);
         // Mirror image: exactly opposite.
         let neg = |a: [f64; 4]| [-a[1], -a[0], -a[3], -a[2]];
         let swap = |a: [f64; 4]| [a[1], a[0], a[3], a[2]];
-        let m = kingpin_torque_front(&p, &neg(delta), &[0.0; 4], &neg(fy), &swap(fz), &neg(mz));
+        let m = kingpin_torque_front(
+            &p,
+            &neg(delta).map(f64::sin),
+            &[0.0; 4],
+            &neg(fy),
+            &swap(fz),
+            &neg(mz),
+        );
         assert_eq!(m, -t);
         // Straight, split-mu braking harder on the right: torque to the right.
         let fx = [-500.0, -3000.0, 0.0, 0.0];

@@ -13,7 +13,7 @@
 //!
 //! let mut car = Vehicle::new(VehicleParams::default());
 //! car.inputs.delta = [0.02, 0.02, 0.0, 0.0];
-//! let mut x = initial_state(&car.params);
+//! let mut x = initial_state(car.params());
 //! Rk4::new(N_STATES).integrate(&mut car, 0.0, 1.0, 1e-3, &mut x).unwrap();
 //! assert!(x[R] > 0.0);
 //! let out = car.outputs(&x);
@@ -40,6 +40,7 @@ pub use state::{
     PSI, R, ROLL, ROLL_RATE, STATE_NAMES, VX, VY, X, Y, initial_state, nominals,
 };
 
+use crate::models::tyre::AnyTyre;
 use crate::solver::Ode;
 
 /// Inputs of the vehicle, wheel order fl, fr, rl, rr.
@@ -134,34 +135,97 @@ pub struct VehicleOutputs {
     pub t_kingpin_f: f64,
 }
 
-/// The vehicle as an ODE: parameters and the inputs held over a step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// The vehicle as an ODE: parameters, what follows from them alone (the geometry and the
+/// axle tyres, whose curve peaks take Newton solves), and the inputs held over a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Vehicle {
-    /// Parameters (validate with [`VehicleParams::validate`] after changing them).
-    pub params: VehicleParams,
+    params: VehicleParams,
+    geometry: Geometry,
+    tyres: [AnyTyre; 2],
     /// Inputs, held constant by the solver over a step.
     pub inputs: VehicleInputs,
+    /// `sin_cos` of the steer angles `steer_delta`, kept while `inputs.delta` stays.
+    steer: [(f64, f64); 4],
+    steer_delta: [f64; 4],
+}
+
+impl Default for Vehicle {
+    fn default() -> Self {
+        Self::new(VehicleParams::default())
+    }
 }
 
 impl Vehicle {
-    /// A vehicle with the given parameters, straight ahead with no torque on a dry road.
+    /// A vehicle with the given parameters (validate them with
+    /// [`VehicleParams::validate`]), straight ahead with no torque on a dry road.
     pub fn new(params: VehicleParams) -> Self {
         Self {
             params,
+            geometry: params.geometry(),
+            tyres: params.axle_tyres(),
             inputs: VehicleInputs::default(),
+            steer: [(0.0, 1.0); 4],
+            steer_delta: [0.0; 4],
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &VehicleParams {
+        &self.params
+    }
+
+    /// Replaces the parameters and recomputes what follows from them.
+    pub fn set_params(&mut self, params: VehicleParams) {
+        *self = Self {
+            inputs: self.inputs,
+            ..Self::new(params)
+        };
+    }
+
+    /// `sin_cos` of the current steer angles.
+    fn steer(&self) -> [(f64, f64); 4] {
+        if self.inputs.delta == self.steer_delta {
+            self.steer
+        } else {
+            self.inputs.delta.map(f64::sin_cos)
+        }
+    }
+
+    /// Keeps `sin_cos` of the current steer angles for the evaluations that follow.
+    fn keep_steer(&mut self) {
+        if self.inputs.delta != self.steer_delta {
+            self.steer = self.inputs.delta.map(f64::sin_cos);
+            self.steer_delta = self.inputs.delta;
         }
     }
 
     /// Slips, loads and forces for state `x` (length [`N_STATES`]).
     pub fn evaluate(&self, x: &[f64]) -> body::Evaluation {
-        let geometry = self.params.geometry();
-        let tyres = self.params.axle_tyres();
-        body::evaluate(&self.params, &geometry, &tyres, &self.inputs, x)
+        let steer = self.steer();
+        body::evaluate(
+            &self.params,
+            &self.geometry,
+            &self.tyres,
+            &self.inputs,
+            &steer,
+            x,
+        )
     }
 
     /// Every output of the interface for state `x` (length [`N_STATES`]).
     pub fn outputs(&self, x: &[f64]) -> VehicleOutputs {
+        self.outputs_of(&self.evaluate(x), x)
+    }
+
+    /// The outputs and the state derivatives for state `x` from one evaluation.
+    pub fn outputs_and_derivatives(&mut self, x: &[f64], dx: &mut [f64]) -> VehicleOutputs {
+        self.keep_steer();
         let e = self.evaluate(x);
+        body::derivatives(&self.params, &self.geometry, &e, x, dx);
+        self.outputs_of(&e, x)
+    }
+
+    fn outputs_of(&self, e: &body::Evaluation, x: &[f64]) -> VehicleOutputs {
         let per_wheel = |f: fn(&crate::models::tyre::TyreForces) -> f64| {
             [f(&e.tyre[0]), f(&e.tyre[1]), f(&e.tyre[2]), f(&e.tyre[3])]
         };
@@ -196,9 +260,8 @@ impl Ode for Vehicle {
     }
 
     fn derivatives(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
-        let geometry = self.params.geometry();
-        let tyres = self.params.axle_tyres();
-        let e = body::evaluate(&self.params, &geometry, &tyres, &self.inputs, x);
-        body::derivatives(&self.params, &geometry, &e, x, dx);
+        self.keep_steer();
+        let e = self.evaluate(x);
+        body::derivatives(&self.params, &self.geometry, &e, x, dx);
     }
 }

@@ -45,14 +45,14 @@ pub fn wheel_slip(
     params: &VehicleParams,
     geometry: &Geometry,
     (vx, vy, r): (f64, f64, f64),
-    delta: &[f64; 4],
+    steer: &[(f64, f64); 4],
     omega: &[f64; 4],
 ) -> WheelSlip {
     let mut s = WheelSlip::default();
     for j in 0..4 {
         let u = vx - geometry.y[j] * r;
         let v = vy + geometry.x[j] * r;
-        let (sin_d, cos_d) = delta[j].sin_cos();
+        let (sin_d, cos_d) = steer[j];
         let vx_w = u * cos_d + v * sin_d;
         let vy_w = v * cos_d - u * sin_d;
         s.vx_w[j] = vx_w;
@@ -74,7 +74,7 @@ mod tests {
         let (vx, vy, r) = (20.0, 0.7, 0.3);
         let delta = [0.05, 0.04, -0.01, 0.02];
         let omega = [65.0, 64.0, 66.0, 64.5];
-        let s = wheel_slip(&p, &g, (vx, vy, r), &delta, &omega);
+        let s = wheel_slip(&p, &g, (vx, vy, r), &delta.map(f64::sin_cos), &omega);
         for j in 0..4 {
             let design = delta[j] - (vy + g.x[j] * r).atan2(vx - g.y[j] * r);
             assert!((s.alpha[j] - design).abs() < 1e-14, "wheel {j}");
@@ -88,14 +88,20 @@ mod tests {
     fn finite_at_stand_still_and_signs_oppose_sliding() {
         let p = VehicleParams::default();
         let g = p.geometry();
-        let s = wheel_slip(&p, &g, (0.0, 0.0, 0.0), &[0.5; 4], &[0.0; 4]);
+        let s = wheel_slip(&p, &g, (0.0, 0.0, 0.0), &[0.5f64.sin_cos(); 4], &[0.0; 4]);
         assert!(s.alpha.iter().chain(&s.kappa).all(|v| *v == 0.0));
         // Sliding sideways to the left at stand-still: negative slip (force to the right).
-        let s = wheel_slip(&p, &g, (0.0, 0.2, 0.0), &[0.0; 4], &[0.0; 4]);
+        let s = wheel_slip(&p, &g, (0.0, 0.2, 0.0), &[(0.0, 1.0); 4], &[0.0; 4]);
         assert!(s.alpha.iter().all(|a| *a < 0.0 && a.is_finite()));
         // Reversing with the wheels rolling: no longitudinal slip, and lateral sliding to
         // the left still gives a force to the right.
-        let s = wheel_slip(&p, &g, (-5.0, 0.3, 0.0), &[0.0; 4], &[-5.0 / p.rw; 4]);
+        let s = wheel_slip(
+            &p,
+            &g,
+            (-5.0, 0.3, 0.0),
+            &[(0.0, 1.0); 4],
+            &[-5.0 / p.rw; 4],
+        );
         assert!(s.kappa.iter().all(|k| k.abs() < 1e-15));
         assert!(s.alpha.iter().all(|a| *a < 0.0));
     }

@@ -40,7 +40,7 @@ impl Run {
     /// Equal drive torque on all four wheels holding `v` against drag and rolling
     /// resistance (feed-forward plus a proportional term of 2 1/s).
     fn hold_speed(&mut self, v: f64) {
-        let p = &self.car.params;
+        let p = self.car.params();
         let vx = self.x[VX];
         let resist = 0.5 * p.rho_air * p.cd * p.frontal_area * vx * vx + p.f_roll * p.m * GRAVITY;
         let total = p.rw * (resist + p.m * 2.0 * (v - vx));
@@ -435,7 +435,7 @@ fn split_mu_braking_yaws_towards_the_high_friction_side() {
         "steering pulled to the right: {kingpin_max}"
     );
     // Within 0.5 s the low-friction wheels lock, the high-friction ones keep rolling.
-    let rw = run.car.params.rw;
+    let rw = run.car.params().rw;
     assert!(early.omega[0] * rw < 0.05 * early.vx && early.omega[2] * rw < 0.05 * early.vx);
     assert!(early.omega[1] * rw > 0.8 * early.vx && early.omega[3] * rw > 0.8 * early.vx);
 }
