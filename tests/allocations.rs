@@ -58,11 +58,13 @@ static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 const PLANTS: [&str; 2] = ["SteerByWire", "Vehicle4WS"];
 const CONTROLLERS: [&str; 3] = ["LqgController", "FourWsController", "Driver"];
+/// The whole car: the five coupled in one FMU.
+const COMPOSITES: [&str; 1] = ["SbwVehicle"];
 
 #[test]
 fn co_simulation_step_get_and_set_allocate_nothing() {
     let _guard = SERIAL.lock().unwrap();
-    for id in PLANTS.into_iter().chain(CONTROLLERS) {
+    for id in PLANTS.into_iter().chain(CONTROLLERS).chain(COMPOSITES) {
         let c = initialized(id, 1);
         let outputs = output_vrs(id);
         let inputs = input_vrs(id);

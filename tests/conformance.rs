@@ -958,12 +958,13 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
 }
 
 /// Every FMU of the library, with whether it offers Model Exchange.
-const ALL_FMUS: [(&str, bool); 5] = [
+const ALL_FMUS: [(&str, bool); 6] = [
     ("SteerByWire", true),
     ("Vehicle4WS", true),
     ("LqgController", false),
     ("FourWsController", false),
     ("Driver", false),
+    ("SbwVehicle", false),
 ];
 
 #[test]
