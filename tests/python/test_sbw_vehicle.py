@@ -3,7 +3,6 @@ its trajectories against the five-FMU master (sbw4ws_sim) and fmpy's simulate_ss
 
 from __future__ import annotations
 
-import sys
 import warnings
 import zipfile
 from dataclasses import replace
@@ -11,27 +10,25 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import REPO_ROOT
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.validation import validate_fmu
-
-from conftest import REPO_ROOT
 from test_packaging import variable_rows
 
-sys.path.insert(0, str(REPO_ROOT))
-
-from sbw4ws_sim.master import Master  # noqa: E402
-from sbw4ws_sim.scenarios import ARCHITECTURES, MODES, Scenario, run  # noqa: E402
-from sbw4ws_sim.ssd import read_ssd  # noqa: E402
+from sbw4ws_sim import Scenario, run, setup
+from sbw4ws_sim.master import Master, fmu_paths
+from sbw4ws_sim.scenarios import ARCHITECTURES, MODES
+from sbw4ws_sim.ssd import read_ssd
 
 FMU = REPO_ROOT / "dist" / "SbwVehicle.fmu"
 SSD = REPO_ROOT / "modelDescription" / "SbwVehicle.ssd"
 WHEELS = ["fl", "fr", "rl", "rr"]
-#: The Driver FMU's own steering-law parameters. The five-FMU master gets them from the
-#: Driver's defaults; the composite derives them from the vehicle (SbwVehicle.ties), so the
-#: comparisons give the composite these values explicitly (which also shows that an
-#: explicit value wins over a tie).
+#: The Driver FMU's own steering-law parameters. A bare Master (no scenario) gets them from
+#: the Driver's defaults; the composite derives them from the vehicle (SbwVehicle.ties), so
+#: that comparison gives the composite these values explicitly (which also shows that an
+#: explicit value wins over a tie). sbw4ws_sim.run applies the ties itself.
 DRIVER_LAW = {"driver.wheelbase": 2.185, "driver.understeer_gradient": 0.0025}
 
 
@@ -137,9 +134,9 @@ def test_a_tool_writing_every_start_value_keeps_the_ties(fmu: Path) -> None:
 @pytest.mark.parametrize("mode", MODES)
 def test_trajectories_equal_the_five_fmu_master_bit_for_bit(fmu: Path, mode: str, architecture: str) -> None:
     scenario = replace(Scenario(), mode=mode, architecture=architecture)
-    reference = run(scenario).data
-    names = [n for n in reference.dtype.names if n != "time"]
-    ours = simulate({**composite_starts(scenario), **DRIVER_LAW}, names, scenario.duration)
+    reference = run(scenario, setup(backend="fmus")).data
+    names = [n for n in reference.dtype.names if n not in ("time", "vehicle.mu_fl")]  # the composite's road is mu_fl
+    ours = simulate(composite_starts(scenario), names, float(reference["time"][-1]))
     assert len(ours) == len(reference)
     for name in names:
         assert np.array_equal(ours[name].astype(float), reference[name]), name
@@ -156,7 +153,7 @@ def test_within_the_jacobi_coupling_bound_of_simulate_ssp(fmu: Path) -> None:
                     **{f"mu_{w}": 0.85 for w in WHEELS}, **DRIVER_LAW}
     ours = simulate(own_defaults, names, 3.0, interval=h)
     ssp = simulate_ssp(str(REPO_ROOT / "dist" / "SbwVehicle.ssp"), stop_time=3.0, step_size=h)
-    with Master(read_ssd(SSD), REPO_ROOT / "dist", {}, h) as master:
+    with Master(read_ssd(SSD), fmu_paths(read_ssd(SSD), REPO_ROOT / "dist"), {}, h) as master:
         reference = master.run(3.0, names, every=1)
     n = min(len(ssp), len(ours) - 1)
     for name in names:
@@ -169,12 +166,13 @@ def test_within_the_jacobi_coupling_bound_of_simulate_ssp(fmu: Path) -> None:
 
 def test_the_4ws_law_follows_the_vehicle_mass_and_an_override_wins(fmu: Path) -> None:
     scenario = replace(Scenario(), mode="Horiuchi", duration=4.0)
-    heavy = replace(scenario, overrides=(("vehicle", "m", 1800.0), ("fourws", "m", 1800.0)))
-    stale = replace(scenario, overrides=(("vehicle", "m", 1800.0),))
+    heavy = replace(scenario, overrides=(("vehicle", "m", 1800.0),))
+    stale = replace(scenario, overrides=(("vehicle", "m", 1800.0), ("fourws", "m", 1573.0)))
     names = ["fourws.delta_rl", "fourws.delta_rr", "vehicle.yaw_rate"]
-    follows = simulate({**composite_starts(stale), **DRIVER_LAW}, names, 4.0)
-    overridden = simulate({**composite_starts(stale), **DRIVER_LAW, "fourws.m": 1573.0}, names, 4.0)
-    for ours, master in [(follows, run(heavy).data), (overridden, run(stale).data)]:
+    follows = simulate(composite_starts(heavy), names, 4.0)
+    overridden = simulate(composite_starts(stale), names, 4.0)
+    five = setup(backend="fmus")
+    for ours, master in [(follows, run(heavy, five).data), (overridden, run(stale, five).data)]:
         for name in names:
             assert np.array_equal(ours[name], master[name]), name
     assert np.max(np.abs(follows["fourws.delta_rl"] - overridden["fourws.delta_rl"])) > 1e-5

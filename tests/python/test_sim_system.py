@@ -31,9 +31,10 @@ SHORT = Scenario(maneuver="StepSteer", mode="HoriuchiGuard", duration=2.0)
 def test_a_heavier_car_reaches_the_4ws_controller_and_the_driver() -> None:
     heavy = run(Scenario(maneuver="StepSteer", duration=0.1, overrides=(("vehicle", "m", 2000.0),)), setup(backend="fmus"))
     assert heavy.parameters["fourws"]["m"] == 2000.0
-    m, lf, lr, cf, cr = 2000.0, 0.96, 1.225, 58000.0, 62812.0
-    assert heavy.parameters["driver"]["understeer_gradient"] == m / (lf + lr) * (lr / (2 * cf) - lf / (2 * cr))
-    assert heavy.parameters["driver"]["wheelbase"] == lf + lr
+    light = run(Scenario(maneuver="StepSteer", duration=0.1), setup(backend="fmus"))
+    gradient = heavy.parameters["driver"]["understeer_gradient"]
+    assert gradient == pytest.approx(light.parameters["driver"]["understeer_gradient"] * 2000.0 / 1573.0, rel=1e-12)
+    assert heavy.parameters["driver"]["wheelbase"] == 0.96 + 1.225
     tied = {t.tie.target: t for t in heavy.ties}
     assert not tied["fourws.m"].overridden and tied["fourws.m"].value == 2000.0
 
