@@ -30,7 +30,7 @@ Tolerances and why:
   error, so the bounds sit at about twice the measured values (0.24 -> 0.5; voltage ratio
   0.05 -> 0.2).
 
-The driver's arm: the hand wheel gets ``K1 = 10 N m/rad`` (DESIGN.md: "a positive K1 stands
+The driver's arm: the hand wheel gets ``K1 = 10 N m/rad`` (docs/design.md: "a positive K1 stands
 for a driver holding the wheel"), on the plant and in the controller's model, so a torque
 step has a finite, quick answer that does not depend on the 1 % shortfall of the feel law
 alone (with the default ``K1 = 0`` only the virtual feel spring ``g K2 = 6 N m/rad`` holds

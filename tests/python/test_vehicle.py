@@ -1,4 +1,4 @@
-"""Vehicle4WS.fmu through fmpy: the physics checks of DESIGN.md ("Checks that the physics
+"""Vehicle4WS.fmu through fmpy: the physics checks of docs/design.md ("Checks the physics
 must pass") and the FMI behaviour a vehicle-dynamics user relies on.
 
 Most runs are Co-Simulation loops in Python over fmpy's ``FMU2Slave``
