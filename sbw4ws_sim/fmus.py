@@ -10,6 +10,9 @@ which outputs are sampled commands (discrete variability).
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -85,3 +88,28 @@ def check_connectors(model: Model, component: str, connectors: dict[str, str]) -
         if causality.get(name) != kind:
             found = causality.get(name, "no such variable")
             raise InputError(f"{model.path}: the system wires {component}.{name} as {kind}, the FMU has {found}")
+
+
+def unpack(path: Path, shared: dict[tuple[int, int], Path]) -> str:
+    """Unpacks the FMU ``path`` into a new temporary folder and returns it. A member
+    byte-identical (same CRC-32 and size) to one unpacked before for another FMU, as the
+    shared library the FMUs of this project all carry, is hard-linked to that copy instead
+    of being decompressed again (the loader then maps one library for all of them).
+    ``shared`` remembers the copies; the caller removes the folders."""
+    folder = tempfile.mkdtemp(prefix=f"sbw4ws_{path.stem}_")
+    with zipfile.ZipFile(path) as archive:
+        for info in archive.infolist():
+            target = Path(folder, info.filename)
+            if info.is_dir() or not target.resolve().is_relative_to(Path(folder).resolve()):
+                continue
+            target.parent.mkdir(parents=True, exist_ok=True)
+            key = (info.CRC, info.file_size)
+            if info.filename.startswith("binaries/") and key in shared and shared[key].is_file():
+                os.link(shared[key], target)
+                continue
+            with archive.open(info) as source, target.open("wb") as sink:
+                shutil.copyfileobj(source, sink)
+            if info.filename.startswith("binaries/"):
+                target.chmod(0o755)
+                shared.setdefault(key, target)
+    return folder

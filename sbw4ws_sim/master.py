@@ -27,11 +27,10 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract
 from fmpy.fmi1 import FMICallException
 
 from .errors import InputError, SimulationError
-from .fmus import Model, check_connectors, open_model
+from .fmus import Model, check_connectors, open_model, unpack
 from .importer import Importer, Instance, get_value, set_value, variable_table
 from .order import signal_flow_order
 from .ssd import SystemDescription
@@ -242,8 +241,9 @@ class Master:
             check_connectors(models[name], name, system.connectors[name])
         self.models = models
         self.order = signal_flow_order(system, {n: m.discrete_outputs() for n, m in models.items()})
+        shared: dict[tuple[int, int], Path] = {}
         for name in self.order:
-            folder = extract(str(models[name].path))
+            folder = unpack(models[name].path, shared)
             self._folders.append(folder)
             importer = Importer(Path(folder), models[name].md)
             self._importers.append(importer)
