@@ -195,3 +195,19 @@ def test_plain_command_runs_the_main_job_and_subcommands_dispatch(tmp_path: Path
     assert "fake ['--x', '1']" in capsys.readouterr().out
     assert entry(["run", "--list-roads"]) == 0
     assert entry(["--list-roads"]) == 0
+
+
+def test_the_main_job_runs_the_whole_car_fmu_by_default(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main([*BASE, "--out", str(tmp_path)]) == 0
+    assert "(SbwVehicle.fmu)" in capsys.readouterr().err
+
+
+def test_examples_write_under_out_unless_asked_for_docs() -> None:
+    import argparse
+
+    from sbw4ws_sim.paths import CHECKOUT, add_output_options, output_folders
+
+    parser = argparse.ArgumentParser()
+    add_output_options(parser, "some_example")
+    assert output_folders(parser.parse_args([]), "some_example") == (CHECKOUT / "out" / "some_example",) * 2
+    assert output_folders(parser.parse_args(["--docs"]), "some_example") == (CHECKOUT / "docs" / "figures", CHECKOUT / "docs" / "data")
