@@ -229,7 +229,9 @@ def main(argv: Sequence[str] | None = None, subcommands: Sequence[str] = ()) -> 
         print(f"{PROG}: error: {error}", file=sys.stderr)
         return EXIT_USAGE
     except SimulationError as error:
-        print(f"{PROG}: simulation failed: {error}", file=sys.stderr)
+        lines = str(error).splitlines() or [""]
+        cause = f" ({lines[-1].strip()})" if len(lines) > 1 else ""
+        print(f"{PROG}: simulation failed: {lines[0].rstrip('.')}{cause}", file=sys.stderr)
         return EXIT_FAILED
     except KeyboardInterrupt:
         print(f"\n{PROG}: interrupted; no results written", file=sys.stderr)

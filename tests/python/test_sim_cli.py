@@ -197,9 +197,17 @@ def test_plain_command_runs_the_main_job_and_subcommands_dispatch(tmp_path: Path
     assert entry(["--list-roads"]) == 0
 
 
-def test_the_main_job_runs_the_whole_car_fmu_by_default(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert cli.main([*BASE, "--out", str(tmp_path)]) == 0
-    assert "(SbwVehicle.fmu)" in capsys.readouterr().err
+def test_the_main_job_runs_the_whole_car_fmu_by_default_and_its_table_fits_a_terminal(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert cli.main(["--duration", "2", "--no-plots", "--out", str(tmp_path)]) == 3  # 2 s: the course is not done
+    captured = capsys.readouterr()
+    assert "(SbwVehicle.fmu)" in captured.err
+    rows = [line for line in captured.out.splitlines() if line.split() and line.split()[0] in ("FrontOnly", "Horiuchi", "HoriuchiGuard")]
+    assert len(rows) == 3 and all(row.split()[1] == "NO" for row in rows)
+    assert all(len(line) <= 80 for line in captured.out.splitlines() if not line.startswith(("written", "FrontOnly:", "Horiuchi")))
+    header = captured.out.splitlines()[0].split()
+    assert header[:3] == ["mode", "finished", "sideslip"] and "cone" in header
 
 
 def test_examples_write_under_out_unless_asked_for_docs() -> None:

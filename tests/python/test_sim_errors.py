@@ -153,16 +153,19 @@ def test_an_unwritable_out_is_refused_before_the_run(tmp_path: Path, capsys: pyt
     assert "running" not in err
 
 
-def test_a_refused_parameter_frees_everything(tmp_path: Path) -> None:
-    """A failure inside the master's initialization: one line, exit 1, no unpacked FMU left."""
+@pytest.mark.parametrize("backend", ["fmus", "composite"])
+def test_a_refused_parameter_frees_everything(backend: str, tmp_path: Path) -> None:
+    """A failure inside the initialization: one line, exit 1, no unpacked FMU left."""
     temporary = tmp_path / "tmp"
     temporary.mkdir()
     done = subprocess.run(
-        [sys.executable, "-m", "sbw4ws_sim", *SHORT, "--backend", "fmus", "--set", "vehicle.Iz=-5", "--out", str(tmp_path / "out")],
+        [sys.executable, "-m", "sbw4ws_sim", *SHORT, "--backend", backend, "--set", "vehicle.Iz=-5", "--out", str(tmp_path / "out")],
         capture_output=True, text=True, timeout=120, env={**os.environ, "TMPDIR": str(temporary)}, cwd=tmp_path,
     )  # fmt: skip
     assert done.returncode == 1, done.stderr
     assert "Traceback" not in done.stderr and "Iz" in done.stderr
+    lines = [line for line in done.stderr.splitlines() if not line.startswith("running ")]
+    assert len(lines) == 1 and lines[0].startswith("sbw4ws-sim: simulation failed") and "below its minimum" in lines[0]
     assert list(temporary.iterdir()) == []
     with pytest.raises(SimulationError, match="Iz"):
         run(Scenario(maneuver="StepSteer", duration=0.1, overrides=(("vehicle", "Iz", -5.0),)), setup(backend="composite"))
