@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 from fmpy import simulate_fmu
 from fmpy.ssp.simulation import simulate_ssp
