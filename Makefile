@@ -1,6 +1,6 @@
 # sbw4ws: build, package, run and test the FMUs.
-#   make          build the library, package dist/*.fmu, run the first example
-#   make test     formatting, lints, Rust tests and the Python/fmpy suite
+#   make          build the library, package dist/*.fmu, run the main job (the whole car, sbw4ws-sim)
+#   make test     formatting, lints (rustfmt, clippy, ruff, mypy), Rust tests and the Python/fmpy suite
 #   make bench    criterion benchmarks and the Python benchmark script
 
 PYTHON ?= python3
