@@ -20,6 +20,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import NoReturn
 
+import numpy as np
+
 from .errors import InputError, SimulationError
 from .outputs import OutputFolder
 from .results import Result, table
@@ -210,7 +212,13 @@ def _run_all(args: argparse.Namespace) -> int:
     unfinished = [r for r in results if not r.finished]
     for r in unfinished:
         print(f"{r.scenario.mode}: {r.note}")
-    print(f"\nwritten to {args.out}/: {', '.join(out.committed)}")
+    for i, r in enumerate(results):
+        twin = next((o for o in results[:i] if np.array_equal(o.data, r.data)), None)
+        if twin is not None:
+            print(f"{r.scenario.mode} coincides with {twin.scenario.mode}: every recorded signal is equal")
+    print(f"\nwritten to {args.out}/:")
+    for name in out.committed:
+        print(f"  {name}")
     if unfinished:
         print(f"{PROG}: {len(unfinished)} of {len(results)} runs did not finish the course (a longer --duration or a higher --speed?)", file=sys.stderr)
         return EXIT_NOT_FINISHED

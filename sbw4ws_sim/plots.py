@@ -79,8 +79,8 @@ def _course(ax: Axes, result: Result) -> None:
 def plot_runs(results: list[Result], path: Path) -> None:
     """Writes the figure of ``results`` (runs of one scenario in several modes) to
     ``path`` (PNG)."""
-    fig = plt.figure(figsize=(15, 14))
-    grid = fig.add_gridspec(4, 3, height_ratios=[0.8, 1.0, 1.0, 1.0])
+    fig = plt.figure(figsize=(15, 13))
+    grid = fig.add_gridspec(4, 3, height_ratios=[0.45, 1.0, 1.0, 1.0])
     trajectory = fig.add_subplot(grid[0, :])
     if results[0].scenario.is_course:
         _course(trajectory, results[0])
