@@ -202,13 +202,15 @@ class Coupling:
 class Master:
     """The system of :class:`SystemDescription` at a fixed macro step.
 
-    ``fmu_paths[component]`` is the FMU file of each component; ``parameters`` are set in
-    the instantiated state (``{component: {parameter: value}}``)."""
+    ``fmus[component]`` is the FMU file of each component (or ``fmus`` a folder holding
+    ``<model identifier>.fmu`` for each); ``parameters`` are set in the instantiated state
+    (``{component: {parameter: value}}``), as given: the car's ties are the runner's job
+    (:func:`sbw4ws_sim.runner.run`)."""
 
     def __init__(
         self,
         system: SystemDescription,
-        fmu_paths: dict[str, Path],
+        fmus: dict[str, Path] | Path,
         parameters: Parameters,
         step: float = 1e-3,
         models: dict[str, Model] | None = None,
@@ -224,8 +226,9 @@ class Master:
         self.order: list[str] = []
         self._importers: list[Importer] = []
         self._folders: list[str] = []
+        paths = fmu_paths(system, fmus) if isinstance(fmus, Path) else fmus
         try:
-            self._open(fmu_paths, dict(models or {}))
+            self._open(paths, dict(models or {}))
             self._call("initialization", lambda: self._initialize(parameters))
         except BaseException:
             self.close()

@@ -11,13 +11,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 from .course import course_end_x
 from .errors import InputError
+from .paths import CHECKOUT
 from .roads import road
 from .ssv import Parameters
 
+if TYPE_CHECKING:
+    from .results import Result
+
 WHEELS = ["fl", "fr", "rl", "rr"]
+#: The checkout's system description and FMU folder (an installed package finds them through
+#: :func:`sbw4ws_sim.paths.dist_dir` instead).
+SSD = CHECKOUT / "modelDescription" / "SbwVehicle.ssd"
+DIST = CHECKOUT / "dist"
 
 #: Enumeration values of the FMUs' parameters (their XML TypeDefinitions).
 MANEUVERS = {"StepSteer": 1, "Sine": 2, "SineWithDwell": 3, "DoubleLaneChange": 4, "ConstantRadius": 5, "Straight": 6}
@@ -162,3 +171,10 @@ def default_set() -> list[Scenario]:
     steering systems."""
     base = Scenario()
     return [replace(base, mode=m) for m in MODES]
+
+
+def run(scenario: Scenario, progress: bool = False) -> Result:
+    """:func:`sbw4ws_sim.runner.run` with the default setup (kept for callers of this module)."""
+    from .runner import run as run_scenario
+
+    return run_scenario(scenario, progress=progress)
