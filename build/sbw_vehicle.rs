@@ -761,6 +761,24 @@ impl Wiring {
             );
         }
         let _ = writeln!(r, "];");
+        let ranges: Vec<String> = (0..components.len())
+            .map(|p| {
+                let first = self.connections.iter().position(|c| c.2 == p);
+                let count = self.connections.iter().filter(|c| c.2 == p).count();
+                let first = first.unwrap_or(0);
+                format!("({first}, {})", first + count)
+            })
+            .collect();
+        let _ = writeln!(
+            r,
+            "/// The connections into each part: `CONNECTIONS[first..end]`."
+        );
+        let _ = writeln!(
+            r,
+            "pub const INPUTS: [(usize, usize); {}] = [{}];",
+            components.len(),
+            ranges.join(", ")
+        );
         let _ = writeln!(
             r,
             "/// Where each composite variable lives, by composite value reference."

@@ -1,6 +1,7 @@
 """Real-time factor of the whole car (five FMUs, 1 ms macro steps) for a 10 s ISO 3888-1
-lane change at 60 km/h: under the project's master (sbw4ws_sim) and under fmpy's
-simulate_ssp on dist/SbwVehicle.ssp.
+lane change at 60 km/h: as one FMU (dist/SbwVehicle.fmu under fmpy's simulate_fmu, outputs
+every 10 ms; the best of three runs), under the project's master (sbw4ws_sim) and under
+fmpy's simulate_ssp on dist/SbwVehicle.ssp.
 
     .venv/bin/python examples/benchmark_system.py [--seconds 10]
 """
@@ -16,9 +17,19 @@ from types import SimpleNamespace
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from fmpy import simulate_fmu  # noqa: E402
 from fmpy.ssp.simulation import simulate_ssp  # noqa: E402
 
 from sbw4ws_sim.scenarios import Scenario, run  # noqa: E402
+
+
+def time_one_fmu(seconds: float) -> float:
+    walls = []
+    for _ in range(3):
+        start = time.perf_counter()
+        simulate_fmu(str(REPO / "dist" / "SbwVehicle.fmu"), stop_time=seconds, output_interval=0.01)
+        walls.append(time.perf_counter() - start)
+    return min(walls)
 
 
 def time_master(seconds: float) -> float:
@@ -41,7 +52,8 @@ def main() -> None:
     a = parser.parse_args()
     print(f"whole car, {a.seconds:g} s lane change at 60 km/h, 1 ms macro steps")
     print(f"{'driver':<14}{'wall [s]':>10}{'real-time x':>14}")
-    for name, measure in [("sbw4ws_sim", time_master), ("simulate_ssp", time_simulate_ssp)]:
+    for name, measure in [("SbwVehicle.fmu", time_one_fmu), ("sbw4ws_sim", time_master),
+                          ("simulate_ssp", time_simulate_ssp)]:
         wall = measure(a.seconds)
         print(f"{name:<14}{wall:>10.2f}{a.seconds / wall:>14.2f}")
 

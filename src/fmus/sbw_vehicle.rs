@@ -24,7 +24,7 @@ mod md {
     include!(concat!(env!("OUT_DIR"), "/SbwVehicle.rs"));
 }
 
-/// The generated coupling: `PARTS`, `CONNECTIONS`, `ROUTES` and `apply_ties`.
+/// The generated coupling: `PARTS`, `CONNECTIONS`, `INPUTS`, `ROUTES` and `apply_ties`.
 #[allow(unused_parens)]
 mod wiring {
     use super::{Connection, Route, follow, python_min};
@@ -129,18 +129,17 @@ impl SbwVehicleFmu {
     /// computes its outputs.
     fn macro_step_parts(&mut self) -> Result<(), String> {
         let (t, h) = (self.macro_time, self.macro_step());
-        for i in 0..self.parts.len() {
-            for c in wiring::CONNECTIONS.iter().filter(|c| c.to == i) {
+        for (i, (&(first, end), (name, _))) in wiring::INPUTS.iter().zip(PARTS).enumerate() {
+            for c in &wiring::CONNECTIONS[first..end] {
                 let value = self.parts[c.from].get_real(c.output);
                 self.parts[i].set_real(c.input, value);
             }
             self.parts[i].step(t, h).map_err(|failure| match failure {
-                StepFailure::NonFinite(reached) => format!(
-                    "{}: a state became non-finite after t = {reached}",
-                    PARTS[i].0
-                ),
+                StepFailure::NonFinite(reached) => {
+                    format!("{name}: a state became non-finite after t = {reached}")
+                }
                 StepFailure::Sample(time, why) => {
-                    format!("{}: the update at t = {time} failed: {why}", PARTS[i].0)
+                    format!("{name}: the update at t = {time} failed: {why}")
                 }
             })?;
             self.parts[i].refresh();

@@ -117,23 +117,33 @@ pub struct MagicFormula {
     pub shape: MfShape,
     u_peak_y: f64,
     u_peak_x: f64,
+    /// Parameter-only factors of [`Tyre::forces`]: `1 / Fz0`, `1 / (C_y u*_y)`,
+    /// `1 / (C_x u*_x)`.
+    inv_fz0: f64,
+    inv_cu_y: f64,
+    inv_cu_x: f64,
 }
 
 impl MagicFormula {
     /// A tyre from its parts; solves the peak arguments of both curves.
     pub fn new(stiffness: TyreStiffness, aligning: AligningMoment, shape: MfShape) -> Self {
+        let u_peak_y = peak_argument(shape.c_y, shape.e_y);
+        let u_peak_x = peak_argument(shape.c_x, shape.e_x);
         Self {
             stiffness,
             aligning,
             shape,
-            u_peak_y: peak_argument(shape.c_y, shape.e_y),
-            u_peak_x: peak_argument(shape.c_x, shape.e_x),
+            u_peak_y,
+            u_peak_x,
+            inv_fz0: 1.0 / stiffness.fz0,
+            inv_cu_y: 1.0 / (shape.c_y * u_peak_y),
+            inv_cu_x: 1.0 / (shape.c_x * u_peak_x),
         }
     }
 
     /// Pure-slip peak force `D` [N] at load `fz` and friction `mu`.
     pub fn peak_force(&self, fz: f64, mu: f64) -> f64 {
-        let dfz = fz / self.stiffness.fz0 - 1.0;
+        let dfz = fz * self.inv_fz0 - 1.0;
         mu * fz * (1.0 + self.shape.load_sensitivity * dfz).max(0.1)
     }
 
@@ -151,41 +161,43 @@ impl MagicFormula {
 }
 
 impl Tyre for MagicFormula {
+    /// The equations of the module documentation, arranged to divide little: with
+    /// `B = K / (C D)` and the peak slip `u* / B`, the normalised slips are
+    /// `rho = slip K / (C D u*)` and the curves are evaluated at `B x = rho u*`.
     fn forces(&self, input: &TyreInput) -> TyreForces {
         if !carries_load(input) {
             return TyreForces::default();
         }
         let s = &self.shape;
         let fz = input.fz;
+        let load_ratio = fz * self.inv_fz0;
         let d = self.peak_force(fz, input.mu);
-        let ky = self.stiffness.cornering(fz);
-        let kx = self.stiffness.longitudinal(fz);
-        let by = ky / (s.c_y * d);
-        let bx = kx / (s.c_x * d);
-        let alpha_m = self.u_peak_y / by;
-        let kappa_m = self.u_peak_x / bx;
+        let ky = self.stiffness.cornering_at_ratio(load_ratio);
+        let kx = self.stiffness.c_kappa * load_ratio;
+        let inv_d = 1.0 / d;
 
         let alpha = input.alpha + s.sh_y;
         let kappa = input.kappa + s.sh_x;
-        let rho_x = kappa / kappa_m;
-        let rho_y = alpha / alpha_m;
+        let rho_x = kappa * kx * inv_d * self.inv_cu_x;
+        let rho_y = alpha * ky * inv_d * self.inv_cu_y;
         let rho = (rho_x * rho_x + rho_y * rho_y).sqrt();
         let (fx, fy) = if rho > 1e-9 {
-            let fx0 = magic_formula(bx, s.c_x, d, s.e_x, rho * kappa_m);
-            let fy0 = magic_formula(by, s.c_y, d, s.e_y, rho * alpha_m);
-            (fx0 * (rho_x / rho), fy0 * (rho_y / rho))
+            let inv_rho = 1.0 / rho;
+            let fx0 = magic_formula(1.0, s.c_x, d, s.e_x, rho * self.u_peak_x);
+            let fy0 = magic_formula(1.0, s.c_y, d, s.e_y, rho * self.u_peak_y);
+            (fx0 * (rho_x * inv_rho), fy0 * (rho_y * inv_rho))
         } else {
             (kx * kappa, ky * alpha)
         };
         let fx = fx + s.sv_x * d;
         let fy = fy + s.sv_y * d;
 
-        let trail = self.aligning.trail(rho, fz / self.stiffness.fz0);
+        let trail = self.aligning.trail(rho, load_ratio);
         TyreForces {
             fx,
             fy,
             mz: self.aligning.moment(fx, fy, trail),
-            grip: ((fx * fx + fy * fy).sqrt() / d).min(1.0),
+            grip: ((fx * fx + fy * fy).sqrt() * inv_d).min(1.0),
         }
     }
 }

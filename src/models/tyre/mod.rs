@@ -92,7 +92,11 @@ pub struct TyreStiffness {
 impl TyreStiffness {
     /// Cornering stiffness at load `fz` [N/rad].
     pub fn cornering(&self, fz: f64) -> f64 {
-        let f = fz / self.fz0;
+        self.cornering_at_ratio(fz / self.fz0)
+    }
+
+    /// Cornering stiffness at the load ratio `f = Fz / Fz0` [N/rad].
+    pub fn cornering_at_ratio(&self, f: f64) -> f64 {
         let q2 = 1.0 / (self.kalpha_peak_load * self.kalpha_peak_load);
         self.c_alpha * f * (1.0 + q2) / (1.0 + q2 * f * f)
     }
