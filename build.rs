@@ -337,8 +337,32 @@ fn check(file: &Path, md: &ModelDescription) {
             check_start(md, v, start).unwrap_or_else(|m| at(m));
         }
     }
+    if md.co_simulation {
+        let limit = md.variables.iter().find(|v| v.name == MAX_SUBSTEPS);
+        let ok = limit.is_some_and(|v| {
+            v.kind == "Integer"
+                && v.causality == "parameter"
+                && v.min
+                    .as_deref()
+                    .and_then(|m| m.parse::<i64>().ok())
+                    .is_some_and(|m| m >= 1)
+        });
+        if !ok {
+            fail(
+                file,
+                limit.map_or(0, |v| v.line),
+                &format!(
+                    "a CoSimulation FMU needs an Integer parameter {MAX_SUBSTEPS} with min >= 1 \
+                     (the bound on the work of one fmi2DoStep)"
+                ),
+            );
+        }
+    }
     check_model_structure(file, md);
 }
+
+/// The parameter bounding the sub-steps and samples of one `fmi2DoStep`.
+const MAX_SUBSTEPS: &str = "max_substeps";
 
 fn check_start(md: &ModelDescription, v: &Variable, start: &str) -> Result<(), String> {
     match v.kind.as_str() {
@@ -657,6 +681,13 @@ fn generate(file: &Path, md: &ModelDescription) -> String {
     }
     let _ = writeln!(w, "];");
     let categories: Vec<String> = md.log_categories.iter().map(|c| format!("{c:?}")).collect();
+    let max_substeps = md
+        .variables
+        .iter()
+        .find(|v| v.name == MAX_SUBSTEPS)
+        .map_or("None".to_string(), |v| {
+            format!("Some({})", v.value_reference)
+        });
     let _ = writeln!(
         w,
         "pub static LOG_CATEGORIES: [&str; {}] = [{}];",
@@ -665,7 +696,7 @@ fn generate(file: &Path, md: &ModelDescription) -> String {
     );
     let _ = writeln!(
         w,
-        "pub static DESCRIPTION: ModelDescription = ModelDescription {{ identifier: MODEL_IDENTIFIER, model_name: MODEL_NAME, guid: GUID, description: {:?}, xml: XML, model_exchange: {}, co_simulation: {}, variables: &VARIABLES, states: &STATE_VRS, derivatives: &DERIVATIVE_VRS, log_categories: &LOG_CATEGORIES }};",
+        "pub static DESCRIPTION: ModelDescription = ModelDescription {{ identifier: MODEL_IDENTIFIER, model_name: MODEL_NAME, guid: GUID, description: {:?}, xml: XML, model_exchange: {}, co_simulation: {}, variables: &VARIABLES, states: &STATE_VRS, derivatives: &DERIVATIVE_VRS, log_categories: &LOG_CATEGORIES, max_substeps: {max_substeps} }};",
         md.description, md.model_exchange, md.co_simulation
     );
     code

@@ -111,13 +111,13 @@
     <!-- 39 --><ScalarVariable name="vehicle_length" valueReference="38" causality="parameter" variability="fixed" description="vehicle length, the body for the cone check"><Real unit="m" start="4.6" min="0.1"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="lane_offset" valueReference="39" causality="parameter" variability="fixed" description="ISO 3888-1 lateral offset of the second lane"><Real unit="m" start="3.5"/></ScalarVariable>
     <!-- 41 --><ScalarVariable name="Ts" valueReference="40" causality="parameter" variability="fixed" description="sample period"><Real unit="s" start="0.001" min="1e-5" max="0.1"/></ScalarVariable>
-    <!-- 42 --><ScalarVariable name="x" valueReference="41" causality="input" variability="continuous" description="global x of the vehicle CG"><Real unit="m" start="0"/></ScalarVariable>
-    <!-- 43 --><ScalarVariable name="y" valueReference="42" causality="input" variability="continuous" description="global y of the vehicle CG"><Real unit="m" start="0"/></ScalarVariable>
-    <!-- 44 --><ScalarVariable name="psi" valueReference="43" causality="input" variability="continuous" description="heading"><Real unit="rad" displayUnit="deg" start="0"/></ScalarVariable>
-    <!-- 45 --><ScalarVariable name="vx" valueReference="44" causality="input" variability="continuous" description="forward speed"><Real unit="m/s" start="0"/></ScalarVariable>
-    <!-- 46 --><ScalarVariable name="yaw_rate" valueReference="45" causality="input" variability="continuous" description="yaw rate"><Real unit="rad/s" start="0"/></ScalarVariable>
-    <!-- 47 --><ScalarVariable name="theta1" valueReference="46" causality="input" variability="continuous" description="hand-wheel angle"><Real unit="rad" displayUnit="deg" start="0"/></ScalarVariable>
-    <!-- 48 --><ScalarVariable name="omega1" valueReference="47" causality="input" variability="continuous" description="hand-wheel speed"><Real unit="rad/s" start="0"/></ScalarVariable>
+    <!-- 42 --><ScalarVariable name="x" valueReference="41" causality="input" variability="continuous" description="global x of the vehicle CG"><Real unit="m" start="0" min="-1e7" max="1e7"/></ScalarVariable>
+    <!-- 43 --><ScalarVariable name="y" valueReference="42" causality="input" variability="continuous" description="global y of the vehicle CG"><Real unit="m" start="0" min="-1e7" max="1e7"/></ScalarVariable>
+    <!-- 44 --><ScalarVariable name="psi" valueReference="43" causality="input" variability="continuous" description="heading"><Real unit="rad" displayUnit="deg" start="0" min="-1e6" max="1e6"/></ScalarVariable>
+    <!-- 45 --><ScalarVariable name="vx" valueReference="44" causality="input" variability="continuous" description="forward speed"><Real unit="m/s" start="0" min="-200" max="200"/></ScalarVariable>
+    <!-- 46 --><ScalarVariable name="yaw_rate" valueReference="45" causality="input" variability="continuous" description="yaw rate"><Real unit="rad/s" start="0" min="-20" max="20"/></ScalarVariable>
+    <!-- 47 --><ScalarVariable name="theta1" valueReference="46" causality="input" variability="continuous" description="hand-wheel angle"><Real unit="rad" displayUnit="deg" start="0" min="-1000" max="1000"/></ScalarVariable>
+    <!-- 48 --><ScalarVariable name="omega1" valueReference="47" causality="input" variability="continuous" description="hand-wheel speed"><Real unit="rad/s" start="0" min="-10000" max="10000"/></ScalarVariable>
     <!-- 49 --><ScalarVariable name="T_hum" valueReference="48" causality="output" variability="discrete" initial="calculated" description="driver torque on the hand wheel"><Real unit="N.m"/></ScalarVariable>
     <!-- 50 --><ScalarVariable name="T_fl" valueReference="49" causality="output" variability="discrete" initial="calculated" description="drive (+) or brake (-) torque at wheel fl"><Real unit="N.m"/></ScalarVariable>
     <!-- 51 --><ScalarVariable name="T_fr" valueReference="50" causality="output" variability="discrete" initial="calculated" description="drive (+) or brake (-) torque at wheel fr"><Real unit="N.m"/></ScalarVariable>
@@ -128,6 +128,7 @@
     <!-- 56 --><ScalarVariable name="lateral_error" valueReference="55" causality="output" variability="discrete" initial="calculated" description="distance of the CG from the lane centre (DoubleLaneChange) or the circle (ConstantRadius)"><Real unit="m"/></ScalarVariable>
     <!-- 57 --><ScalarVariable name="cone_hit" valueReference="56" causality="output" variability="discrete" initial="calculated" description="the body has crossed a lane boundary of the ISO 3888-1 course (latched)"><Boolean/></ScalarVariable>
     <!-- 58 --><ScalarVariable name="v_ref" valueReference="57" causality="output" variability="discrete" initial="calculated" description="speed reference of the speed controller"><Real unit="m/s"/></ScalarVariable>
+    <!-- 59 --><ScalarVariable name="max_substeps" valueReference="58" causality="parameter" variability="tunable" description="largest number of solver sub-steps plus samples that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)"><Integer start="100000" min="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

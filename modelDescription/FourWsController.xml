@@ -67,16 +67,16 @@
     <!-- 13 --><ScalarVariable name="guard_hold_revs" valueReference="12" causality="parameter" variability="fixed" description="tyre revolutions the cut is held"><Real unit="1" start="2" min="0"/></ScalarVariable>
     <!-- 14 --><ScalarVariable name="v_hold_floor" valueReference="13" causality="parameter" variability="fixed" description="speed floor for counting the hold distance"><Real unit="m/s" start="1" min="0.01"/></ScalarVariable>
     <!-- 15 --><ScalarVariable name="delta_f" valueReference="14" causality="input" variability="continuous" description="front road-wheel angle from the steering"><Real unit="rad" displayUnit="deg" start="0" min="-1" max="1"/></ScalarVariable>
-    <!-- 16 --><ScalarVariable name="vx" valueReference="15" causality="input" variability="continuous" description="forward speed"><Real unit="m/s" start="0"/></ScalarVariable>
-    <!-- 17 --><ScalarVariable name="yaw_rate" valueReference="16" causality="input" variability="continuous" description="yaw rate"><Real unit="rad/s" start="0"/></ScalarVariable>
-    <!-- 18 --><ScalarVariable name="Fz_fl" valueReference="17" causality="input" variability="continuous" description="vertical load of wheel fl"><Real unit="N" start="3900" min="0"/></ScalarVariable>
-    <!-- 19 --><ScalarVariable name="Fz_fr" valueReference="18" causality="input" variability="continuous" description="vertical load of wheel fr"><Real unit="N" start="3900" min="0"/></ScalarVariable>
-    <!-- 20 --><ScalarVariable name="Fz_rl" valueReference="19" causality="input" variability="continuous" description="vertical load of wheel rl"><Real unit="N" start="3900" min="0"/></ScalarVariable>
-    <!-- 21 --><ScalarVariable name="Fz_rr" valueReference="20" causality="input" variability="continuous" description="vertical load of wheel rr"><Real unit="N" start="3900" min="0"/></ScalarVariable>
-    <!-- 22 --><ScalarVariable name="Fy_fl" valueReference="21" causality="input" variability="continuous" description="lateral tyre force of wheel fl"><Real unit="N" start="0"/></ScalarVariable>
-    <!-- 23 --><ScalarVariable name="Fy_fr" valueReference="22" causality="input" variability="continuous" description="lateral tyre force of wheel fr"><Real unit="N" start="0"/></ScalarVariable>
-    <!-- 24 --><ScalarVariable name="Fy_rl" valueReference="23" causality="input" variability="continuous" description="lateral tyre force of wheel rl"><Real unit="N" start="0"/></ScalarVariable>
-    <!-- 25 --><ScalarVariable name="Fy_rr" valueReference="24" causality="input" variability="continuous" description="lateral tyre force of wheel rr"><Real unit="N" start="0"/></ScalarVariable>
+    <!-- 16 --><ScalarVariable name="vx" valueReference="15" causality="input" variability="continuous" description="forward speed"><Real unit="m/s" start="0" min="-200" max="200"/></ScalarVariable>
+    <!-- 17 --><ScalarVariable name="yaw_rate" valueReference="16" causality="input" variability="continuous" description="yaw rate"><Real unit="rad/s" start="0" min="-20" max="20"/></ScalarVariable>
+    <!-- 18 --><ScalarVariable name="Fz_fl" valueReference="17" causality="input" variability="continuous" description="vertical load of wheel fl"><Real unit="N" start="3900" min="0" max="1e6"/></ScalarVariable>
+    <!-- 19 --><ScalarVariable name="Fz_fr" valueReference="18" causality="input" variability="continuous" description="vertical load of wheel fr"><Real unit="N" start="3900" min="0" max="1e6"/></ScalarVariable>
+    <!-- 20 --><ScalarVariable name="Fz_rl" valueReference="19" causality="input" variability="continuous" description="vertical load of wheel rl"><Real unit="N" start="3900" min="0" max="1e6"/></ScalarVariable>
+    <!-- 21 --><ScalarVariable name="Fz_rr" valueReference="20" causality="input" variability="continuous" description="vertical load of wheel rr"><Real unit="N" start="3900" min="0" max="1e6"/></ScalarVariable>
+    <!-- 22 --><ScalarVariable name="Fy_fl" valueReference="21" causality="input" variability="continuous" description="lateral tyre force of wheel fl"><Real unit="N" start="0" min="-1e6" max="1e6"/></ScalarVariable>
+    <!-- 23 --><ScalarVariable name="Fy_fr" valueReference="22" causality="input" variability="continuous" description="lateral tyre force of wheel fr"><Real unit="N" start="0" min="-1e6" max="1e6"/></ScalarVariable>
+    <!-- 24 --><ScalarVariable name="Fy_rl" valueReference="23" causality="input" variability="continuous" description="lateral tyre force of wheel rl"><Real unit="N" start="0" min="-1e6" max="1e6"/></ScalarVariable>
+    <!-- 25 --><ScalarVariable name="Fy_rr" valueReference="24" causality="input" variability="continuous" description="lateral tyre force of wheel rr"><Real unit="N" start="0" min="-1e6" max="1e6"/></ScalarVariable>
     <!-- 26 --><ScalarVariable name="mu" valueReference="25" causality="input" variability="continuous" description="road friction coefficient"><Real unit="1" start="0.85" min="0" max="2"/></ScalarVariable>
     <!-- 27 --><ScalarVariable name="delta_fl" valueReference="26" causality="output" variability="discrete" initial="calculated" description="steer angle command of wheel fl"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
     <!-- 28 --><ScalarVariable name="delta_fr" valueReference="27" causality="output" variability="discrete" initial="calculated" description="steer angle command of wheel fr"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
@@ -87,6 +87,7 @@
     <!-- 33 --><ScalarVariable name="guard_rl" valueReference="32" causality="output" variability="discrete" initial="calculated" description="the saturation guard is acting on wheel rl"><Boolean/></ScalarVariable>
     <!-- 34 --><ScalarVariable name="guard_rr" valueReference="33" causality="output" variability="discrete" initial="calculated" description="the saturation guard is acting on wheel rr"><Boolean/></ScalarVariable>
     <!-- 35 --><ScalarVariable name="delta_r_cmd" valueReference="34" causality="output" variability="discrete" initial="calculated" description="rear steer angle of the 4WS law before the guard"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
+    <!-- 36 --><ScalarVariable name="max_substeps" valueReference="35" causality="parameter" variability="tunable" description="largest number of solver sub-steps plus samples that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)"><Integer start="100000" min="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

@@ -95,8 +95,8 @@
     <!-- 32 --><ScalarVariable name="r_u2" valueReference="31" causality="parameter" variability="fixed" description="LQR weight on u2^2"><Real unit="1/V2" start="0.4" min="1e-6"/></ScalarVariable>
     <!-- 33 --><ScalarVariable name="w_hum" valueReference="32" causality="parameter" variability="fixed" description="Kalman: random-walk intensity of the driver torque"><Real unit="N.m/s0.5" start="5" min="1e-9"/></ScalarVariable>
     <!-- 34 --><ScalarVariable name="w_ext" valueReference="33" causality="parameter" variability="fixed" description="Kalman: random-walk intensity of the kingpin torque"><Real unit="N.m/s0.5" start="10" min="1e-9"/></ScalarVariable>
-    <!-- 35 --><ScalarVariable name="theta1" valueReference="34" causality="input" variability="continuous" description="true hand-wheel angle from the plant (the sensor model adds the noise)"><Real unit="rad" displayUnit="deg" start="0"/></ScalarVariable>
-    <!-- 36 --><ScalarVariable name="theta2" valueReference="35" causality="input" variability="continuous" description="true road-wheel actuator angle from the plant"><Real unit="rad" displayUnit="deg" start="0"/></ScalarVariable>
+    <!-- 35 --><ScalarVariable name="theta1" valueReference="34" causality="input" variability="continuous" description="true hand-wheel angle from the plant (the sensor model adds the noise)"><Real unit="rad" displayUnit="deg" start="0" min="-1000" max="1000"/></ScalarVariable>
+    <!-- 36 --><ScalarVariable name="theta2" valueReference="35" causality="input" variability="continuous" description="true road-wheel actuator angle from the plant"><Real unit="rad" displayUnit="deg" start="0" min="-1000" max="1000"/></ScalarVariable>
     <!-- 37 --><ScalarVariable name="u1" valueReference="36" causality="output" variability="discrete" initial="calculated" description="feedback motor M1 voltage"><Real unit="V"/></ScalarVariable>
     <!-- 38 --><ScalarVariable name="u2" valueReference="37" causality="output" variability="discrete" initial="calculated" description="road-wheel motor M2 voltage"><Real unit="V"/></ScalarVariable>
     <!-- 39 --><ScalarVariable name="theta1_meas" valueReference="38" causality="output" variability="discrete" initial="calculated" description="measured hand-wheel angle (with sensor noise)"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
@@ -107,6 +107,7 @@
     <!-- 44 --><ScalarVariable name="omega2_hat" valueReference="43" causality="output" variability="discrete" initial="calculated" description="estimated actuator speed"><Real unit="rad/s"/></ScalarVariable>
     <!-- 45 --><ScalarVariable name="T_hum_hat" valueReference="44" causality="output" variability="discrete" initial="calculated" description="estimated driver torque"><Real unit="N.m"/></ScalarVariable>
     <!-- 46 --><ScalarVariable name="T_ext_hat" valueReference="45" causality="output" variability="discrete" initial="calculated" description="estimated kingpin (reaction) torque"><Real unit="N.m"/></ScalarVariable>
+    <!-- 47 --><ScalarVariable name="max_substeps" valueReference="46" causality="parameter" variability="tunable" description="largest number of solver sub-steps plus samples that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)"><Integer start="100000" min="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

@@ -86,10 +86,10 @@
     <!-- 19 --><ScalarVariable name="Q" valueReference="18" causality="parameter" variability="tunable" description="steering torque ratio: T_ext acts at the actuator as T_ext / Q (Table 4.1)"><Real unit="1" start="10" min="0.1"/></ScalarVariable>
     <!-- 20 --><ScalarVariable name="u_max" valueReference="19" causality="parameter" variability="tunable" description="supply voltage limit: |u1|, |u2| are clipped to it (48 V: at Table 4.1's motor constants the stall torque is Kt u_max / R = 1 N.m per volt)"><Real unit="V" start="48" min="0.001"/></ScalarVariable>
     <!-- 21 --><ScalarVariable name="solver_step" valueReference="20" causality="parameter" variability="fixed" description="largest internal RK4 sub-step in Co-Simulation"><Real unit="s" start="0.001" min="1e-6" max="0.1"/></ScalarVariable>
-    <!-- 22 --><ScalarVariable name="T_hum" valueReference="21" causality="input" variability="continuous" description="driver torque on the hand wheel"><Real unit="N.m" start="0"/></ScalarVariable>
-    <!-- 23 --><ScalarVariable name="u1" valueReference="22" causality="input" variability="continuous" description="feedback motor M1 voltage command (SteerByWire only)"><Real unit="V" start="0"/></ScalarVariable>
-    <!-- 24 --><ScalarVariable name="u2" valueReference="23" causality="input" variability="continuous" description="road-wheel motor M2 voltage command (SteerByWire only)"><Real unit="V" start="0"/></ScalarVariable>
-    <!-- 25 --><ScalarVariable name="T_ext" valueReference="24" causality="input" variability="continuous" description="steering reaction torque about the front kingpins, from the vehicle"><Real unit="N.m" start="0"/></ScalarVariable>
+    <!-- 22 --><ScalarVariable name="T_hum" valueReference="21" causality="input" variability="continuous" description="driver torque on the hand wheel"><Real unit="N.m" start="0" min="-200" max="200"/></ScalarVariable>
+    <!-- 23 --><ScalarVariable name="u1" valueReference="22" causality="input" variability="continuous" description="feedback motor M1 voltage command (SteerByWire only)"><Real unit="V" start="0" min="-1000" max="1000"/></ScalarVariable>
+    <!-- 24 --><ScalarVariable name="u2" valueReference="23" causality="input" variability="continuous" description="road-wheel motor M2 voltage command (SteerByWire only)"><Real unit="V" start="0" min="-1000" max="1000"/></ScalarVariable>
+    <!-- 25 --><ScalarVariable name="T_ext" valueReference="24" causality="input" variability="continuous" description="steering reaction torque about the front kingpins, from the vehicle"><Real unit="N.m" start="0" min="-100000" max="100000"/></ScalarVariable>
     <!-- 26 --><ScalarVariable name="theta1" valueReference="25" causality="output" variability="continuous" initial="exact" description="hand-wheel angle (state)"><Real unit="rad" displayUnit="deg" start="0"/></ScalarVariable>
     <!-- 27 --><ScalarVariable name="omega1" valueReference="26" causality="output" variability="continuous" initial="exact" description="hand-wheel speed (state)"><Real unit="rad/s" start="0"/></ScalarVariable>
     <!-- 28 --><ScalarVariable name="theta2" valueReference="27" causality="output" variability="continuous" initial="exact" description="road-wheel actuator (pinion) angle (state)"><Real unit="rad" displayUnit="deg" start="0"/></ScalarVariable>
@@ -105,6 +105,7 @@
     <!-- 38 --><ScalarVariable name="der(omega2)" valueReference="37" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="29"/></ScalarVariable>
     <!-- 39 --><ScalarVariable name="der(i1)" valueReference="38" causality="local" variability="continuous" initial="calculated"><Real unit="A/s" derivative="30"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="der(i2)" valueReference="39" causality="local" variability="continuous" initial="calculated"><Real unit="A/s" derivative="31"/></ScalarVariable>
+    <!-- 41 --><ScalarVariable name="max_substeps" valueReference="40" causality="parameter" variability="tunable" description="largest number of solver sub-steps plus samples that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)"><Integer start="100000" min="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

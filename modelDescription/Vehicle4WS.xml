@@ -125,10 +125,10 @@
     <!-- 54 --><ScalarVariable name="delta_fr" valueReference="53" causality="input" variability="continuous" description="steer angle of wheel fr, positive to the left"><Real unit="rad" displayUnit="deg" start="0" min="-1" max="1"/></ScalarVariable>
     <!-- 55 --><ScalarVariable name="delta_rl" valueReference="54" causality="input" variability="continuous" description="steer angle of wheel rl, positive to the left"><Real unit="rad" displayUnit="deg" start="0" min="-1" max="1"/></ScalarVariable>
     <!-- 56 --><ScalarVariable name="delta_rr" valueReference="55" causality="input" variability="continuous" description="steer angle of wheel rr, positive to the left"><Real unit="rad" displayUnit="deg" start="0" min="-1" max="1"/></ScalarVariable>
-    <!-- 57 --><ScalarVariable name="T_fl" valueReference="56" causality="input" variability="continuous" description="drive (+) or brake (-) torque at wheel fl"><Real unit="N.m" start="0"/></ScalarVariable>
-    <!-- 58 --><ScalarVariable name="T_fr" valueReference="57" causality="input" variability="continuous" description="drive (+) or brake (-) torque at wheel fr"><Real unit="N.m" start="0"/></ScalarVariable>
-    <!-- 59 --><ScalarVariable name="T_rl" valueReference="58" causality="input" variability="continuous" description="drive (+) or brake (-) torque at wheel rl"><Real unit="N.m" start="0"/></ScalarVariable>
-    <!-- 60 --><ScalarVariable name="T_rr" valueReference="59" causality="input" variability="continuous" description="drive (+) or brake (-) torque at wheel rr"><Real unit="N.m" start="0"/></ScalarVariable>
+    <!-- 57 --><ScalarVariable name="T_fl" valueReference="56" causality="input" variability="continuous" description="drive (+) or brake (-) torque at wheel fl"><Real unit="N.m" start="0" min="-100000" max="100000"/></ScalarVariable>
+    <!-- 58 --><ScalarVariable name="T_fr" valueReference="57" causality="input" variability="continuous" description="drive (+) or brake (-) torque at wheel fr"><Real unit="N.m" start="0" min="-100000" max="100000"/></ScalarVariable>
+    <!-- 59 --><ScalarVariable name="T_rl" valueReference="58" causality="input" variability="continuous" description="drive (+) or brake (-) torque at wheel rl"><Real unit="N.m" start="0" min="-100000" max="100000"/></ScalarVariable>
+    <!-- 60 --><ScalarVariable name="T_rr" valueReference="59" causality="input" variability="continuous" description="drive (+) or brake (-) torque at wheel rr"><Real unit="N.m" start="0" min="-100000" max="100000"/></ScalarVariable>
     <!-- 61 --><ScalarVariable name="mu_fl" valueReference="60" causality="input" variability="continuous" description="road friction coefficient under wheel fl"><Real unit="1" start="0.85" min="0" max="2"/></ScalarVariable>
     <!-- 62 --><ScalarVariable name="mu_fr" valueReference="61" causality="input" variability="continuous" description="road friction coefficient under wheel fr"><Real unit="1" start="0.85" min="0" max="2"/></ScalarVariable>
     <!-- 63 --><ScalarVariable name="mu_rl" valueReference="62" causality="input" variability="continuous" description="road friction coefficient under wheel rl"><Real unit="1" start="0.85" min="0" max="2"/></ScalarVariable>
@@ -197,6 +197,7 @@
     <!-- 126 --><ScalarVariable name="der(omega_rr)" valueReference="125" causality="local" variability="continuous" initial="calculated"><Real unit="rad/s2" derivative="78"/></ScalarVariable>
     <!-- 127 --><ScalarVariable name="der(ax_lag)" valueReference="126" causality="local" variability="continuous" initial="calculated"><Real unit="m/s3" derivative="79"/></ScalarVariable>
     <!-- 128 --><ScalarVariable name="der(ay_lag)" valueReference="127" causality="local" variability="continuous" initial="calculated"><Real unit="m/s3" derivative="80"/></ScalarVariable>
+    <!-- 129 --><ScalarVariable name="max_substeps" valueReference="128" causality="parameter" variability="tunable" description="largest number of solver sub-steps plus samples that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)"><Integer start="100000" min="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

@@ -6,7 +6,8 @@
 //! `fmi/` inside `catch_unwind`, so no panic ever crosses the C boundary: a panic returns
 //! `fmi2Fatal` and poisons the instance, whose every later call then returns `fmi2Fatal`
 //! without touching it again (only `fmi2FreeInstance` still works). A NULL instance gets
-//! `fmi2Error`; `fmi2FreeInstance(NULL)` does nothing.
+//! `fmi2Error`; `fmi2FreeInstance(NULL)` does nothing; `fmi2Instantiate` with NULL
+//! callback functions or a NULL logger returns NULL (there is no way to report anything).
 
 use crate::fmi::types::{CallbackFunctions, EventInfo, Fmi2Boolean, Interface, StatusKind};
 use crate::fmi::{Component, InstantiateArgs, Status, logger::Logger, required_str};
@@ -130,6 +131,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
     let result = catch_unwind(|| {
         // SAFETY: the importer passes NULL or a valid fmi2CallbackFunctions; it is copied.
         let callbacks = unsafe { functions.as_ref() }.copied();
+        // Without callbacks, or without a logger, nothing could ever be reported to the
+        // host (FMI 2.0 section 2.1.5 makes the logger mandatory): no instance.
+        if callbacks.is_none_or(|c| c.logger.is_none()) {
+            return std::ptr::null_mut();
+        }
         // SAFETY: NULL or NUL-terminated strings valid for the call (FMI 2.0 2.1.5).
         let (name, guid) = unsafe { (c_str(instance_name), c_str(fmu_guid)) };
         let refuse = |name: &str, message: String| {

@@ -42,8 +42,12 @@ fn in_state(state: St) -> Instance {
         match state {
             Continuous => assert_eq!((api.fmi2EnterContinuousTimeMode)(i.c), OK),
             StepFailed => {
-                assert_eq!(i.set_real("T_hum", 1e308), OK);
-                assert_eq!(i.step(0.0, 0.01), DISCARD);
+                // A hand-wheel stiffness of 1e308 against a turned wheel overflows the
+                // first stage of the next step (the inputs themselves are bounded).
+                assert_eq!(i.set_real("T_hum", 200.0), OK);
+                assert_eq!(i.step(0.0, 0.01), OK);
+                assert_eq!(i.set_real("K1", 1e308), OK);
+                assert_eq!(i.step(0.01, 0.01), DISCARD);
             }
             Terminated => assert_eq!((api.fmi2Terminate)(i.c), OK),
             _ => {}
@@ -570,8 +574,9 @@ fn wrong_guid_and_bad_arguments_give_null_with_a_log_line() {
 #[test]
 fn discard_reports_the_last_successful_time() {
     let i = in_state(StepComplete);
+    assert_eq!(i.set_real("T_hum", 1.0), OK);
     assert_eq!(i.step(0.0, 0.1), OK);
-    assert_eq!(i.set_real("T_hum", 1e308), OK);
+    assert_eq!(i.set_real("K1", 1e308), OK);
     assert_eq!(i.step(0.1, 0.1), DISCARD);
     let mut t = f64::NAN;
     // SAFETY: a valid out pointer.
@@ -873,8 +878,22 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
     let mut iout = vec![0; 8];
     let null = rng.below(6) == 0;
     let vp = if null { std::ptr::null() } else { vrs.as_ptr() };
-    let t = [0.0, 0.01, 0.02, -1.0, f64::NAN][rng.below(5)];
-    let h = [0.01, 0.001, 0.0, -0.01, 1.0][rng.below(5)];
+    let t = [0.0, 0.01, 0.02, -1.0, f64::NAN, 1e9, 1e-300, 0.0105][rng.below(8)];
+    let h = [
+        0.01,
+        0.001,
+        0.0,
+        -0.01,
+        1.0,
+        1e9,
+        1e300,
+        1e-300,
+        5e-324,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        100.0,
+    ][rng.below(13)];
     let token = |rng: &mut Rng, states: &Vec<*mut c_void>| {
         if states.is_empty() || rng.below(4) == 0 {
             (rng.next() % 64) as usize as *mut c_void
@@ -884,8 +903,13 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
     };
     // SAFETY: every pointer is NULL or points to a buffer at least as long as the count.
     unsafe {
-        match rng.below(26) {
+        match rng.below(28) {
             0 => i.setup(),
+            26 => {
+                let stop = [0.05, 1.0, 0.0, f64::NAN, -1.0, 1e300][rng.below(6)];
+                (api.fmi2SetupExperiment)(i.c, 0, 0.0, 0.0, 1, stop)
+            }
+            27 => instantiate_without_logger(i.fmu),
             1 => (api.fmi2EnterInitializationMode)(i.c),
             2 => (api.fmi2ExitInitializationMode)(i.c),
             3 => (api.fmi2Terminate)(i.c),
@@ -919,10 +943,17 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
                 let mut bytes = vec![0u8; size];
                 let status = (api.fmi2SerializeFMUstate)(i.c, s, bytes.as_mut_ptr().cast(), size);
                 if status == OK && !bytes.is_empty() {
-                    let cut = rng.below(bytes.len() as u64 + 1);
-                    if rng.below(2) == 0 {
-                        let at = rng.below(bytes.len() as u64);
-                        bytes[at] ^= 1 << rng.below(8);
+                    let mut cut = rng.below(bytes.len() as u64 + 1);
+                    match rng.below(3) {
+                        0 => {
+                            let at = rng.below(bytes.len() as u64);
+                            bytes[at] ^= 1 << rng.below(8);
+                        }
+                        1 => {
+                            bytes = forge_field(rng, &bytes);
+                            cut = bytes.len();
+                        }
+                        _ => {}
                     }
                     let mut new = std::ptr::null_mut();
                     let back =
@@ -957,19 +988,63 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
     }
 }
 
-/// Every FMU of the library, with whether it offers Model Exchange.
-const ALL_FMUS: [(&str, bool); 5] = [
-    ("SteerByWire", true),
-    ("Vehicle4WS", true),
-    ("LqgController", false),
-    ("FourWsController", false),
-    ("Driver", false),
-];
+/// A buffer with an 8-byte field after the header overwritten by an impossible or extreme
+/// value and the checksum made right again: it passes the integrity checks, so only the
+/// content checks stand between it and the model.
+fn forge_field(rng: &mut Rng, bytes: &[u8]) -> Vec<u8> {
+    const VALUES: [f64; 8] = [
+        f64::NAN,
+        f64::INFINITY,
+        1e-300,
+        0.0,
+        -1.0,
+        1e308,
+        -1e308,
+        7.0,
+    ];
+    let guid = usize::from(u16::from_le_bytes([bytes[10], bytes[11]]));
+    let payload = 12 + guid + 16;
+    let mut b = bytes[..bytes.len() - 8].to_vec();
+    let last = b.len().saturating_sub(8 + 8);
+    if last <= payload {
+        return bytes.to_vec();
+    }
+    let at = payload + rng.below((last - payload) as u64);
+    let value = VALUES[rng.below(8)];
+    if rng.below(2) == 0 {
+        b[at..at + 8].copy_from_slice(&value.to_le_bytes());
+    } else {
+        b[at..at + 4].copy_from_slice(&(value as i32).to_le_bytes());
+    }
+    let sum = fnv(&b);
+    b.extend_from_slice(&sum.to_le_bytes());
+    b
+}
+
+/// `fmi2Instantiate` with NULL callback functions: OK if it returns NULL, else a status
+/// the fuzzer counts as a failure.
+fn instantiate_without_logger(fmu: &Fmu) -> c_int {
+    let guid = CString::new(fmu.guid.clone()).unwrap();
+    // SAFETY: valid strings and NULL callbacks, which the FMU must refuse.
+    let c = unsafe {
+        (fmu.api.fmi2Instantiate)(
+            c"fuzz".as_ptr(),
+            CO_SIMULATION,
+            guid.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        )
+    };
+    if c.is_null() { OK } else { FATAL }
+}
 
 #[test]
 fn random_call_sequences_never_crash_or_panic() {
-    for (identifier, has_me) in ALL_FMUS {
-        fuzz(identifier, has_me);
+    for registration in sbw4ws::fmus::REGISTRY {
+        let md = registration.description;
+        fuzz(md.identifier, md.model_exchange);
     }
 }
 
@@ -986,11 +1061,18 @@ fn fuzz(identifier: &'static str, has_me: bool) {
         let i = Instance::new(fmu, kind);
         let mut states = Vec::new();
         for _ in 0..60 {
+            let started = std::time::Instant::now();
             let status = random_call(&mut rng, &i, &mut states);
+            assert_ne!(status, FATAL, "{identifier}: fmi2Fatal: {:?}", i.messages());
             assert!(
                 (OK..=ERROR).contains(&status),
-                "status {status}: {:?}",
+                "{identifier}: status {status}: {:?}",
                 i.messages()
+            );
+            let took = started.elapsed();
+            assert!(
+                took < std::time::Duration::from_secs(5),
+                "{identifier}: one call took {took:?}"
             );
             statuses[status as usize] += 1;
         }

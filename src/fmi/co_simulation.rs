@@ -2,6 +2,13 @@
 //! continuous states with RK4 in equal sub-steps no longer than the model's `solver_step`,
 //! and the status queries. Steps are synchronous; input interpolation and output derivatives
 //! are not provided (`canInterpolateInputs="false"`, `maxOutputDerivativeOrder="0"`).
+//!
+//! Every step is checked before any work is done: the step size is finite and positive, the
+//! communication point is the instance's time (within [`time_tolerance`], relative to the
+//! time and not to the step), the step does not pass a stop time given to
+//! `fmi2SetupExperiment`, and its work — RK4 sub-steps plus samples — stays within the
+//! model's `max_substeps` parameter, as CVODE's `mxstep` bounds an integrator's steps. A
+//! refused step returns `fmi2Error` with a log line and leaves the instance as it was.
 
 use super::instance::Instance;
 use super::model::Model;
@@ -39,10 +46,18 @@ impl<M: Model> Ode for ModelOde<'_, M> {
     }
 }
 
-/// How far the master's communication point may lie from the instance's time: a millionth
-/// of the step, plus rounding of the time itself.
-fn time_tolerance(time: f64, step: f64) -> f64 {
-    1e-6 * step + 8.0 * f64::EPSILON * time.abs()
+/// How far the master's communication point may lie from the instance's time, and the end
+/// of a step beyond the stop time: a billionth of the time, at least of one second. That
+/// covers a master that computes `t = k h` instead of adding `h` up (or rounds its time to
+/// 12 digits), and never a whole step: the tolerance does not grow with the step size.
+pub fn time_tolerance(time: f64) -> f64 {
+    1e-9 * time.abs().max(1.0)
+}
+
+/// How close to the end of a step a sample instant may fall and still be taken in it: a
+/// millionth of the shorter of the step and the period, plus the rounding of the time.
+fn sample_tolerance(time: f64, step: f64, period: f64) -> f64 {
+    1e-6 * step.min(period) + 8.0 * f64::EPSILON * time.abs()
 }
 
 impl<M: Model> Instance<M> {
@@ -50,6 +65,45 @@ impl<M: Model> Instance<M> {
     fn next_sample(&self) -> Option<f64> {
         let period = self.model.sample_period()?;
         Some(self.clock.sample_origin + self.clock.samples_taken as f64 * period)
+    }
+
+    /// Samples that fall in a step ending at `end`, as a float (it may be astronomically
+    /// large for a garbage step size).
+    fn samples_until(&self, end: f64, tolerance: f64) -> f64 {
+        match (self.model.sample_period(), self.next_sample()) {
+            (Some(period), Some(next)) if next <= end + tolerance => {
+                ((end + tolerance - next) / period).floor() + 1.0
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// Refuses a step whose RK4 sub-steps plus samples would exceed `max_substeps`, before
+    /// any of it is done.
+    fn check_work(&self, step: f64, end: f64) -> Result<(), String> {
+        let Some(vr) = M::DESCRIPTION.max_substeps else {
+            return Ok(());
+        };
+        let limit = self.model.get_integer(vr);
+        let period = self.model.sample_period().unwrap_or(f64::INFINITY);
+        let samples = self.samples_until(end, sample_tolerance(end, step, period));
+        let substeps = if self.x.is_empty() {
+            0.0
+        } else {
+            // Each sample instant splits one sub-step in two at most.
+            (step / self.model.solver_step()).ceil() + samples
+        };
+        let work = substeps + samples;
+        if work.is_nan() || work > f64::from(limit) {
+            return Err(format!(
+                "communicationStepSize = {step} needs {work:e} solver sub-steps and samples \
+                 ({substeps:e} sub-steps of at most {} s, {samples:e} samples), more than \
+                 the limit max_substeps = {limit}; take shorter steps or raise the parameter \
+                 max_substeps",
+                self.model.solver_step()
+            ));
+        }
+        Ok(())
     }
 
     /// Integrates the continuous states from the instance time to `target`. When a state
@@ -119,14 +173,24 @@ impl<M: Model> CoSimulation for Instance<M> {
                     ));
                 }
                 let t = current_communication_point;
-                if !t.is_finite() || (t - s.clock.time).abs() > time_tolerance(s.clock.time, step) {
+                if !t.is_finite() || (t - s.clock.time).abs() > time_tolerance(s.clock.time) {
                     return Err(format!(
                         "currentCommunicationPoint = {t} does not match the instance time {}",
                         s.clock.time
                     ));
                 }
                 let end = t + step;
-                let tolerance = time_tolerance(end, step);
+                if let Some(stop) = s.stop_time
+                    && end > stop + 2.0 * time_tolerance(stop)
+                {
+                    return Err(format!(
+                        "the step from {t} by {step} ends at {end}, after the stop time {stop} \
+                         given to fmi2SetupExperiment"
+                    ));
+                }
+                s.check_work(step, end)?;
+                let period = s.model.sample_period().unwrap_or(f64::INFINITY);
+                let tolerance = sample_tolerance(end, step, period);
                 while let Some(sample_time) = s.next_sample().filter(|&ts| ts <= end + tolerance) {
                     if let Err(status) = s.advance(sample_time.max(s.clock.time)) {
                         return Ok(status);

@@ -7,6 +7,7 @@
 //! the instance in the state it was in, with its previous values, so the importer may correct
 //! the call and go on; only a failed computation moves it to the `Error` state.
 
+use super::checks;
 use super::logger::Logger;
 use super::model::Model;
 use super::snapshot::{self, Clock, Snapshot, SnapshotStore};
@@ -31,6 +32,8 @@ pub struct Instance<M: Model> {
     pub(super) solver: Rk4,
     /// Work vector for the continuous states.
     pub(super) x: Vec<f64>,
+    /// The stop time of `fmi2SetupExperiment`, if one was defined: no step may pass it.
+    pub(super) stop_time: Option<f64>,
     snapshots: SnapshotStore<M>,
 }
 
@@ -58,6 +61,7 @@ impl<M: Model> Instance<M> {
             dirty: true,
             solver: Rk4::new(n),
             x: vec![0.0; n],
+            stop_time: None,
             snapshots: SnapshotStore::default(),
         })
     }
@@ -145,22 +149,7 @@ impl<M: Model> Instance<M> {
     fn check_value(&self, vr: u32, kinds: &[Kind], value: f64) -> Result<(), String> {
         let v = Self::variable(vr, kinds)?;
         self.settable(v)?;
-        if !value.is_finite() {
-            return Err(format!("{} = {value} refused: not a finite number", v.name));
-        }
-        if value < v.min {
-            return Err(format!(
-                "{} = {value} refused: below its minimum {}",
-                v.name, v.min
-            ));
-        }
-        if value > v.max {
-            return Err(format!(
-                "{} = {value} refused: above its maximum {}",
-                v.name, v.max
-            ));
-        }
-        Ok(())
+        checks::real_in_range(v, value)
     }
 
     /// Logs the creation of the instance (category `logEvents`).
@@ -281,6 +270,7 @@ impl<M: Model> Common for Instance<M> {
                 last_successful_time: start_time,
                 ..Clock::default()
             };
+            s.stop_time = stop_time;
             s.dirty = true;
             Ok(Status::Ok)
         })
@@ -303,6 +293,7 @@ impl<M: Model> Common for Instance<M> {
             "fmi2ExitInitializationMode",
             allowed::EXIT_INITIALIZATION_MODE,
             |s| {
+                s.model.validate()?;
                 s.model.exit_initialization()?;
                 s.dirty = true;
                 s.clock.last_successful_time = s.clock.time;
@@ -335,6 +326,7 @@ impl<M: Model> Common for Instance<M> {
             s.model = M::new();
             s.state = ModelState::Instantiated;
             s.clock = Clock::default();
+            s.stop_time = None;
             s.dirty = true;
             s.log.event("reset to the state after fmi2Instantiate");
             Ok(Status::Ok)
@@ -345,9 +337,24 @@ impl<M: Model> Common for Instance<M> {
         self.run("fmi2GetReal", allowed::GET_VALUES, |s| {
             let (vrs, values) = arrays(vrs, values)?;
             s.refresh();
-            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            for &vr in vrs {
                 Self::variable(vr, &[Kind::Real])?;
+            }
+            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
                 *out = s.model.get_real(vr);
+            }
+            if let Some((&vr, value)) = vrs.iter().zip(values.iter()).find(|(_, v)| !v.is_finite())
+            {
+                s.log.warning(
+                    Status::Discard,
+                    &format!(
+                        "fmi2GetReal: {} is {value} at t = {}: the states have left the \
+                         model's domain",
+                        M::DESCRIPTION.variables[vr as usize].name,
+                        s.clock.time
+                    ),
+                );
+                return Ok(Status::Discard);
             }
             Ok(Status::Ok)
         })
@@ -410,22 +417,8 @@ impl<M: Model> Common for Instance<M> {
             let (vrs, values) = arrays(vrs, values)?;
             for (&vr, &value) in vrs.iter().zip(values) {
                 let v = Self::variable(vr, &[Kind::Integer, Kind::Enumeration])?;
-                if v.kind == Kind::Integer {
-                    s.check_value(vr, &[Kind::Integer], f64::from(value))?;
-                }
                 s.settable(v)?;
-                if v.kind == Kind::Enumeration && !v.items.iter().any(|i| i.value == value) {
-                    let names: Vec<String> = v
-                        .items
-                        .iter()
-                        .map(|i| format!("{}={}", i.name, i.value))
-                        .collect();
-                    return Err(format!(
-                        "{} = {value} refused: not one of {}",
-                        v.name,
-                        names.join(", ")
-                    ));
-                }
+                checks::integer_allowed(v, value)?;
                 s.model
                     .check_integer(vr, value)
                     .map_err(|why| format!("{} = {value} refused: {why}", v.name))?;
@@ -541,11 +534,13 @@ impl<M: Model> Common for Instance<M> {
         self.run("fmi2DeSerializeFMUstate", allowed::FMU_STATE, |s| {
             let bytes = bytes.ok_or("serializedState is NULL")?;
             let token = token.ok_or("FMUstate is NULL")?;
-            let snapshot = snapshot::deserialize(M::DESCRIPTION.guid, bytes, M::new(), |m, v| {
-                m.visit_state(v)
-            })?;
-            ModelState::from_code(snapshot.state_code)
-                .ok_or_else(|| format!("unknown state code {}", snapshot.state_code))?;
+            let layout = snapshot::layout_of(M::DESCRIPTION);
+            let snapshot =
+                snapshot::deserialize(M::DESCRIPTION.guid, layout, bytes, M::new(), |m, v| {
+                    m.visit_state(v)
+                })?;
+            checks::restored_state(s.interface, &snapshot)
+                .map_err(|why| format!("the state is refused as a whole: {why}"))?;
             if *token != 0 && s.snapshots.replace(*token, snapshot.clone()) {
                 return Ok(Status::Ok);
             }
@@ -579,6 +574,7 @@ impl<M: Model> Instance<M> {
             .ok_or_else(|| format!("FMUstate {token:#x} is not a state of this instance"))?;
         Ok(snapshot::serialize(
             M::DESCRIPTION.guid,
+            snapshot::layout_of(M::DESCRIPTION),
             snapshot,
             |m, v| m.visit_state(v),
         ))

@@ -2,6 +2,7 @@
 //! argument checks, logging, FMU-state snapshots and their serialization, Model Exchange and
 //! the Co-Simulation loop. It knows one trait, [`model::Model`], and nothing of vehicles.
 
+pub mod checks;
 pub mod co_simulation;
 pub mod instance;
 pub mod logger;

@@ -75,8 +75,14 @@ pub trait Model: Clone + Send + 'static {
     /// `calculateValues`), called once before values are read after a change.
     fn update(&mut self, _time: f64) {}
 
-    /// Called by `fmi2ExitInitializationMode`: a last consistency check of all parameters
-    /// together, and any design work (e.g. a controller's gains).
+    /// The consistency of all parameters together (beyond each one's range), checked by
+    /// `fmi2ExitInitializationMode` and on every deserialized state past initialization.
+    fn validate(&self) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Called by `fmi2ExitInitializationMode` after [`Model::validate`]: any design work
+    /// (e.g. a controller's gains).
     fn exit_initialization(&mut self) -> Result<(), String> {
         Ok(())
     }

@@ -6,20 +6,24 @@
 //! | bytes | content |
 //! |---|---|
 //! | 8 | magic `SBW4WSST` |
-//! | 2 | format version (1) |
+//! | 2 | format version (2) |
 //! | 2 | length `g` of the GUID |
 //! | g | model GUID (UTF-8) |
+//! | 8 | layout of the model: a hash of its variable table (names, types, states) |
 //! | 8 | length `p` of the payload |
-//! | p | payload: instance time, state code, last successful time, sample origin, samples taken, then the model's fields in `Model::visit_state` order (f64 as IEEE bits, i32, bool as one byte, u64) |
+//! | p | payload: instance time, state code, last successful time, sample origin, samples taken, then the model's fields in `Model::visit_state` order (f64 as IEEE bits, i32, bool as one byte, u64), then a hash of the sequence of field types walked |
 //! | 8 | FNV-1a 64 checksum of everything before it |
 //!
-//! A buffer that is truncated, carries another magic, version or GUID, has a wrong checksum
-//! or a payload of the wrong length is refused before any field is used.
+//! A buffer that is truncated, carries another magic, version, GUID or model layout, has a
+//! wrong checksum, a payload of the wrong length or field types, or a non-finite number, is
+//! refused before any field is used. Version history: 1 had no layout hashes; 2 added them.
+//! The test `format_fingerprint_is_versioned` fails when the byte layout changes while
+//! [`FORMAT_VERSION`] does not.
 
 use super::model::StateVisitor;
 
 const MAGIC: &[u8; 8] = b"SBW4WSST";
-const FORMAT_VERSION: u16 = 1;
+pub const FORMAT_VERSION: u16 = 2;
 
 /// The instance's time keeping.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -109,63 +113,99 @@ impl<M> SnapshotStore<M> {
     }
 }
 
+/// Tags of the field types, hashed in walk order so that a reader walking another
+/// sequence of types than the writer is detected.
+const TAG_REAL: u8 = b'R';
+const TAG_INTEGER: u8 = b'I';
+const TAG_BOOLEAN: u8 = b'B';
+const TAG_WORD: u8 = b'W';
+
+/// FNV-1a step over one byte.
+fn fnv_step(hash: u64, byte: u8) -> u64 {
+    (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
+}
+
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
 /// Appends fields to a payload.
-struct Writer<'a>(&'a mut Vec<u8>);
+struct Writer<'a> {
+    out: &'a mut Vec<u8>,
+    types: u64,
+}
 
 impl StateVisitor for Writer<'_> {
     fn real(&mut self, value: &mut f64) {
-        self.0.extend_from_slice(&value.to_bits().to_le_bytes());
+        self.types = fnv_step(self.types, TAG_REAL);
+        self.out.extend_from_slice(&value.to_bits().to_le_bytes());
     }
     fn integer(&mut self, value: &mut i32) {
-        self.0.extend_from_slice(&value.to_le_bytes());
+        self.types = fnv_step(self.types, TAG_INTEGER);
+        self.out.extend_from_slice(&value.to_le_bytes());
     }
     fn boolean(&mut self, value: &mut bool) {
-        self.0.push(u8::from(*value));
+        self.types = fnv_step(self.types, TAG_BOOLEAN);
+        self.out.push(u8::from(*value));
     }
     fn word(&mut self, value: &mut u64) {
-        self.0.extend_from_slice(&value.to_le_bytes());
+        self.types = fnv_step(self.types, TAG_WORD);
+        self.out.extend_from_slice(&value.to_le_bytes());
     }
 }
 
-/// Reads fields from a payload; running past its end or meeting a malformed field sets
-/// `failed` and leaves the value untouched.
+/// Reads fields from a payload; running past its end, meeting a malformed field or a
+/// non-finite number records why and leaves the value untouched.
 struct Reader<'a> {
     bytes: &'a [u8],
-    failed: bool,
+    types: u64,
+    failure: Option<&'static str>,
 }
 
 impl Reader<'_> {
-    fn take<const N: usize>(&mut self) -> Option<[u8; N]> {
-        if self.failed || self.bytes.len() < N {
-            self.failed = true;
+    fn take<const N: usize>(&mut self, tag: u8) -> Option<[u8; N]> {
+        self.types = fnv_step(self.types, tag);
+        if self.failure.is_some() {
+            return None;
+        }
+        if self.bytes.len() < N {
+            self.failure = Some("the payload is shorter than this model's layout");
             return None;
         }
         let (head, rest) = self.bytes.split_at(N);
         self.bytes = rest;
         head.try_into().ok()
     }
+
+    fn fail(&mut self, why: &'static str) {
+        self.failure.get_or_insert(why);
+    }
 }
 
 impl StateVisitor for Reader<'_> {
     fn real(&mut self, value: &mut f64) {
-        if let Some(b) = self.take::<8>() {
-            *value = f64::from_bits(u64::from_le_bytes(b));
+        if let Some(b) = self.take::<8>(TAG_REAL) {
+            let x = f64::from_bits(u64::from_le_bytes(b));
+            if x.is_finite() {
+                *value = x;
+            } else {
+                self.fail("the payload holds a non-finite number");
+            }
         }
     }
     fn integer(&mut self, value: &mut i32) {
-        if let Some(b) = self.take::<4>() {
+        if let Some(b) = self.take::<4>(TAG_INTEGER) {
             *value = i32::from_le_bytes(b);
         }
     }
     fn boolean(&mut self, value: &mut bool) {
-        match self.take::<1>() {
+        match self.take::<1>(TAG_BOOLEAN) {
             Some([0]) => *value = false,
             Some([1]) => *value = true,
-            _ => self.failed = true,
+            Some(_) => self.fail("a Boolean field is neither 0 nor 1"),
+            None => {}
         }
     }
     fn word(&mut self, value: &mut u64) {
-        if let Some(b) = self.take::<8>() {
+        if let Some(b) = self.take::<8>(TAG_WORD) {
             *value = u64::from_le_bytes(b);
         }
     }
@@ -173,30 +213,53 @@ impl StateVisitor for Reader<'_> {
 
 /// FNV-1a, 64 bit.
 fn checksum(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
+    bytes.iter().fold(FNV_OFFSET, |h, &b| fnv_step(h, b))
 }
 
-/// Serializes `snapshot` of a model with `guid`; `visit` walks the model's fields.
+/// A hash of a model's variable table: names, types and the state list, so a buffer written
+/// by another build of the same GUID with variables reordered or retyped is refused.
+pub fn layout_of(description: &super::variables::ModelDescription) -> u64 {
+    let mut hash = FNV_OFFSET;
+    for v in description.variables {
+        for b in v.name.bytes().chain([0, v.kind as u8]) {
+            hash = fnv_step(hash, b);
+        }
+    }
+    for vr in description.states {
+        for b in vr.to_le_bytes() {
+            hash = fnv_step(hash, b);
+        }
+    }
+    hash
+}
+
+/// Serializes `snapshot` of a model with `guid` and `layout` ([`layout_of`]); `visit` walks
+/// the model's fields.
 pub fn serialize<M: Clone>(
     guid: &str,
+    layout: u64,
     snapshot: &Snapshot<M>,
     visit: impl FnOnce(&mut M, &mut dyn StateVisitor),
 ) -> Vec<u8> {
     let mut payload = Vec::new();
-    let mut writer = Writer(&mut payload);
+    let mut writer = Writer {
+        out: &mut payload,
+        types: FNV_OFFSET,
+    };
     let mut clock = snapshot.clock;
     let mut code = u64::from(snapshot.state_code);
     visit_header(&mut writer, &mut clock, &mut code);
     let mut model = snapshot.model.clone();
     visit(&mut model, &mut writer);
+    let types = writer.types;
+    payload.extend_from_slice(&types.to_le_bytes());
 
-    let mut out = Vec::with_capacity(payload.len() + guid.len() + 28);
+    let mut out = Vec::with_capacity(payload.len() + guid.len() + 36);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(&(guid.len() as u16).to_le_bytes());
     out.extend_from_slice(guid.as_bytes());
+    out.extend_from_slice(&layout.to_le_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     out.extend_from_slice(&payload);
     let sum = checksum(&out);
@@ -204,16 +267,34 @@ pub fn serialize<M: Clone>(
     out
 }
 
-/// Reads a buffer written by [`serialize`] for a model with `guid` into a snapshot that
-/// starts from `template` (a fresh model) and is overwritten field by field.
+/// Splits `n` bytes off the front of `rest`, or says what was truncated.
+fn split<'a>(rest: &mut &'a [u8], n: usize, what: &str) -> Result<&'a [u8], String> {
+    if rest.len() < n {
+        return Err(format!("buffer truncated inside the {what}"));
+    }
+    let (head, tail) = rest.split_at(n);
+    *rest = tail;
+    Ok(head)
+}
+
+fn read_u64(rest: &mut &[u8], what: &str) -> Result<u64, String> {
+    let bytes = split(rest, 8, what)?;
+    Ok(u64::from_le_bytes(
+        bytes.try_into().map_err(|_| what.to_string())?,
+    ))
+}
+
+/// Reads a buffer written by [`serialize`] for a model with `guid` and `layout` into a
+/// snapshot that starts from `template` (a fresh model) and is overwritten field by field.
 pub fn deserialize<M>(
     guid: &str,
+    layout: u64,
     bytes: &[u8],
     mut template: M,
     visit: impl FnOnce(&mut M, &mut dyn StateVisitor),
 ) -> Result<Snapshot<M>, String> {
     let header = 8 + 2 + 2;
-    if bytes.len() < header + 8 + 8 {
+    if bytes.len() < header + 8 + 8 + 8 {
         return Err(format!("buffer of {} bytes is too short", bytes.len()));
     }
     let (body, sum) = bytes.split_at(bytes.len() - 8);
@@ -229,33 +310,39 @@ pub fn deserialize<M>(
         return Err("checksum mismatch: the buffer is corrupted".into());
     }
     let guid_len = usize::from(u16::from_le_bytes([body[10], body[11]]));
-    let rest = &body[header..];
-    if rest.len() < guid_len + 8 {
-        return Err("buffer truncated inside the header".into());
-    }
-    let (stored_guid, rest) = rest.split_at(guid_len);
+    let mut rest = &body[header..];
+    let stored_guid = split(&mut rest, guid_len, "header")?;
     if stored_guid != guid.as_bytes() {
         return Err(format!(
             "state belongs to model {} not {guid}",
             String::from_utf8_lossy(stored_guid)
         ));
     }
-    let (len, payload) = rest.split_at(8);
-    let len = u64::from_le_bytes(len.try_into().map_err(|_| "bad length field")?);
-    if len != payload.len() as u64 {
+    if read_u64(&mut rest, "header")? != layout {
+        return Err("state was written by a build of this model with other variables".into());
+    }
+    let len = read_u64(&mut rest, "header")?;
+    if len != rest.len() as u64 || rest.len() < 8 {
         return Err(format!(
             "payload length {len} does not match the {} bytes present",
-            payload.len()
+            rest.len()
         ));
     }
+    let (payload, types) = rest.split_at(rest.len() - 8);
     let mut reader = Reader {
         bytes: payload,
-        failed: false,
+        types: FNV_OFFSET,
+        failure: None,
     };
     let (mut clock, mut code) = (Clock::default(), 0u64);
     visit_header(&mut reader, &mut clock, &mut code);
     visit(&mut template, &mut reader);
-    if reader.failed || !reader.bytes.is_empty() {
+    if let Some(why) = reader.failure {
+        return Err(why.into());
+    }
+    if !reader.bytes.is_empty()
+        || u64::from_le_bytes(types.try_into().map_err(|_| "types")?) != reader.types
+    {
         return Err("payload does not match this model's layout".into());
     }
     Ok(Snapshot {
@@ -310,8 +397,8 @@ mod tests {
 
     #[test]
     fn round_trip() {
-        let bytes = serialize("{g}", &sample(), visit);
-        let back = deserialize("{g}", &bytes, Toy::default(), visit).unwrap();
+        let bytes = serialize("{g}", 7, &sample(), visit);
+        let back = deserialize("{g}", 7, &bytes, Toy::default(), visit).unwrap();
         assert_eq!(back.model, sample().model);
         assert_eq!(back.clock, sample().clock);
         assert_eq!(back.state_code, 4);
@@ -319,15 +406,15 @@ mod tests {
 
     #[test]
     fn every_truncation_and_bit_flip_is_refused() {
-        let bytes = serialize("{g}", &sample(), visit);
+        let bytes = serialize("{g}", 7, &sample(), visit);
         for n in 0..bytes.len() {
-            assert!(deserialize("{g}", &bytes[..n], Toy::default(), visit).is_err());
+            assert!(deserialize("{g}", 7, &bytes[..n], Toy::default(), visit).is_err());
         }
         for i in 0..bytes.len() * 8 {
             let mut b = bytes.clone();
             b[i / 8] ^= 1 << (i % 8);
             assert!(
-                deserialize("{g}", &b, Toy::default(), visit).is_err(),
+                deserialize("{g}", 7, &b, Toy::default(), visit).is_err(),
                 "bit {i}"
             );
         }
@@ -335,11 +422,47 @@ mod tests {
 
     #[test]
     fn foreign_guid_is_refused() {
-        let bytes = serialize("{a}", &sample(), visit);
-        let err = deserialize("{b}", &bytes, Toy::default(), visit)
+        let bytes = serialize("{a}", 7, &sample(), visit);
+        let err = deserialize("{b}", 7, &bytes, Toy::default(), visit)
             .err()
             .unwrap();
         assert!(err.contains("belongs to model {a}"), "{err}");
+    }
+
+    /// The bytes of a fixed snapshot, fingerprinted. When this test fails, the byte layout
+    /// changed: increase `FORMAT_VERSION` (old buffers must be refused by their version, not
+    /// misread) and write the new pair here.
+    #[test]
+    fn format_fingerprint_is_versioned() {
+        let bytes = serialize("{g}", 7, &sample(), visit);
+        let fingerprint = checksum(&bytes);
+        assert_eq!(
+            (FORMAT_VERSION, bytes.len(), fingerprint),
+            (2, 100, 0x5778_aebb_a0cf_d426),
+            "the serialized layout changed: bump FORMAT_VERSION and update this line"
+        );
+    }
+
+    #[test]
+    fn other_layouts_field_types_and_non_finite_numbers_are_refused() {
+        let bytes = serialize("{g}", 7, &sample(), visit);
+        let err = deserialize("{g}", 8, &bytes, Toy::default(), visit)
+            .err()
+            .unwrap();
+        assert!(err.contains("other variables"), "{err}");
+        let swapped = |t: &mut Toy, v: &mut dyn StateVisitor| {
+            v.real(&mut t.a);
+            v.boolean(&mut t.c);
+            v.integer(&mut t.b);
+        };
+        assert!(deserialize("{g}", 7, &bytes, Toy::default(), swapped).is_err());
+        let mut nan = sample();
+        nan.model.a = f64::NAN;
+        let bytes = serialize("{g}", 7, &nan, visit);
+        let err = deserialize("{g}", 7, &bytes, Toy::default(), visit)
+            .err()
+            .unwrap();
+        assert!(err.contains("non-finite"), "{err}");
     }
 
     #[test]

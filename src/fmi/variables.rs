@@ -97,6 +97,9 @@ pub struct ModelDescription {
     /// Value references of the state derivatives, same order.
     pub derivatives: &'static [u32],
     pub log_categories: &'static [&'static str],
+    /// Value reference of the Integer parameter `max_substeps` that bounds the work of one
+    /// `fmi2DoStep` (every Co-Simulation FMU has one; the code generator insists).
+    pub max_substeps: Option<u32>,
 }
 
 impl ModelDescription {

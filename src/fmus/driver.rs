@@ -108,6 +108,10 @@ impl Model for DriverFmu {
         fmu
     }
 
+    fn validate(&self) -> Result<(), String> {
+        self.params().validate()
+    }
+
     fn exit_initialization(&mut self) -> Result<(), String> {
         let params = self.params();
         params.validate()?;

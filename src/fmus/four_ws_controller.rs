@@ -88,6 +88,10 @@ impl Model for FourWsControllerFmu {
         fmu
     }
 
+    fn validate(&self) -> Result<(), String> {
+        self.params().validate()
+    }
+
     fn exit_initialization(&mut self) -> Result<(), String> {
         let params = self.params();
         params.validate()?;

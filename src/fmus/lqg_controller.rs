@@ -75,6 +75,10 @@ impl Model for LqgControllerFmu {
         }
     }
 
+    fn validate(&self) -> Result<(), String> {
+        self.params().validate()
+    }
+
     fn exit_initialization(&mut self) -> Result<(), String> {
         self.design()
     }

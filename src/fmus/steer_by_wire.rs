@@ -106,6 +106,10 @@ impl Model for SteerByWireFmu {
         self.values.scatter(&md::DERIVATIVE_VRS, &dx);
     }
 
+    fn validate(&self) -> Result<(), String> {
+        self.plant().params.validate()
+    }
+
     fn exit_initialization(&mut self) -> Result<(), String> {
         self.plant().params.validate()
     }

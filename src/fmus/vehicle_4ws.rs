@@ -186,6 +186,10 @@ impl Model for Vehicle4WsFmu {
         self.write_wheels(GRIP, out.grip);
     }
 
+    fn validate(&self) -> Result<(), String> {
+        self.params().validate()
+    }
+
     fn exit_initialization(&mut self) -> Result<(), String> {
         self.params().validate()
     }

@@ -31,6 +31,7 @@
 //! rate limit.
 
 use crate::models::memory::MemoryVisitor;
+use crate::models::numeric::ClampSafe;
 use std::f64::consts::TAU;
 
 /// Gravity [m/s^2], the value of the vehicle model.
@@ -161,7 +162,7 @@ impl FourWsParams {
         }
         let k_delta = -self.c_alpha_f / self.c_alpha_r;
         let raw = k_delta * delta_f + self.k_omega_used(vx) * yaw_rate;
-        raw.clamp(-self.delta_r_max, self.delta_r_max)
+        raw.clamp_safe(-self.delta_r_max, self.delta_r_max)
     }
 
     /// The guard's threshold `B = mu Fz / (1 + (2 Fz / (m g))^3)` (eq. 1.22) [N].

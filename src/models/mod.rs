@@ -5,6 +5,7 @@ pub mod driver;
 pub mod four_ws;
 pub mod lqg;
 pub mod memory;
+pub mod numeric;
 pub mod steer_by_wire;
 pub mod tyre;
 pub mod vehicle;

@@ -29,6 +29,7 @@
 //! The model is linear apart from the voltage clip; [`SteerByWire::linear_system`] gives its
 //! matrices for analysis and controller design.
 
+use crate::models::numeric::ClampSafe;
 use crate::solver::Ode;
 use nalgebra::{SMatrix, SVector};
 
@@ -160,7 +161,7 @@ pub struct SteerByWire {
 impl SteerByWire {
     /// The motor voltages after the supply limit.
     pub fn applied_voltages(&self) -> (f64, f64) {
-        let clip = |u: f64| u.clamp(-self.params.u_max, self.params.u_max);
+        let clip = |u: f64| u.clamp_safe(-self.params.u_max, self.params.u_max);
         (clip(self.inputs.u1), clip(self.inputs.u2))
     }
 

@@ -1,5 +1,5 @@
 //! Fixed-step integrators over a plain ODE trait, used by the Co-Simulation loop
-//! (`fmi::cosim`) and by tests.
+//! (`fmi::co_simulation`) and by tests.
 //!
 //! The classical fourth-order Runge–Kutta method (Hairer, Nørsett, Wanner, *Solving Ordinary
 //! Differential Equations I*, table 1.2) with all work vectors allocated once, so a step
@@ -19,7 +19,7 @@ pub trait Ode {
 /// Why a step could not be completed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StepError {
-    /// A stage or the result held a NaN or an infinity.
+    /// A stage, a stage derivative or the result held a NaN or an infinity.
     NonFinite,
 }
 
@@ -45,7 +45,9 @@ impl Rk4 {
         }
     }
 
-    /// Advances `x` from `t` to `t + h` in place. On error `x` is left unchanged.
+    /// Advances `x` from `t` to `t + h` in place. Every stage point is checked before the
+    /// model is evaluated there and every stage derivative after, so a model is never asked
+    /// for derivatives at a non-finite state. On error `x` is left unchanged.
     pub fn step<O: Ode + ?Sized>(
         &mut self,
         ode: &mut O,
@@ -56,19 +58,25 @@ impl Rk4 {
         let n = x.len();
         debug_assert_eq!(n, ode.dimension());
         debug_assert_eq!(n, self.k1.len());
+        finite(x)?;
         ode.derivatives(t, x, &mut self.k1);
+        finite(&self.k1)?;
         axpy(&mut self.stage, x, 0.5 * h, &self.k1);
+        finite(&self.stage)?;
         ode.derivatives(t + 0.5 * h, &self.stage, &mut self.k2);
+        finite(&self.k2)?;
         axpy(&mut self.stage, x, 0.5 * h, &self.k2);
+        finite(&self.stage)?;
         ode.derivatives(t + 0.5 * h, &self.stage, &mut self.k3);
+        finite(&self.k3)?;
         axpy(&mut self.stage, x, h, &self.k3);
+        finite(&self.stage)?;
         ode.derivatives(t + h, &self.stage, &mut self.k4);
+        finite(&self.k4)?;
         for (i, s) in self.stage.iter_mut().enumerate() {
             *s = x[i] + h / 6.0 * (self.k1[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
         }
-        if self.stage.iter().any(|v| !v.is_finite()) {
-            return Err(StepError::NonFinite);
-        }
+        finite(&self.stage)?;
         x.copy_from_slice(&self.stage);
         Ok(())
     }
@@ -108,6 +116,15 @@ pub fn substep_count(duration: f64, max_step: f64) -> usize {
         n as usize
     } else {
         1
+    }
+}
+
+/// `Err(NonFinite)` unless every element is finite.
+fn finite(v: &[f64]) -> Result<(), StepError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(StepError::NonFinite)
     }
 }
 
@@ -152,6 +169,28 @@ mod tests {
         assert_eq!(substep_count(0.0105, 0.001), 11);
         assert_eq!(substep_count(0.0005, 0.001), 1);
         assert_eq!(substep_count(1e-3 * 3.0, 1e-3), 3);
+    }
+
+    /// A model that overflows inside a step is never evaluated at the overflowed stage.
+    #[test]
+    fn no_stage_is_evaluated_at_a_non_finite_state() {
+        struct Explode;
+        impl Ode for Explode {
+            fn dimension(&self) -> usize {
+                1
+            }
+            fn derivatives(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
+                assert!(x[0].is_finite(), "evaluated at {}", x[0]);
+                dx[0] = 1e300 * x[0];
+            }
+        }
+        let mut x = [1e10];
+        let mut rk = Rk4::new(1);
+        assert_eq!(
+            rk.step(&mut Explode, 0.0, 1.0, &mut x),
+            Err(StepError::NonFinite)
+        );
+        assert_eq!(x, [1e10]);
     }
 
     #[test]

@@ -306,6 +306,44 @@ impl Instance {
         unsafe { (self.fmu.api.fmi2SetupExperiment)(self.c, 0, 0.0, 0.0, 0, 0.0) }
     }
 
+    /// `fmi2SetupExperiment` at t = 0 with a defined stop time.
+    pub fn setup_until(&self, stop: f64) -> c_int {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.api.fmi2SetupExperiment)(self.c, 0, 0.0, 0.0, 1, stop) }
+    }
+
+    /// Enters and leaves initialization mode.
+    pub fn initialize(&self) {
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!((self.fmu.api.fmi2EnterInitializationMode)(self.c), OK);
+            assert_eq!(
+                (self.fmu.api.fmi2ExitInitializationMode)(self.c),
+                OK,
+                "{:?}",
+                self.messages()
+            );
+        }
+    }
+
+    /// `fmi2LastSuccessfulTime`.
+    pub fn last_successful_time(&self) -> f64 {
+        let mut t = f64::NAN;
+        // SAFETY: a valid out pointer.
+        let status = unsafe { (self.fmu.api.fmi2GetRealStatus)(self.c, 2, &mut t) };
+        assert_eq!(status, OK);
+        t
+    }
+
+    /// The status and value of `fmi2GetReal` of one variable.
+    pub fn try_real(&self, name: &str) -> (c_int, f64) {
+        let r = vr(self.fmu, name);
+        let mut v = f64::NAN;
+        // SAFETY: one-element arrays.
+        let status = unsafe { (self.fmu.api.fmi2GetReal)(self.c, &r, 1, &mut v) };
+        (status, v)
+    }
+
     pub fn set_real(&self, name: &str, value: f64) -> c_int {
         let r = vr(self.fmu, name);
         // SAFETY: one-element arrays.

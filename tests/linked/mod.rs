@@ -40,18 +40,56 @@ unsafe extern "C" {
     pub fn fmi2GetDerivatives(c: Component, dx: *mut f64, n: usize) -> c_int;
 }
 
+/// A logger that drops every message. The C type is variadic; on x86-64 System V (the only
+/// target these tests and benches run on) a callee with fixed pointer arguments reads the
+/// leading arguments of a variadic call exactly, and this one reads none of them.
+extern "C" fn discard(
+    _environment: *mut c_void,
+    _instance: *const c_char,
+    _status: sbw4ws::fmi::Status,
+    _category: *const c_char,
+    _format: *const c_char,
+) {
+}
+
+/// Callback functions with the silent logger (an instance needs a logger to exist).
+pub fn callbacks() -> sbw4ws::fmi::types::CallbackFunctions {
+    // SAFETY: `discard` has the register layout of the variadic logger on x86-64 SysV (see
+    // its comment); only the function pointer type differs.
+    let logger = unsafe {
+        std::mem::transmute::<
+            extern "C" fn(
+                *mut c_void,
+                *const c_char,
+                sbw4ws::fmi::Status,
+                *const c_char,
+                *const c_char,
+            ),
+            sbw4ws::fmi::types::LoggerCallback,
+        >(discard)
+    };
+    sbw4ws::fmi::types::CallbackFunctions {
+        logger: Some(logger),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    }
+}
+
 /// An initialized instance of the FMU `identifier` for interface `kind` (0 ME, 1 CS).
 pub fn initialized(identifier: &str, kind: c_int) -> Component {
     let registration = sbw4ws::fmus::find_by_identifier(identifier).expect("registered FMU");
     let guid = std::ffi::CString::new(registration.description.guid).unwrap();
-    // SAFETY: valid C strings; NULL callbacks are allowed (no logging).
+    let callbacks = callbacks();
+    // SAFETY: valid C strings and callback functions; the instance copies the callbacks.
     unsafe {
         let c = fmi2Instantiate(
             c"bench".as_ptr(),
             kind,
             guid.as_ptr(),
             std::ptr::null(),
-            std::ptr::null(),
+            (&raw const callbacks).cast(),
             0,
             0,
         );

@@ -512,7 +512,7 @@ def test_non_finite_state_gives_discard_and_last_successful_time(importer: Impor
     fmi2LastSuccessfulTime at the start of the failed step; fmi2Reset recovers."""
     inst = importer.open(parameters={"J1": 1e-6})
     inst.run(3, H, OUTPUTS)
-    inst.set(T_hum=1e308)
+    inst.set(T_hum=200.0, K1=1e308)  # overflows inside the first sub-step; inputs are bounded
     with pytest.raises(FMICallException) as info:
         inst.fmu.doStep(inst.time, H)
     assert info.value.status == 2, f"expected fmi2Discard, got {info.value}"
@@ -737,12 +737,12 @@ def test_rollback_after_discard_with_fmu_state(importer: Importer) -> None:
     inst.set(**DRIVE)
     inst.run(3, H, OUTPUTS)
     state = inst.fmu.getFMUstate()
-    inst.set(J1=1e-6, T_hum=1e308)
+    inst.set(J1=1e-6, K1=1e308)
     with pytest.raises(FMICallException) as info:
         inst.fmu.doStep(inst.time, H)
     assert info.value.status == 2
     inst.fmu.setFMUstate(state)
-    assert inst.get("J1", "T_hum") == [0.04, DRIVE["T_hum"]]
+    assert inst.get("J1", "K1", "T_hum") == [0.04, 0.0, DRIVE["T_hum"]]
     after = inst.run(5, H, OUTPUTS)
     assert_bit_identical(after, clean_run(importer, 8)[3:], "after rollback from StepFailed")
     inst.fmu.freeFMUstate(state)

@@ -578,17 +578,21 @@ def test_bad_mass_is_refused_and_the_instance_stays_usable(vehicle: Vehicle, val
 
 
 def test_non_finite_state_returns_discard_with_last_successful_time(vehicle: Vehicle) -> None:
-    """``T_rl = 1e308`` (finite, so accepted) makes the first RK4 sub-step overflow
-    (``6 T / Jw > DBL_MAX``): fmi2DoStep returns fmi2Discard and fmi2LastSuccessfulTime is
-    the communication point where the step began. (1e300 does *not* overflow: the wheel
-    spins up to ~1e301 rad/s in 10 s, finite, and the FMU rightly carries on.)"""
+    """A wheel torque of 1e308 is refused (every input has its physical range). A pitch of
+    1e308 (finite, so a valid start value) makes the first RK4 stage overflow
+    (``K_pitch pitch / Iy > DBL_MAX``): fmi2DoStep returns fmi2Discard and
+    fmi2LastSuccessfulTime is the communication point where the step began."""
     inst = vehicle.open({"vx0": 20.0})
-    run(inst, 0.5, H)
-    inst.set(T_rl=1e308)
+    with pytest.raises(FMICallException) as refused_input:
+        inst.set(T_rl=1e308)
+    assert refused_input.value.status == 3
+    assert any("T_rl" in r.message and "above its maximum" in r.message for r in inst.log)
+    vehicle.free(inst)
+    inst = vehicle.open({"vx0": 20.0, "pitch": 1e308})
     with pytest.raises(FMICallException) as caught:
-        inst.fmu.doStep(0.5, H)
+        inst.fmu.doStep(0.0, H)
     assert caught.value.status == fmi2Discard
-    assert inst.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(0.5, abs=1e-12)
+    assert inst.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(0.0, abs=1e-12)
     assert any("non-finite" in r.message for r in inst.log)
 
 

@@ -49,6 +49,7 @@ pub use course::{Circle, Lane, LaneChangeCourse, SECTION_LENGTHS, SECTION_STARTS
 pub use params::{DriveLayout, DriverParams, Maneuver};
 
 use crate::models::memory::MemoryVisitor;
+use crate::models::numeric::ClampSafe;
 use std::f64::consts::TAU;
 
 /// Measurements the driver uses (global frame, ISO 8855).
@@ -289,14 +290,15 @@ impl Driver {
         let t_free =
             p.k_arm * angle_error + p.b_arm * (omega_t - omega1) + p.ki_arm * self.arm_integral
                 - p.reaction_ff * self.reaction;
-        let t_hum = t_free.clamp(-p.t_arm_max, p.t_arm_max);
+        let t_hum = t_free.clamp_safe(-p.t_arm_max, p.t_arm_max);
         self.prev_torque = t_hum;
         if p.ki_arm > 0.0 {
             let winding = (t_free > p.t_arm_max && angle_error > 0.0)
                 || (t_free < -p.t_arm_max && angle_error < 0.0);
             if !winding {
                 let bound = p.t_arm_max / p.ki_arm;
-                self.arm_integral = (self.arm_integral + angle_error * p.ts).clamp(-bound, bound);
+                self.arm_integral =
+                    (self.arm_integral + angle_error * p.ts).clamp_safe(-bound, bound);
             }
         }
 
@@ -349,13 +351,13 @@ impl Driver {
         let gain = p.wheelbase + p.understeer_gradient * vx * vx;
         let feedback = gain * 2.0 * d_preview / (lp * lp);
         let free = feedback + self.path_integral;
-        let delta = free.clamp(-p.delta_max, p.delta_max);
+        let delta = free.clamp_safe(-p.delta_max, p.delta_max);
         if p.ki_path > 0.0 {
             let winding =
                 (free > p.delta_max && error < 0.0) || (free < -p.delta_max && error > 0.0);
             if !winding {
                 self.path_integral = (self.path_integral - p.ki_path * error * p.ts)
-                    .clamp(-p.delta_max, p.delta_max);
+                    .clamp_safe(-p.delta_max, p.delta_max);
             }
         }
         (delta, error)
@@ -371,12 +373,12 @@ impl Driver {
         }
         let error = v_ref - vx;
         let free = p.kp_speed * error + p.ki_speed * self.speed_integral;
-        let total = free.clamp(-p.brake_torque_max, p.drive_torque_max);
+        let total = free.clamp_safe(-p.brake_torque_max, p.drive_torque_max);
         if p.ki_speed > 0.0 {
             let winding = (free > p.drive_torque_max && error > 0.0)
                 || (free < -p.brake_torque_max && error < 0.0);
             if !winding {
-                self.speed_integral = (self.speed_integral + error * p.ts).clamp(
+                self.speed_integral = (self.speed_integral + error * p.ts).clamp_safe(
                     -p.brake_torque_max / p.ki_speed,
                     p.drive_torque_max / p.ki_speed,
                 );

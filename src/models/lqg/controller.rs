@@ -23,6 +23,7 @@ use super::design::{CurrentModel, D_EXT, D_HUM, LqgDesign, NE, NR, NX, NY, XI, c
 use super::params::LqgParams;
 use super::sensor::{Xoshiro256, measure};
 use crate::models::memory::MemoryVisitor;
+use crate::models::numeric::ClampSafe;
 use crate::models::steer_by_wire::{Architecture, I1, I2, OMEGA1, OMEGA2, THETA1, THETA2};
 use nalgebra::{SVector, Vector2};
 
@@ -146,7 +147,7 @@ impl LqgController {
         xr[XI] = self.integral;
         let v = -(self.design.k * xr);
         let u_max = self.design.params.plant.u_max;
-        let u = v.map(|x| x.clamp(-u_max, u_max));
+        let u = v.map(|x| x.clamp_safe(-u_max, u_max));
         (u, v.amax() > u_max)
     }
 

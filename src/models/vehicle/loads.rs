@@ -38,6 +38,7 @@
 //! loads always sum to the weight.
 
 use super::params::{GRAVITY, Geometry, VehicleParams};
+use crate::models::numeric::ClampSafe;
 
 /// Vertical loads and the transfers that built them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -76,7 +77,7 @@ pub fn vertical_loads(params: &VehicleParams, g: &Geometry, s: &BodyAttitude) ->
     let long = (p.k_pitch * s.pitch + p.c_pitch * s.pitch_rate
         - (g.ms * p.h_pc + m_us * p.rw) * s.ax_lag)
         / g.l;
-    let long = long.clamp(-static_f, static_r);
+    let long = long.clamp_safe(-static_f, static_r);
     let axle = [static_f + long, static_r - long];
 
     let share_f = (g.l - g.a_s) / g.l;
@@ -99,7 +100,7 @@ pub fn vertical_loads(params: &VehicleParams, g: &Geometry, s: &BodyAttitude) ->
     }
     for k in 0..2 {
         let cap = 0.5 * axle[k];
-        lat[k] = lat[k].clamp(-cap, cap);
+        lat[k] = lat[k].clamp_safe(-cap, cap);
     }
 
     let half = [0.5 * axle[0], 0.5 * axle[1]];
