@@ -1,5 +1,6 @@
 //! Hot paths allocate nothing: a counting global allocator around `fmi2DoStep`, `fmi2GetReal`,
-//! `fmi2SetReal` and the Model Exchange state/derivative calls of every plant FMU.
+//! `fmi2SetReal` of every FMU and the Model Exchange state/derivative calls of every FMU that
+//! offers Model Exchange, all taken from the registry.
 
 mod linked;
 
@@ -56,13 +57,25 @@ fn allocations(work: impl FnOnce()) -> usize {
 
 static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-const PLANTS: [&str; 2] = ["SteerByWire", "Vehicle4WS"];
-const CONTROLLERS: [&str; 3] = ["LqgController", "FourWsController", "Driver"];
+/// Every FMU of the registry.
+fn identifiers() -> impl Iterator<Item = &'static str> {
+    sbw4ws::fmus::REGISTRY
+        .iter()
+        .map(|r| r.description.identifier)
+}
+
+/// The FMUs that offer Model Exchange.
+fn model_exchange_fmus() -> impl Iterator<Item = &'static str> {
+    sbw4ws::fmus::REGISTRY
+        .iter()
+        .filter(|r| r.description.model_exchange)
+        .map(|r| r.description.identifier)
+}
 
 #[test]
 fn co_simulation_step_get_and_set_allocate_nothing() {
     let _guard = SERIAL.lock().unwrap();
-    for id in PLANTS.into_iter().chain(CONTROLLERS) {
+    for id in identifiers() {
         let c = initialized(id, 1);
         let outputs = output_vrs(id);
         let inputs = input_vrs(id);
@@ -95,7 +108,7 @@ fn co_simulation_step_get_and_set_allocate_nothing() {
 #[test]
 fn model_exchange_states_and_derivatives_allocate_nothing() {
     let _guard = SERIAL.lock().unwrap();
-    for id in PLANTS {
+    for id in model_exchange_fmus() {
         let c = initialized(id, 0);
         let n = sbw4ws::fmus::find_by_identifier(id)
             .unwrap()

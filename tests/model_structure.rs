@@ -2,15 +2,11 @@
 //! (an input or a state for Outputs and Derivatives; also a parameter or an exact start value
 //! for InitialUnknowns) changes only unknowns that declare it. Measured on the models
 //! themselves through the `Model` trait, at an operating point with every input and state
-//! away from zero.
+//! away from zero. Every FMU of the registry is checked.
 
-use sbw4ws::fmi::Model;
+use sbw4ws::fmi::model::AnyModel;
 use sbw4ws::fmi::variables::{Causality, Initial, Kind, ModelDescription};
-use sbw4ws::fmus::driver::DriverFmu;
-use sbw4ws::fmus::four_ws_controller::FourWsControllerFmu;
-use sbw4ws::fmus::lqg_controller::LqgControllerFmu;
-use sbw4ws::fmus::steer_by_wire::SteerByWireFmu;
-use sbw4ws::fmus::vehicle_4ws::Vehicle4WsFmu;
+use sbw4ws::fmus::{REGISTRY, Registration};
 
 /// `(index, dependencies)` of the `<Unknown>` elements under `section` that declare their
 /// dependencies (an Unknown without the attribute depends on every known: nothing to check).
@@ -40,9 +36,9 @@ fn unknowns(xml: &str, section: &str) -> Vec<(usize, Vec<usize>)> {
 }
 
 /// Values of all unknowns (outputs and derivatives) after `update`.
-fn evaluate<M: Model>(m: &mut M, time: f64) -> Vec<f64> {
+fn evaluate(m: &mut dyn AnyModel, time: f64) -> Vec<f64> {
     m.update(time);
-    let md = M::DESCRIPTION;
+    let md = m.description();
     md.variables
         .iter()
         .map(|v| {
@@ -57,8 +53,9 @@ fn evaluate<M: Model>(m: &mut M, time: f64) -> Vec<f64> {
 
 /// A model near its start, with every input and state moved off its start value (so that
 /// no product of them vanishes): `x = x_start + 0.01 sqrt(k) (1 + |x_start|)`.
-fn operating_point<M: Model>(md: &ModelDescription) -> M {
-    let mut m = M::new();
+fn operating_point(r: &Registration) -> Box<dyn AnyModel> {
+    let md = r.description;
+    let mut m = (r.new_model)();
     for (k, v) in md.variables.iter().enumerate() {
         let is_state = md.states.contains(&v.value_reference);
         if v.kind == Kind::Real && (v.causality == Causality::Input || is_state) {
@@ -70,7 +67,7 @@ fn operating_point<M: Model>(md: &ModelDescription) -> M {
     m
 }
 
-fn perturb<M: Model>(m: &mut M, md: &ModelDescription, index: usize) {
+fn perturb(m: &mut dyn AnyModel, md: &ModelDescription, index: usize) {
     let v = &md.variables[index - 1];
     match v.kind {
         Kind::Real => {
@@ -96,15 +93,15 @@ fn perturb<M: Model>(m: &mut M, md: &ModelDescription, index: usize) {
 }
 
 /// Asserts that no unknown of `section` changes with a known it does not declare.
-fn check_section<M: Model>(section: &str, knowns: &[usize]) {
-    let md = M::DESCRIPTION;
+fn check_section(r: &Registration, section: &str, knowns: &[usize]) {
+    let md = r.description;
     let declared = unknowns(md.xml, section);
-    let mut base_model: M = operating_point(md);
-    let base = evaluate(&mut base_model, 0.0);
+    let mut base_model = operating_point(r);
+    let base = evaluate(base_model.as_mut(), 0.0);
     for &k in knowns {
-        let mut m = operating_point::<M>(md);
-        perturb(&mut m, md, k);
-        let changed = evaluate(&mut m, 0.0);
+        let mut m = operating_point(r);
+        perturb(m.as_mut(), md, k);
+        let changed = evaluate(m.as_mut(), 0.0);
         for (index, deps) in &declared {
             let i = index - 1;
             if changed[i].to_bits() != base[i].to_bits() && !deps.contains(&k) {
@@ -119,8 +116,8 @@ fn check_section<M: Model>(section: &str, knowns: &[usize]) {
     }
 }
 
-fn check<M: Model>() {
-    let md = M::DESCRIPTION;
+fn check(r: &Registration) {
+    let md = r.description;
     let index_of = |vr: u32| vr as usize + 1;
     let inputs: Vec<usize> = md
         .variables
@@ -130,57 +127,48 @@ fn check<M: Model>() {
         .collect();
     let states: Vec<usize> = md.states.iter().map(|&vr| index_of(vr)).collect();
     let continuous: Vec<usize> = inputs.iter().chain(&states).copied().collect();
-    check_section::<M>("Outputs", &continuous);
-    check_section::<M>("Derivatives", &continuous);
+    check_section(r, "Outputs", &continuous);
+    check_section(r, "Derivatives", &continuous);
     let initial_knowns: Vec<usize> = md
         .variables
         .iter()
         .filter(|v| v.causality == Causality::Input || v.initial == Initial::Exact)
         .map(|v| index_of(v.value_reference))
         .collect();
-    check_section::<M>("InitialUnknowns", &initial_knowns);
+    check_section(r, "InitialUnknowns", &initial_knowns);
 }
 
 #[test]
-fn steer_by_wire_dependencies_are_sound() {
-    check::<SteerByWireFmu>();
-}
-
-#[test]
-fn vehicle_dependencies_are_sound() {
-    check::<Vehicle4WsFmu>();
-}
-
-#[test]
-fn controller_dependencies_are_sound() {
-    check::<LqgControllerFmu>();
-    check::<FourWsControllerFmu>();
-    check::<DriverFmu>();
+fn every_fmus_dependencies_are_sound() {
+    for r in REGISTRY {
+        check(r);
+    }
 }
 
 /// A model with continuous states implements the state methods (the trait's empty defaults
 /// are only for models without states): what is set is read back, and the derivatives of
 /// the declared states are written.
-fn states_round_trip<M: Model>() {
-    let n = M::DESCRIPTION.states.len();
+fn states_round_trip(r: &Registration) {
+    let md = r.description;
+    let n = md.states.len();
     assert!(n > 0);
-    let mut m = M::new();
+    let mut m = (r.new_model)();
     let x: Vec<f64> = (0..n).map(|i| 0.1 + i as f64).collect();
     m.set_continuous_states(&x);
     let mut back = vec![0.0; n];
     m.continuous_states(&mut back);
-    assert_eq!(back, x, "{}", M::DESCRIPTION.identifier);
+    assert_eq!(back, x, "{}", md.identifier);
     let mut dx = vec![f64::NAN; n];
     m.derivatives(0.0, &mut dx);
-    assert!(
-        dx.iter().all(|d| d.is_finite()),
-        "{}",
-        M::DESCRIPTION.identifier
-    );
+    assert!(dx.iter().all(|d| d.is_finite()), "{}", md.identifier);
 }
 
 #[test]
 fn plants_implement_their_states() {
-    states_round_trip::<SteerByWireFmu>();
-    states_round_trip::<Vehicle4WsFmu>();
+    let plants: Vec<&Registration> = REGISTRY
+        .iter()
+        .filter(|r| !r.description.states.is_empty())
+        .collect();
+    assert!(plants.len() >= 2);
+    plants.into_iter().for_each(states_round_trip);
 }

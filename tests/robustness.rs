@@ -273,7 +273,7 @@ fn every_input_has_a_finite_range_that_is_enforced() {
 fn solver_step_is_refused_outside_its_range() {
     for id in ["SteerByWire", "Vehicle4WS"] {
         let i = Instance::new(fmu(id), CO_SIMULATION);
-        for h in [1e-300, 0.0, -1e-3, 0.5] {
+        for h in [1e-300, 0.0, -1e-3, 0.003, 0.5] {
             assert_eq!(i.set_real("solver_step", h), ERROR, "{id}: {h}");
             assert!(i.last_message().contains("solver_step"));
         }

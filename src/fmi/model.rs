@@ -118,3 +118,63 @@ pub trait Model: Clone + Send + 'static {
         self.values_mut().visit(visitor);
     }
 }
+
+/// A model behind a pointer, for code that walks the registry rather than naming each FMU's
+/// type (tests, tools): the object-safe part of [`Model`], implemented for every model.
+pub trait AnyModel {
+    fn description(&self) -> &'static ModelDescription;
+    fn get_real(&self, vr: u32) -> f64;
+    fn set_real(&mut self, vr: u32, value: f64);
+    fn get_integer(&self, vr: u32) -> i32;
+    fn set_integer(&mut self, vr: u32, value: i32);
+    fn get_boolean(&self, vr: u32) -> bool;
+    fn set_boolean(&mut self, vr: u32, value: bool);
+    fn update(&mut self, time: f64);
+    fn validate(&self) -> Result<(), String>;
+    fn continuous_states(&self, x: &mut [f64]);
+    fn set_continuous_states(&mut self, x: &[f64]);
+    fn derivatives(&mut self, time: f64, dx: &mut [f64]);
+    fn solver_step(&self) -> f64;
+}
+
+impl<M: Model> AnyModel for M {
+    fn description(&self) -> &'static ModelDescription {
+        M::DESCRIPTION
+    }
+    fn get_real(&self, vr: u32) -> f64 {
+        Model::get_real(self, vr)
+    }
+    fn set_real(&mut self, vr: u32, value: f64) {
+        Model::set_real(self, vr, value);
+    }
+    fn get_integer(&self, vr: u32) -> i32 {
+        Model::get_integer(self, vr)
+    }
+    fn set_integer(&mut self, vr: u32, value: i32) {
+        Model::set_integer(self, vr, value);
+    }
+    fn get_boolean(&self, vr: u32) -> bool {
+        Model::get_boolean(self, vr)
+    }
+    fn set_boolean(&mut self, vr: u32, value: bool) {
+        Model::set_boolean(self, vr, value);
+    }
+    fn update(&mut self, time: f64) {
+        Model::update(self, time);
+    }
+    fn validate(&self) -> Result<(), String> {
+        Model::validate(self)
+    }
+    fn continuous_states(&self, x: &mut [f64]) {
+        Model::continuous_states(self, x);
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        Model::set_continuous_states(self, x);
+    }
+    fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
+        Model::derivatives(self, time, dx);
+    }
+    fn solver_step(&self) -> f64 {
+        Model::solver_step(self)
+    }
+}

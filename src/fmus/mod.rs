@@ -8,6 +8,7 @@ pub mod lqg_controller;
 pub mod steer_by_wire;
 pub mod vehicle_4ws;
 
+use crate::fmi::model::AnyModel;
 use crate::fmi::variables::ModelDescription;
 use crate::fmi::{Component, InstantiateArgs, Model, StateVisitor, instantiate};
 use crate::models::memory::MemoryVisitor;
@@ -19,6 +20,12 @@ pub struct Registration {
     pub instantiate: fn(&InstantiateArgs) -> Option<Box<dyn Component>>,
     /// HTML fragment with the model in short and its equations, for `documentation/index.html`.
     pub documentation: &'static str,
+    /// A model at its start values, outside any instance (for tests and tools).
+    pub new_model: fn() -> Box<dyn AnyModel>,
+}
+
+fn new_model<M: Model>() -> Box<dyn AnyModel> {
+    Box::new(M::new())
 }
 
 const fn register<M: Model>(documentation: &'static str) -> Registration {
@@ -26,6 +33,7 @@ const fn register<M: Model>(documentation: &'static str) -> Registration {
         description: M::DESCRIPTION,
         instantiate: instantiate::<M>,
         documentation,
+        new_model: new_model::<M>,
     }
 }
 

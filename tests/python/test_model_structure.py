@@ -76,7 +76,7 @@ def test_initial_unknown_dependencies_declared(importer: Importer, sbw_md: Model
     decl = declared(sbw_md.initialUnknowns)
     unknowns = list(decl)
     params = ref.parameters(sbw_md)
-    knowns_real = [n for n in params if n not in ("architecture", "solver_step")]
+    knowns_real = [n for n in params if n not in ("architecture", "solver_step", "max_substeps")]
     x0 = dict(zip(ref.STATES, [0.1, -0.2, 0.3, 0.4, -0.5, 0.6]))
     inputs = {"T_hum": 0.7, "u1": 0.05, "u2": -0.08, "T_ext": 1.1}
     failures: dict[str, list[str]] = {}
