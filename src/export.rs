@@ -8,6 +8,13 @@
 //! without touching it again (only `fmi2FreeInstance` still works). A NULL instance gets
 //! `fmi2Error`; `fmi2FreeInstance(NULL)` does nothing; `fmi2Instantiate` with NULL
 //! callback functions or a NULL logger returns NULL (there is no way to report anything).
+//!
+//! The contract is in the types: every function that takes an `fmi2Component` is an
+//! `unsafe extern "C" fn` whose safety condition, *the instance contract*, is that `c` is
+//! NULL or an instance returned by `fmi2Instantiate` and not yet freed, called by one thread
+//! at a time (FMI 2.0 section 2.1.5), with pointer arguments valid for the counts given;
+//! the private helper [`with`] that dereferences `c` is an `unsafe fn` with the same
+//! contract. Every `unsafe` block says why it holds (`clippy::undocumented_unsafe_blocks`).
 
 use crate::fmi::types::{CallbackFunctions, EventInfo, Fmi2Boolean, Interface, StatusKind};
 use crate::fmi::{Component, InstantiateArgs, Status, logger::Logger, required_str};
@@ -27,13 +34,17 @@ struct Handle {
 }
 
 /// Runs `body` on the instance behind `c`, catching panics.
-fn with(c: Fmi2Component, body: impl FnOnce(&mut dyn Component) -> Status) -> Status {
+///
+/// # Safety
+/// `c` is NULL or a pointer returned by `fmi2Instantiate` and not yet freed, and no other
+/// call on the same instance runs at the same time (FMI 2.0 section 2.1.5: one instance is
+/// called from one thread at a time).
+unsafe fn with(c: Fmi2Component, body: impl FnOnce(&mut dyn Component) -> Status) -> Status {
     if c.is_null() {
         return Status::Error;
     }
-    // SAFETY: a non-NULL fmi2Component is, by the FMI contract, a pointer this library
-    // returned from fmi2Instantiate and has not freed; the importer calls one instance from
-    // one thread at a time, so this exclusive borrow is unique for the call.
+    // SAFETY: by this function's contract a non-NULL `c` is a live `Handle` that nobody
+    // else borrows during the call, so this exclusive borrow is unique.
     let handle = unsafe { &mut *c.cast::<Handle>() };
     if handle.poisoned {
         return Status::Fatal;
@@ -204,7 +215,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
 }
 
 /// # Safety
-/// `categories` points to `n` C strings when `n > 0`.
+/// The instance contract of this module; `categories` points to `n` C strings when `n > 0`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetDebugLogging(
     c: Fmi2Component,
@@ -212,7 +223,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n: usize,
     categories: *const Fmi2String,
 ) -> Status {
-    with(c, |i| {
+    let call = |i: &mut dyn Component| {
         // SAFETY: the importer passes n valid C-string pointers (FMI 2.0 2.1.5).
         let Some(list) = (unsafe { slice(categories, n) }) else {
             i.log_error("fmi2SetDebugLogging: categories is NULL");
@@ -221,13 +232,17 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
         // SAFETY: each entry is NULL or a NUL-terminated string valid for the call.
         let names: Vec<Option<&CStr>> = list.iter().map(|&p| unsafe { c_str(p) }).collect();
         i.set_debug_logging(boolean(logging_on), &names)
-    })
+    };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 // ---------------------------------------------------------------- initialization
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetupExperiment(
+pub unsafe extern "C" fn fmi2SetupExperiment(
     c: Fmi2Component,
     tolerance_defined: Fmi2Boolean,
     tolerance: f64,
@@ -237,33 +252,51 @@ pub extern "C" fn fmi2SetupExperiment(
 ) -> Status {
     let tolerance = boolean(tolerance_defined).then_some(tolerance);
     let stop = boolean(stop_time_defined).then_some(stop_time);
-    with(c, |i| i.setup_experiment(tolerance, start_time, stop))
+    let call = |i: &mut dyn Component| i.setup_experiment(tolerance, start_time, stop);
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Status {
-    with(c, |i| i.enter_initialization_mode())
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Status {
+    let call = |i: &mut dyn Component| i.enter_initialization_mode();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Status {
-    with(c, |i| i.exit_initialization_mode())
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Status {
+    let call = |i: &mut dyn Component| i.exit_initialization_mode();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2Terminate(c: Fmi2Component) -> Status {
-    with(c, |i| i.terminate())
+pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Status {
+    let call = |i: &mut dyn Component| i.terminate();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2Reset(c: Fmi2Component) -> Status {
-    with(c, |i| i.reset())
+pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Status {
+    let call = |i: &mut dyn Component| i.reset();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 // ---------------------------------------------------------------- values
 
 /// # Safety
-/// `vr` and `value` point to `nvr` elements.
+/// The instance contract of this module; `vr` and `value` point to `nvr` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetReal(
     c: Fmi2Component,
@@ -272,13 +305,13 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut f64,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe {
-        i.get_real(slice(vr, nvr), slice_mut(value, nvr))
-    })
+    let call = |i: &mut dyn Component| unsafe { i.get_real(slice(vr, nvr), slice_mut(value, nvr)) };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `vr` and `value` point to `nvr` elements.
+/// The instance contract of this module; `vr` and `value` point to `nvr` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetInteger(
     c: Fmi2Component,
@@ -287,13 +320,14 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut c_int,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe {
-        i.get_integer(slice(vr, nvr), slice_mut(value, nvr))
-    })
+    let call =
+        |i: &mut dyn Component| unsafe { i.get_integer(slice(vr, nvr), slice_mut(value, nvr)) };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `vr` and `value` point to `nvr` elements.
+/// The instance contract of this module; `vr` and `value` point to `nvr` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBoolean(
     c: Fmi2Component,
@@ -302,13 +336,14 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut Fmi2Boolean,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe {
-        i.get_boolean(slice(vr, nvr), slice_mut(value, nvr))
-    })
+    let call =
+        |i: &mut dyn Component| unsafe { i.get_boolean(slice(vr, nvr), slice_mut(value, nvr)) };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `vr` points to `nvr` elements.
+/// The instance contract of this module; `vr` points to `nvr` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetString(
     c: Fmi2Component,
@@ -317,11 +352,13 @@ pub unsafe extern "C" fn fmi2GetString(
     _value: *mut Fmi2String,
 ) -> Status {
     // SAFETY: the importer passes an array of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe { i.get_string(slice(vr, nvr)) })
+    let call = |i: &mut dyn Component| unsafe { i.get_string(slice(vr, nvr)) };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `vr` and `value` point to `nvr` elements.
+/// The instance contract of this module; `vr` and `value` point to `nvr` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetReal(
     c: Fmi2Component,
@@ -330,13 +367,13 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const f64,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe {
-        i.set_real(slice(vr, nvr), slice(value, nvr))
-    })
+    let call = |i: &mut dyn Component| unsafe { i.set_real(slice(vr, nvr), slice(value, nvr)) };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `vr` and `value` point to `nvr` elements.
+/// The instance contract of this module; `vr` and `value` point to `nvr` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetInteger(
     c: Fmi2Component,
@@ -345,13 +382,13 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const c_int,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe {
-        i.set_integer(slice(vr, nvr), slice(value, nvr))
-    })
+    let call = |i: &mut dyn Component| unsafe { i.set_integer(slice(vr, nvr), slice(value, nvr)) };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `vr` and `value` point to `nvr` elements.
+/// The instance contract of this module; `vr` and `value` point to `nvr` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetBoolean(
     c: Fmi2Component,
@@ -360,13 +397,13 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const Fmi2Boolean,
 ) -> Status {
     // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe {
-        i.set_boolean(slice(vr, nvr), slice(value, nvr))
-    })
+    let call = |i: &mut dyn Component| unsafe { i.set_boolean(slice(vr, nvr), slice(value, nvr)) };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `vr` points to `nvr` elements.
+/// The instance contract of this module; `vr` points to `nvr` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetString(
     c: Fmi2Component,
@@ -375,16 +412,18 @@ pub unsafe extern "C" fn fmi2SetString(
     _value: *const Fmi2String,
 ) -> Status {
     // SAFETY: the importer passes an array of nvr elements (FMI 2.0 2.1.7).
-    with(c, |i| unsafe { i.set_string(slice(vr, nvr)) })
+    let call = |i: &mut dyn Component| unsafe { i.set_string(slice(vr, nvr)) };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 // ---------------------------------------------------------------- FMU states
 
 /// # Safety
-/// `state` is NULL or valid for reads and writes.
+/// The instance contract of this module; `state` is NULL or valid for reads and writes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Status {
-    with(c, |i| {
+    let call = |i: &mut dyn Component| {
         // SAFETY: NULL or a valid fmi2FMUstate slot of the importer.
         let slot = unsafe { out(state) };
         let mut token = slot.as_ref().map_or(0, |s| **s as usize);
@@ -393,19 +432,25 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
             *slot = token as Fmi2FmuState;
         }
         status
-    })
-}
-
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Status {
-    with(c, |i| i.set_fmu_state(state as usize))
+    };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `state` is NULL or valid for reads and writes.
+/// The instance contract of this module.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Status {
+    let call = |i: &mut dyn Component| i.set_fmu_state(state as usize);
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
+}
+
+/// # Safety
+/// The instance contract of this module; `state` is NULL or valid for reads and writes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Status {
-    with(c, |i| {
+    let call = |i: &mut dyn Component| {
         // SAFETY: NULL or a valid fmi2FMUstate slot of the importer.
         let slot = unsafe { out(state) };
         let mut token = slot.as_ref().map_or(0, |s| **s as usize);
@@ -414,11 +459,13 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuS
             *slot = token as Fmi2FmuState;
         }
         status
-    })
+    };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `size` is NULL or valid for writes.
+/// The instance contract of this module; `size` is NULL or valid for writes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     c: Fmi2Component,
@@ -426,13 +473,14 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> Status {
     // SAFETY: NULL or a valid size_t the importer owns.
-    with(c, |i| {
-        i.serialized_fmu_state_size(state as usize, unsafe { out(size) })
-    })
+    let call =
+        |i: &mut dyn Component| i.serialized_fmu_state_size(state as usize, unsafe { out(size) });
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `bytes` points to `size` writable bytes.
+/// The instance contract of this module; `bytes` points to `size` writable bytes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: Fmi2Component,
@@ -440,16 +488,18 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut c_char,
     size: usize,
 ) -> Status {
-    // SAFETY: the importer passes a buffer of `size` bytes (FMI 2.0 2.1.8).
-    with(c, |i| {
+    let call = |i: &mut dyn Component| {
+        // SAFETY: the importer passes a buffer of `size` bytes (FMI 2.0 2.1.8).
         i.serialize_fmu_state(state as usize, unsafe {
             slice_mut(bytes.cast::<u8>(), size)
         })
-    })
+    };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `bytes` points to `size` readable bytes; `state` is NULL or valid for writes.
+/// The instance contract of this module; `bytes` points to `size` readable bytes; `state` is NULL or valid for writes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: Fmi2Component,
@@ -457,7 +507,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Status {
-    with(c, |i| {
+    let call = |i: &mut dyn Component| {
         // SAFETY: a buffer of `size` bytes and NULL or a valid fmi2FMUstate slot.
         let (data, slot) = unsafe { (slice(bytes.cast::<u8>(), size), out(state)) };
         let mut token = slot.as_ref().map_or(0, |s| **s as usize);
@@ -466,11 +516,15 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             *slot = token as Fmi2FmuState;
         }
         status
-    })
+    };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetDirectionalDerivative(
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: Fmi2Component,
     _v_unknown: *const Fmi2ValueReference,
     _n_unknown: usize,
@@ -479,31 +533,43 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const f64,
     _dv_unknown: *mut f64,
 ) -> Status {
-    with(c, |i| i.get_directional_derivative())
+    let call = |i: &mut dyn Component| i.get_directional_derivative();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 // ---------------------------------------------------------------- Model Exchange
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Status {
-    with(c, |i| i.enter_event_mode())
+pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Status {
+    let call = |i: &mut dyn Component| i.enter_event_mode();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `info` is NULL or valid for writes.
+/// The instance contract of this module; `info` is NULL or valid for writes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut EventInfo) -> Status {
     // SAFETY: NULL or the importer's fmi2EventInfo.
-    with(c, |i| i.new_discrete_states(unsafe { out(info) }))
-}
-
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Status {
-    with(c, |i| i.enter_continuous_time_mode())
+    let call = |i: &mut dyn Component| i.new_discrete_states(unsafe { out(info) });
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// The two flags are NULL or valid for writes.
+/// The instance contract of this module.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Status {
+    let call = |i: &mut dyn Component| i.enter_continuous_time_mode();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
+}
+
+/// # Safety
+/// The instance contract of this module; the two flags are NULL or valid for writes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     c: Fmi2Component,
@@ -512,18 +578,24 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     terminate_simulation: *mut Fmi2Boolean,
 ) -> Status {
     // SAFETY: NULL or the importer's fmi2Boolean flags.
-    with(c, |i| unsafe {
+    let call = |i: &mut dyn Component| unsafe {
         i.completed_integrator_step(out(enter_event_mode), out(terminate_simulation))
-    })
-}
-
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetTime(c: Fmi2Component, time: f64) -> Status {
-    with(c, |i| i.set_time(time))
+    };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `x` points to `nx` elements.
+/// The instance contract of this module.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, time: f64) -> Status {
+    let call = |i: &mut dyn Component| i.set_time(time);
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
+}
+
+/// # Safety
+/// The instance contract of this module; `x` points to `nx` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetContinuousStates(
     c: Fmi2Component,
@@ -531,19 +603,23 @@ pub unsafe extern "C" fn fmi2SetContinuousStates(
     nx: usize,
 ) -> Status {
     // SAFETY: the importer passes nx elements (FMI 2.0 3.2.2).
-    with(c, |i| i.set_continuous_states(unsafe { slice(x, nx) }))
+    let call = |i: &mut dyn Component| i.set_continuous_states(unsafe { slice(x, nx) });
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `dx` points to `nx` writable elements.
+/// The instance contract of this module; `dx` points to `nx` writable elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetDerivatives(c: Fmi2Component, dx: *mut f64, nx: usize) -> Status {
     // SAFETY: the importer passes nx elements (FMI 2.0 3.2.2).
-    with(c, |i| i.get_derivatives(unsafe { slice_mut(dx, nx) }))
+    let call = |i: &mut dyn Component| i.get_derivatives(unsafe { slice_mut(dx, nx) });
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `indicators` points to `ni` writable elements.
+/// The instance contract of this module; `indicators` points to `ni` writable elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetEventIndicators(
     c: Fmi2Component,
@@ -551,13 +627,13 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
     ni: usize,
 ) -> Status {
     // SAFETY: the importer passes ni elements (FMI 2.0 3.2.2).
-    with(c, |i| {
-        i.get_event_indicators(unsafe { slice_mut(indicators, ni) })
-    })
+    let call = |i: &mut dyn Component| i.get_event_indicators(unsafe { slice_mut(indicators, ni) });
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `x` points to `nx` writable elements.
+/// The instance contract of this module; `x` points to `nx` writable elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetContinuousStates(
     c: Fmi2Component,
@@ -565,66 +641,85 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(
     nx: usize,
 ) -> Status {
     // SAFETY: the importer passes nx elements (FMI 2.0 3.2.2).
-    with(c, |i| i.get_continuous_states(unsafe { slice_mut(x, nx) }))
+    let call = |i: &mut dyn Component| i.get_continuous_states(unsafe { slice_mut(x, nx) });
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `nominal` points to `nx` writable elements.
+/// The instance contract of this module; `nominal` points to `nx` writable elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     c: Fmi2Component,
     nominal: *mut f64,
     nx: usize,
 ) -> Status {
-    // SAFETY: the importer passes nx elements (FMI 2.0 3.2.2).
-    with(c, |i| {
+    let call = |i: &mut dyn Component| {
+        // SAFETY: the importer passes nx elements (FMI 2.0 3.2.2).
         i.get_nominals_of_continuous_states(unsafe { slice_mut(nominal, nx) })
-    })
+    };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 // ---------------------------------------------------------------- Co-Simulation
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: Fmi2Component,
     _vr: *const Fmi2ValueReference,
     _nvr: usize,
     _order: *const c_int,
     _value: *const f64,
 ) -> Status {
-    with(c, |i| i.set_real_input_derivatives())
+    let call = |i: &mut dyn Component| i.set_real_input_derivatives();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetRealOutputDerivatives(
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: Fmi2Component,
     _vr: *const Fmi2ValueReference,
     _nvr: usize,
     _order: *const c_int,
     _value: *mut f64,
 ) -> Status {
-    with(c, |i| i.get_real_output_derivatives())
+    let call = |i: &mut dyn Component| i.get_real_output_derivatives();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2DoStep(
+pub unsafe extern "C" fn fmi2DoStep(
     c: Fmi2Component,
     current_communication_point: f64,
     communication_step_size: f64,
     _no_set_fmu_state_prior: Fmi2Boolean,
 ) -> Status {
-    with(c, |i| {
-        i.do_step(current_communication_point, communication_step_size)
-    })
-}
-
-#[unsafe(no_mangle)]
-pub extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Status {
-    with(c, |i| i.cancel_step())
+    let call =
+        |i: &mut dyn Component| i.do_step(current_communication_point, communication_step_size);
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `value` is NULL or valid for writes.
+/// The instance contract of this module.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Status {
+    let call = |i: &mut dyn Component| i.cancel_step();
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
+}
+
+/// # Safety
+/// The instance contract of this module; `value` is NULL or valid for writes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStatus(
     c: Fmi2Component,
@@ -632,13 +727,14 @@ pub unsafe extern "C" fn fmi2GetStatus(
     value: *mut Status,
 ) -> Status {
     // SAFETY: NULL or the importer's fmi2Status.
-    with(c, |i| {
-        i.get_status(StatusKind::from_c(kind), unsafe { out(value) })
-    })
+    let call =
+        |i: &mut dyn Component| i.get_status(StatusKind::from_c(kind), unsafe { out(value) });
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `value` is NULL or valid for writes.
+/// The instance contract of this module; `value` is NULL or valid for writes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(
     c: Fmi2Component,
@@ -646,39 +742,50 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     value: *mut f64,
 ) -> Status {
     // SAFETY: NULL or the importer's fmi2Real.
-    with(c, |i| {
-        i.get_real_status(StatusKind::from_c(kind), unsafe { out(value) })
-    })
+    let call =
+        |i: &mut dyn Component| i.get_real_status(StatusKind::from_c(kind), unsafe { out(value) });
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetIntegerStatus(
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: Fmi2Component,
     kind: c_int,
     _value: *mut c_int,
 ) -> Status {
-    with(c, |i| i.get_integer_status(StatusKind::from_c(kind)))
+    let call = |i: &mut dyn Component| i.get_integer_status(StatusKind::from_c(kind));
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
 /// # Safety
-/// `value` is NULL or valid for writes.
+/// The instance contract of this module; `value` is NULL or valid for writes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: Fmi2Component,
     kind: c_int,
     value: *mut Fmi2Boolean,
 ) -> Status {
-    // SAFETY: NULL or the importer's fmi2Boolean.
-    with(c, |i| {
+    let call = |i: &mut dyn Component| {
+        // SAFETY: NULL or the importer's fmi2Boolean.
         i.get_boolean_status(StatusKind::from_c(kind), unsafe { out(value) })
-    })
+    };
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }
 
+/// # Safety
+/// The instance contract of this module.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetStringStatus(
+pub unsafe extern "C" fn fmi2GetStringStatus(
     c: Fmi2Component,
     kind: c_int,
     _value: *mut Fmi2String,
 ) -> Status {
-    with(c, |i| i.get_string_status(StatusKind::from_c(kind)))
+    let call = |i: &mut dyn Component| i.get_string_status(StatusKind::from_c(kind));
+    // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
+    unsafe { with(c, call) }
 }

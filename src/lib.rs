@@ -9,6 +9,8 @@
 //!
 //! Dependencies point one way: export → fmus → models, export → fmi, fmus → fmi, fmi → solver.
 
+#![deny(clippy::undocumented_unsafe_blocks)]
+
 pub mod fmi;
 pub mod fmus;
 pub mod models;
