@@ -162,13 +162,14 @@ fn repo() -> PathBuf {
 pub fn fmu(identifier: &'static str) -> &'static Fmu {
     static LOADED: OnceLock<Mutex<Vec<(&'static str, &'static Fmu)>>> = OnceLock::new();
     let cache = LOADED.get_or_init(|| Mutex::new(Vec::new()));
-    let mut cache = cache.lock().unwrap();
+    let mut cache = cache.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
     if let Some((_, f)) = cache.iter().find(|(id, _)| *id == identifier) {
         return f;
     }
     let archive = repo().join("dist").join(format!("{identifier}.fmu"));
     let file = std::fs::File::open(&archive)
         .unwrap_or_else(|e| panic!("{}: {e}; run `make fmus` first", archive.display()));
+    refuse_stale(&archive);
     let mut zip = zip::ZipArchive::new(file).expect("a zip archive");
     let mut read = |name: &str| {
         let mut entry = zip
@@ -196,6 +197,49 @@ pub fn fmu(identifier: &'static str) -> &'static Fmu {
     }));
     cache.push((identifier, fmu));
     fmu
+}
+
+/// What the packaged FMUs are built from.
+const SOURCES: [&str; 6] = [
+    "src",
+    "modelDescription",
+    "docs/fmu",
+    "build.rs",
+    "Cargo.toml",
+    "Cargo.lock",
+];
+
+/// The newest file under `path` and its modification time.
+fn newest(path: &std::path::Path) -> Option<(std::time::SystemTime, PathBuf)> {
+    let meta = std::fs::metadata(path).ok()?;
+    if meta.is_file() {
+        return Some((meta.modified().ok()?, path.to_path_buf()));
+    }
+    std::fs::read_dir(path)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .filter_map(|e| newest(&e.path()))
+        .max()
+}
+
+/// Panics when `archive` is older than a source it is built from: these tests load the
+/// packaged binary, so after a code change they would otherwise test the old one.
+fn refuse_stale(archive: &std::path::Path) {
+    let packaged = std::fs::metadata(archive).and_then(|m| m.modified()).unwrap();
+    let source = SOURCES
+        .iter()
+        .filter_map(|s| newest(&repo().join(s)))
+        .max();
+    if let Some((changed, path)) = source
+        && changed > packaged
+    {
+        panic!(
+            "{} is older than {}: the tests would load a stale binary; run `make fmus` \
+             (or `make test`, which repackages first)",
+            archive.display(),
+            path.strip_prefix(repo()).unwrap_or(&path).display()
+        );
+    }
 }
 
 /// The value of the first `name="..."` attribute in `xml`.

@@ -13,11 +13,15 @@ from fmpy.validation import validate_fmu
 from conftest import REPO_ROOT
 from test_packaging import variable_rows
 
-IDENTIFIERS = sorted(p.stem for p in (REPO_ROOT / "modelDescription").glob("*.xml"))
+#: The FMUs the packager wrote, one per entry of the library's registry.
+IDENTIFIERS = sorted(p.stem for p in (REPO_ROOT / "dist").glob("*.fmu"))
 
 
 def test_every_model_description_is_packaged() -> None:
-    assert IDENTIFIERS == ["Driver", "FourWsController", "LqgController", "SteerByWire", "Vehicle4WS"]
+    """dist/ holds exactly one FMU per model description (the registry and the XMLs agree)."""
+    sources = sorted(p.stem for p in (REPO_ROOT / "modelDescription").glob("*.xml"))
+    assert IDENTIFIERS, "dist/ holds no FMU: run `make fmus`"
+    assert IDENTIFIERS == sources
 
 
 @pytest.fixture(params=IDENTIFIERS)
