@@ -23,17 +23,23 @@ pub trait StateVisitor {
     fn word(&mut self, value: &mut u64);
 }
 
-/// An FMU model as the FMI layer drives it.
-pub trait Model: Clone + Send + 'static {
+/// What ties a model to its generated description and value store: the same for every
+/// FMU, so the bindings have it written by the `binding!` macro of `fmus`.
+pub trait Bound: Clone + Send + 'static {
     /// The generated description of the model's XML.
     const DESCRIPTION: &'static ModelDescription;
-
-    /// A model at its start values, as after `fmi2Instantiate`.
-    fn new() -> Self;
+    /// The FMU's documentation page (HTML fragment), empty if it has none.
+    const DOCUMENTATION: &'static str;
 
     /// The store of every variable's value (parameters, inputs, states, outputs).
     fn values(&self) -> &ValueStore;
     fn values_mut(&mut self) -> &mut ValueStore;
+}
+
+/// An FMU model as the FMI layer drives it.
+pub trait Model: Bound {
+    /// A model at its start values, as after `fmi2Instantiate`.
+    fn new() -> Self;
 
     /// Value of a Real variable.
     fn get_real(&self, vr: u32) -> f64 {
@@ -87,13 +93,17 @@ pub trait Model: Clone + Send + 'static {
         Ok(())
     }
 
-    /// Current continuous states. The defaults of this and the next two methods serve a
-    /// model without continuous states (a sampled controller, whose XML has no
-    /// `Derivatives`); a plant implements all three.
-    fn continuous_states(&self, _x: &mut [f64]) {}
-    /// Overwrites the continuous states.
-    fn set_continuous_states(&mut self, _x: &[f64]) {}
-    /// State derivatives at `time` for the current states and inputs.
+    /// Current continuous states: by default the state variables of the value store, in
+    /// `Derivatives` order (a model without states has none).
+    fn continuous_states(&self, x: &mut [f64]) {
+        self.values().gather(Self::DESCRIPTION.states, x);
+    }
+    /// Overwrites the continuous states; by default in the value store.
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.values_mut().scatter(Self::DESCRIPTION.states, x);
+    }
+    /// State derivatives at `time` for the current states and inputs. The default serves a
+    /// model without continuous states (a sampled controller); a plant implements it.
     fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
     /// Nominal magnitudes of the states (for the importer's error control).
     fn nominals(&self, nominal: &mut [f64]) {

@@ -5,15 +5,8 @@
 
 use super::MemoryAdapter;
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::ModelDescription;
 use crate::fmi::{Model, StateVisitor};
 use crate::models::driver::{DriveLayout, Driver, DriverInputs, DriverParams, Maneuver};
-
-#[allow(dead_code)]
-mod md {
-    include!(concat!(env!("OUT_DIR"), "/Driver.rs"));
-}
-use md::vr;
 
 const TORQUE: [u32; 4] = [vr::T_FL, vr::T_FR, vr::T_RL, vr::T_RR];
 
@@ -24,12 +17,36 @@ pub struct DriverFmu {
     driver: Driver,
 }
 
+binding!(DriverFmu, "Driver");
+
+/// The manoeuvre for the XML's enumeration value.
+fn maneuver(value: i32) -> Maneuver {
+    use items::maneuver::*;
+    match value {
+        STEP_STEER => Maneuver::StepSteer,
+        SINE => Maneuver::Sine,
+        SINE_WITH_DWELL => Maneuver::SineWithDwell,
+        DOUBLE_LANE_CHANGE => Maneuver::DoubleLaneChange,
+        CONSTANT_RADIUS => Maneuver::ConstantRadius,
+        _ => Maneuver::Straight,
+    }
+}
+
+/// The drive layout for the XML's enumeration value.
+fn drive_layout(value: i32) -> DriveLayout {
+    match value {
+        items::drive_layout::REAR_WHEEL => DriveLayout::RearWheel,
+        items::drive_layout::ALL_WHEEL => DriveLayout::AllWheel,
+        _ => DriveLayout::FrontWheel,
+    }
+}
+
 impl DriverFmu {
     fn params(&self) -> DriverParams {
         let v = |vr| self.values.real(vr);
         let b = |vr| self.values.boolean(vr);
         DriverParams {
-            maneuver: Maneuver::from_code(self.values.integer(vr::MANEUVER)).unwrap_or_default(),
+            maneuver: maneuver(self.values.integer(vr::MANEUVER)),
             mirror: b(vr::MIRROR),
             amplitude: v(vr::AMPLITUDE),
             frequency: v(vr::FREQUENCY),
@@ -45,8 +62,7 @@ impl DriverFmu {
             ki_speed: v(vr::KI_SPEED),
             drive_torque_max: v(vr::DRIVE_TORQUE_MAX),
             brake_torque_max: v(vr::BRAKE_TORQUE_MAX),
-            drive_layout: DriveLayout::from_code(self.values.integer(vr::DRIVE_LAYOUT))
-                .unwrap_or_default(),
+            drive_layout: drive_layout(self.values.integer(vr::DRIVE_LAYOUT)),
             awd_front_share: v(vr::AWD_FRONT_SHARE),
             brake_front_share: v(vr::BRAKE_FRONT_SHARE),
             n: v(vr::N),
@@ -89,16 +105,6 @@ impl DriverFmu {
 }
 
 impl Model for DriverFmu {
-    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
-
-    fn values(&self) -> &ValueStore {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut ValueStore {
-        &mut self.values
-    }
-
     fn new() -> Self {
         let mut fmu = Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
@@ -142,5 +148,30 @@ impl Model for DriverFmu {
         self.values.visit(visitor);
         self.driver.params = self.params();
         self.driver.visit_memory(&mut MemoryAdapter(visitor));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::model::Bound;
+
+    /// The XML's start values are the model's defaults, parameter by parameter.
+    #[test]
+    fn start_values_are_the_model_defaults() {
+        assert_eq!(DriverFmu::new().params(), DriverParams::default());
+    }
+
+    /// Every item of the XML's enumerations maps to the model's variant of the same name.
+    #[test]
+    fn enumerations_map_by_name() {
+        let md = DriverFmu::DESCRIPTION;
+        let items = |name: &str| md.variables.iter().find(|v| v.name == name).unwrap().items;
+        for item in items("maneuver") {
+            assert_eq!(format!("{:?}", maneuver(item.value)), item.name);
+        }
+        for item in items("drive_layout") {
+            assert_eq!(format!("{:?}", drive_layout(item.value)), item.name);
+        }
     }
 }

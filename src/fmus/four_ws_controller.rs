@@ -5,15 +5,8 @@
 
 use super::MemoryAdapter;
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::ModelDescription;
 use crate::fmi::{Model, StateVisitor};
 use crate::models::four_ws::{FourWsController, FourWsInputs, FourWsMode, FourWsParams};
-
-#[allow(dead_code)]
-mod md {
-    include!(concat!(env!("OUT_DIR"), "/FourWsController.rs"));
-}
-use md::vr;
 
 type Wheels = [u32; 4];
 
@@ -29,15 +22,22 @@ pub struct FourWsControllerFmu {
     controller: FourWsController,
 }
 
+binding!(FourWsControllerFmu, "FourWsController");
+
+/// The controller's mode for the XML's enumeration value.
+fn mode(value: i32) -> FourWsMode {
+    match value {
+        items::four_ws_mode::FRONT_ONLY => FourWsMode::FrontOnly,
+        items::four_ws_mode::HORIUCHI => FourWsMode::Horiuchi,
+        _ => FourWsMode::HoriuchiGuard,
+    }
+}
+
 impl FourWsControllerFmu {
     fn params(&self) -> FourWsParams {
         let v = |vr| self.values.real(vr);
         FourWsParams {
-            mode: match self.values.integer(vr::MODE) {
-                1 => FourWsMode::FrontOnly,
-                2 => FourWsMode::Horiuchi,
-                _ => FourWsMode::HoriuchiGuard,
-            },
+            mode: mode(self.values.integer(vr::MODE)),
             ts: v(vr::TS),
             m: v(vr::M),
             lf: v(vr::LF),
@@ -68,16 +68,6 @@ impl FourWsControllerFmu {
 }
 
 impl Model for FourWsControllerFmu {
-    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
-
-    fn values(&self) -> &ValueStore {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut ValueStore {
-        &mut self.values
-    }
-
     fn new() -> Self {
         let values = ValueStore::from_start(&md::DESCRIPTION);
         let mut fmu = Self {
@@ -120,5 +110,26 @@ impl Model for FourWsControllerFmu {
         self.values.visit(visitor);
         self.controller.params = self.params();
         self.controller.visit_memory(&mut MemoryAdapter(visitor));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The XML's start values are the model's defaults, parameter by parameter.
+    #[test]
+    fn start_values_are_the_model_defaults() {
+        assert_eq!(FourWsControllerFmu::new().params(), FourWsParams::default());
+    }
+
+    #[test]
+    fn modes_map_by_name() {
+        assert_eq!(mode(items::four_ws_mode::FRONT_ONLY), FourWsMode::FrontOnly);
+        assert_eq!(mode(items::four_ws_mode::HORIUCHI), FourWsMode::Horiuchi);
+        assert_eq!(
+            mode(items::four_ws_mode::HORIUCHI_GUARD),
+            FourWsMode::HoriuchiGuard
+        );
     }
 }

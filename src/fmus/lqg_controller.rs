@@ -7,15 +7,8 @@
 use super::MemoryAdapter;
 use super::steer_by_wire::plant_params;
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::ModelDescription;
 use crate::fmi::{Model, StateVisitor};
 use crate::models::lqg::{LqgController, LqgParams, LqgWeights};
-
-#[allow(dead_code)]
-mod md {
-    include!(concat!(env!("OUT_DIR"), "/LqgController.rs"));
-}
-use md::vr;
 
 /// The LqgController FMU.
 #[derive(Clone)]
@@ -24,6 +17,8 @@ pub struct LqgControllerFmu {
     /// Designed at the end of initialization.
     controller: Option<Box<LqgController>>,
 }
+
+binding!(LqgControllerFmu, "LqgController");
 
 impl LqgControllerFmu {
     fn params(&self) -> LqgParams {
@@ -58,16 +53,6 @@ impl LqgControllerFmu {
 }
 
 impl Model for LqgControllerFmu {
-    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
-
-    fn values(&self) -> &ValueStore {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut ValueStore {
-        &mut self.values
-    }
-
     fn new() -> Self {
         Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
@@ -135,7 +120,14 @@ impl Model for LqgControllerFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fmi::model::Bound;
     use crate::fmus::steer_by_wire::SteerByWireFmu;
+
+    /// The XML's start values are the model's defaults, parameter by parameter.
+    #[test]
+    fn start_values_are_the_model_defaults() {
+        assert_eq!(LqgControllerFmu::new().params(), LqgParams::default());
+    }
 
     /// `plant_params` reads the plant block through SteerByWire's value references, so
     /// LqgController.xml must give those variables the same numbers, names and starts.

@@ -1,6 +1,34 @@
 //! One small binding per FMU and the registry that `fmi2Instantiate` consults by GUID.
 //! Adding an FMU: its XML in `modelDescription/`, its model in `models/`, a binding file here
-//! and one line in [`REGISTRY`].
+//! (a struct with a `values: ValueStore` field, [`binding!`] and `impl Model`) and one line
+//! in [`REGISTRY`]; everything else (packaging, documentation page, tests) follows the
+//! registry. See ARCHITECTURE.md for the whole checklist.
+
+/// The parts every binding shares, written once: the generated description of the FMU
+/// `$identifier` as the module `md` (with `md::vr` value references, `md::start` start
+/// values and `md::items` enumeration values), and the [`Bound`](crate::fmi::model::Bound)
+/// impl of `$fmu`, whose struct keeps its variables in a field `values: ValueStore`.
+macro_rules! binding {
+    ($fmu:ty, $identifier:literal) => {
+        #[allow(dead_code)]
+        mod md {
+            include!(concat!(env!("OUT_DIR"), "/", $identifier, ".rs"));
+        }
+        #[allow(unused_imports)]
+        use md::{items, vr};
+
+        impl $crate::fmi::model::Bound for $fmu {
+            const DESCRIPTION: &'static $crate::fmi::variables::ModelDescription = &md::DESCRIPTION;
+            const DOCUMENTATION: &'static str = md::DOCUMENTATION;
+            fn values(&self) -> &$crate::fmi::values::ValueStore {
+                &self.values
+            }
+            fn values_mut(&mut self) -> &mut $crate::fmi::values::ValueStore {
+                &mut self.values
+            }
+        }
+    };
+}
 
 pub mod driver;
 pub mod four_ws_controller;
@@ -28,24 +56,22 @@ fn new_model<M: Model>() -> Box<dyn AnyModel> {
     Box::new(M::new())
 }
 
-const fn register<M: Model>(documentation: &'static str) -> Registration {
+const fn register<M: Model>() -> Registration {
     Registration {
         description: M::DESCRIPTION,
         instantiate: instantiate::<M>,
-        documentation,
+        documentation: M::DOCUMENTATION,
         new_model: new_model::<M>,
     }
 }
 
 /// Every FMU of the library.
 pub static REGISTRY: &[Registration] = &[
-    register::<steer_by_wire::SteerByWireFmu>(include_str!("../../docs/fmu/SteerByWire.html")),
-    register::<vehicle_4ws::Vehicle4WsFmu>(include_str!("../../docs/fmu/Vehicle4WS.html")),
-    register::<lqg_controller::LqgControllerFmu>(include_str!("../../docs/fmu/LqgController.html")),
-    register::<four_ws_controller::FourWsControllerFmu>(include_str!(
-        "../../docs/fmu/FourWsController.html"
-    )),
-    register::<driver::DriverFmu>(include_str!("../../docs/fmu/Driver.html")),
+    register::<steer_by_wire::SteerByWireFmu>(),
+    register::<vehicle_4ws::Vehicle4WsFmu>(),
+    register::<lqg_controller::LqgControllerFmu>(),
+    register::<four_ws_controller::FourWsControllerFmu>(),
+    register::<driver::DriverFmu>(),
 ];
 
 /// The registration whose GUID is `guid`.

@@ -4,14 +4,7 @@
 
 use crate::fmi::Model;
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::ModelDescription;
 use crate::models::steer_by_wire::{Architecture, N_STATES, SbwInputs, SbwParams, SteerByWire};
-
-#[allow(dead_code)]
-mod md {
-    include!(concat!(env!("OUT_DIR"), "/SteerByWire.rs"));
-}
-use md::vr;
 
 /// The SteerByWire FMU.
 #[derive(Clone)]
@@ -19,20 +12,23 @@ pub struct SteerByWireFmu {
     values: ValueStore,
 }
 
-const ARCHITECTURE_MECHANICAL: i32 = 1;
+binding!(SteerByWireFmu, "SteerByWire");
+
+/// The model's architecture for the XML's enumeration value.
+pub(crate) fn architecture(value: i32) -> Architecture {
+    match value {
+        items::architecture::MECHANICAL => Architecture::Mechanical,
+        _ => Architecture::SteerByWire,
+    }
+}
 
 /// The plant parameters from a value store laid out like SteerByWire.xml's first 20
 /// variables (`architecture` .. `u_max`), which LqgController.xml repeats with the same value
 /// references (checked by a test of this module).
 pub(crate) fn plant_params(values: &ValueStore) -> SbwParams {
     let v = |vr| values.real(vr);
-    let architecture = if values.integer(vr::ARCHITECTURE) == ARCHITECTURE_MECHANICAL {
-        Architecture::Mechanical
-    } else {
-        Architecture::SteerByWire
-    };
     SbwParams {
-        architecture,
+        architecture: architecture(values.integer(vr::ARCHITECTURE)),
         j1: v(vr::J1),
         b1: v(vr::B1),
         k1: v(vr::K1),
@@ -77,16 +73,6 @@ impl SteerByWireFmu {
 }
 
 impl Model for SteerByWireFmu {
-    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
-
-    fn values(&self) -> &ValueStore {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut ValueStore {
-        &mut self.values
-    }
-
     fn new() -> Self {
         Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
@@ -114,14 +100,6 @@ impl Model for SteerByWireFmu {
         self.plant().params.validate()
     }
 
-    fn continuous_states(&self, x: &mut [f64]) {
-        self.values.gather(&md::STATE_VRS, x);
-    }
-
-    fn set_continuous_states(&mut self, x: &[f64]) {
-        self.values.scatter(&md::STATE_VRS, x);
-    }
-
     fn derivatives(&mut self, _time: f64, dx: &mut [f64]) {
         self.plant().state_derivatives(&self.states(), dx);
     }
@@ -133,5 +111,33 @@ impl Model for SteerByWireFmu {
 
     fn solver_step(&self) -> f64 {
         self.values.real(vr::SOLVER_STEP)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::model::Bound;
+
+    /// The XML's start values are the model's defaults, parameter by parameter.
+    #[test]
+    fn start_values_are_the_model_defaults() {
+        assert_eq!(
+            plant_params(SteerByWireFmu::new().values()),
+            SbwParams::default()
+        );
+    }
+
+    /// Every item of the XML's enumeration names the architecture it is mapped to.
+    #[test]
+    fn architectures_map_by_name() {
+        assert_eq!(
+            architecture(items::architecture::MECHANICAL),
+            Architecture::Mechanical
+        );
+        assert_eq!(
+            architecture(items::architecture::STEER_BY_WIRE),
+            Architecture::SteerByWire
+        );
     }
 }

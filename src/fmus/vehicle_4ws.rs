@@ -5,18 +5,11 @@
 
 use crate::fmi::Model;
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::ModelDescription;
 use crate::models::tyre::TyreModel;
 use crate::models::vehicle::{
     N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state, nominals,
 };
 use crate::solver::Ode;
-
-#[allow(dead_code)]
-mod md {
-    include!(concat!(env!("OUT_DIR"), "/Vehicle4WS.rs"));
-}
-use md::vr;
 
 /// Value references of a per-wheel quantity, wheel order fl, fr, rl, rr.
 type Wheels = [u32; 4];
@@ -32,13 +25,20 @@ const KAPPA: Wheels = [vr::KAPPA_FL, vr::KAPPA_FR, vr::KAPPA_RL, vr::KAPPA_RR];
 const MZ: Wheels = [vr::MZ_FL, vr::MZ_FR, vr::MZ_RL, vr::MZ_RR];
 const GRIP: Wheels = [vr::GRIP_FL, vr::GRIP_FR, vr::GRIP_RL, vr::GRIP_RR];
 
-/// Enumeration value of `tire_model` for Dugoff (1 is the Magic Formula).
-const TIRE_MODEL_DUGOFF: i32 = 2;
-
 /// The Vehicle4WS FMU.
 #[derive(Clone)]
 pub struct Vehicle4WsFmu {
     values: ValueStore,
+}
+
+binding!(Vehicle4WsFmu, "Vehicle4WS");
+
+/// The tyre model for the XML's enumeration value.
+fn tyre_model(value: i32) -> TyreModel {
+    match value {
+        items::tire_model::DUGOFF => TyreModel::Dugoff,
+        _ => TyreModel::MagicFormula,
+    }
 }
 
 impl Vehicle4WsFmu {
@@ -53,11 +53,7 @@ impl Vehicle4WsFmu {
             c_alpha_r: v(vr::C_ALPHA_R),
             c_s: v(vr::C_S),
             a_s: v(vr::A_S),
-            tire_model: if self.values.integer(vr::TIRE_MODEL) == TIRE_MODEL_DUGOFF {
-                TyreModel::Dugoff
-            } else {
-                TyreModel::MagicFormula
-            },
+            tire_model: tyre_model(self.values.integer(vr::TIRE_MODEL)),
             vx0: v(vr::VX0),
             track_f: v(vr::TRACK_F),
             track_r: v(vr::TRACK_R),
@@ -141,16 +137,6 @@ impl Vehicle4WsFmu {
 }
 
 impl Model for Vehicle4WsFmu {
-    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
-
-    fn values(&self) -> &ValueStore {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut ValueStore {
-        &mut self.values
-    }
-
     fn new() -> Self {
         let mut fmu = Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
@@ -194,14 +180,6 @@ impl Model for Vehicle4WsFmu {
         self.params().validate()
     }
 
-    fn continuous_states(&self, x: &mut [f64]) {
-        self.values.gather(&md::STATE_VRS, x);
-    }
-
-    fn set_continuous_states(&mut self, x: &[f64]) {
-        self.values.scatter(&md::STATE_VRS, x);
-    }
-
     fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
         let x = self.states();
         self.vehicle().derivatives(time, &x, dx);
@@ -213,5 +191,25 @@ impl Model for Vehicle4WsFmu {
 
     fn solver_step(&self) -> f64 {
         self.values.real(vr::SOLVER_STEP)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The XML's start values are the model's defaults, parameter by parameter.
+    #[test]
+    fn start_values_are_the_model_defaults() {
+        assert_eq!(Vehicle4WsFmu::new().params(), VehicleParams::default());
+    }
+
+    #[test]
+    fn tyre_models_map_by_name() {
+        assert_eq!(tyre_model(items::tire_model::DUGOFF), TyreModel::Dugoff);
+        assert_eq!(
+            tyre_model(items::tire_model::MAGIC_FORMULA),
+            TyreModel::MagicFormula
+        );
     }
 }

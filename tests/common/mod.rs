@@ -162,7 +162,9 @@ fn repo() -> PathBuf {
 pub fn fmu(identifier: &'static str) -> &'static Fmu {
     static LOADED: OnceLock<Mutex<Vec<(&'static str, &'static Fmu)>>> = OnceLock::new();
     let cache = LOADED.get_or_init(|| Mutex::new(Vec::new()));
-    let mut cache = cache.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let mut cache = cache
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     if let Some((_, f)) = cache.iter().find(|(id, _)| *id == identifier) {
         return f;
     }
@@ -225,11 +227,10 @@ fn newest(path: &std::path::Path) -> Option<(std::time::SystemTime, PathBuf)> {
 /// Panics when `archive` is older than a source it is built from: these tests load the
 /// packaged binary, so after a code change they would otherwise test the old one.
 fn refuse_stale(archive: &std::path::Path) {
-    let packaged = std::fs::metadata(archive).and_then(|m| m.modified()).unwrap();
-    let source = SOURCES
-        .iter()
-        .filter_map(|s| newest(&repo().join(s)))
-        .max();
+    let packaged = std::fs::metadata(archive)
+        .and_then(|m| m.modified())
+        .unwrap();
+    let source = SOURCES.iter().filter_map(|s| newest(&repo().join(s))).max();
     if let Some((changed, path)) = source
         && changed > packaged
     {
