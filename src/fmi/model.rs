@@ -23,17 +23,23 @@ pub trait StateVisitor {
     fn word(&mut self, value: &mut u64);
 }
 
-/// An FMU model as the FMI layer drives it.
-pub trait Model: Clone + Send + 'static {
+/// What ties a model to its generated description and value store: the same for every
+/// FMU, so the bindings have it written by the `binding!` macro of `fmus`.
+pub trait Bound: Clone + Send + 'static {
     /// The generated description of the model's XML.
     const DESCRIPTION: &'static ModelDescription;
-
-    /// A model at its start values, as after `fmi2Instantiate`.
-    fn new() -> Self;
+    /// The FMU's documentation page (HTML fragment), empty if it has none.
+    const DOCUMENTATION: &'static str;
 
     /// The store of every variable's value (parameters, inputs, states, outputs).
     fn values(&self) -> &ValueStore;
     fn values_mut(&mut self) -> &mut ValueStore;
+}
+
+/// An FMU model as the FMI layer drives it.
+pub trait Model: Bound {
+    /// A model at its start values, as after `fmi2Instantiate`.
+    fn new() -> Self;
 
     /// Value of a Real variable.
     fn get_real(&self, vr: u32) -> f64 {
@@ -75,19 +81,29 @@ pub trait Model: Clone + Send + 'static {
     /// `calculateValues`), called once before values are read after a change.
     fn update(&mut self, _time: f64) {}
 
-    /// Called by `fmi2ExitInitializationMode`: a last consistency check of all parameters
-    /// together, and any design work (e.g. a controller's gains).
+    /// The consistency of all parameters together (beyond each one's range), checked by
+    /// `fmi2ExitInitializationMode` and on every deserialized state past initialization.
+    fn validate(&self) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Called by `fmi2ExitInitializationMode` after [`Model::validate`]: any design work
+    /// (e.g. a controller's gains).
     fn exit_initialization(&mut self) -> Result<(), String> {
         Ok(())
     }
 
-    /// Current continuous states. The defaults of this and the next two methods serve a
-    /// model without continuous states (a sampled controller, whose XML has no
-    /// `Derivatives`); a plant implements all three.
-    fn continuous_states(&self, _x: &mut [f64]) {}
-    /// Overwrites the continuous states.
-    fn set_continuous_states(&mut self, _x: &[f64]) {}
-    /// State derivatives at `time` for the current states and inputs.
+    /// Current continuous states: by default the state variables of the value store, in
+    /// `Derivatives` order (a model without states has none).
+    fn continuous_states(&self, x: &mut [f64]) {
+        self.values().gather(Self::DESCRIPTION.states, x);
+    }
+    /// Overwrites the continuous states; by default in the value store.
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.values_mut().scatter(Self::DESCRIPTION.states, x);
+    }
+    /// State derivatives at `time` for the current states and inputs. The default serves a
+    /// model without continuous states (a sampled controller); a plant implements it.
     fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
     /// Nominal magnitudes of the states (for the importer's error control).
     fn nominals(&self, nominal: &mut [f64]) {
@@ -116,5 +132,65 @@ pub trait Model: Clone + Send + 'static {
     /// it for a model without memory of its own.
     fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
         self.values_mut().visit(visitor);
+    }
+}
+
+/// A model behind a pointer, for code that walks the registry rather than naming each FMU's
+/// type (tests, tools): the object-safe part of [`Model`], implemented for every model.
+pub trait AnyModel {
+    fn description(&self) -> &'static ModelDescription;
+    fn get_real(&self, vr: u32) -> f64;
+    fn set_real(&mut self, vr: u32, value: f64);
+    fn get_integer(&self, vr: u32) -> i32;
+    fn set_integer(&mut self, vr: u32, value: i32);
+    fn get_boolean(&self, vr: u32) -> bool;
+    fn set_boolean(&mut self, vr: u32, value: bool);
+    fn update(&mut self, time: f64);
+    fn validate(&self) -> Result<(), String>;
+    fn continuous_states(&self, x: &mut [f64]);
+    fn set_continuous_states(&mut self, x: &[f64]);
+    fn derivatives(&mut self, time: f64, dx: &mut [f64]);
+    fn solver_step(&self) -> f64;
+}
+
+impl<M: Model> AnyModel for M {
+    fn description(&self) -> &'static ModelDescription {
+        M::DESCRIPTION
+    }
+    fn get_real(&self, vr: u32) -> f64 {
+        Model::get_real(self, vr)
+    }
+    fn set_real(&mut self, vr: u32, value: f64) {
+        Model::set_real(self, vr, value);
+    }
+    fn get_integer(&self, vr: u32) -> i32 {
+        Model::get_integer(self, vr)
+    }
+    fn set_integer(&mut self, vr: u32, value: i32) {
+        Model::set_integer(self, vr, value);
+    }
+    fn get_boolean(&self, vr: u32) -> bool {
+        Model::get_boolean(self, vr)
+    }
+    fn set_boolean(&mut self, vr: u32, value: bool) {
+        Model::set_boolean(self, vr, value);
+    }
+    fn update(&mut self, time: f64) {
+        Model::update(self, time);
+    }
+    fn validate(&self) -> Result<(), String> {
+        Model::validate(self)
+    }
+    fn continuous_states(&self, x: &mut [f64]) {
+        Model::continuous_states(self, x);
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        Model::set_continuous_states(self, x);
+    }
+    fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
+        Model::derivatives(self, time, dx);
+    }
+    fn solver_step(&self) -> f64 {
+        Model::solver_step(self)
     }
 }
