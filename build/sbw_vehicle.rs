@@ -14,8 +14,33 @@
 //! A connection to a variable that does not exist, an input connected twice or not at all,
 //! or a tie naming an unknown parameter stops the build with a message naming the file.
 
-use super::{ModelDescription, Variable, fail, parse};
-use quick_xml::events::Event;
+/// Stops the build with a message naming the file and the line (0: the whole file).
+fn fail(file: &Path, line: usize, message: &str) -> ! {
+    let at = if line > 0 {
+        format!(" line {line}")
+    } else {
+        String::new()
+    };
+    panic!("\n\nerror in {}{at}: {message}\n", file.display());
+}
+
+/// A component's model description, read by the code generator.
+fn parse(file: &Path, text: &str) -> ModelDescription {
+    sbw4ws_codegen::description::parse(text)
+        .unwrap_or_else(|e| fail(file, e.line, &e.message))
+}
+
+/// The element name of a variable's type: `Real`, `Integer`, ...
+fn kind_name(v: &Variable) -> String {
+    v.kind.map_or_else(String::new, |k| format!("{k:?}"))
+}
+
+fn is_real(v: &Variable) -> bool {
+    v.kind == Some(Kind::Real)
+}
+
+use sbw4ws_codegen::description::{Description as ModelDescription, Variable};
+use sbw4ws_codegen::vocabulary::{Causality, Kind};
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -210,47 +235,39 @@ type Ssd = (String, Vec<(String, String)>, Vec<Connection>);
 /// The system's description, its components (name, model identifier) in element order,
 /// and its connections.
 fn read_ssd(file: &Path, text: &str) -> Ssd {
-    let mut reader = quick_xml::Reader::from_str(text);
-    let mut description = String::new();
-    let mut components = Vec::new();
-    let mut connections = Vec::new();
-    loop {
-        let position = reader.buffer_position() as usize;
-        let line = 1 + text[..position.min(text.len())].matches('\n').count();
-        let event = reader
-            .read_event()
-            .unwrap_or_else(|e| fail(file, line, &format!("malformed XML: {e}")));
-        let element = match &event {
-            Event::Start(e) | Event::Empty(e) => e.clone(),
-            Event::Eof => break,
-            _ => continue,
-        };
-        let attrs = super::attributes(file, line, &element);
-        let get = |key: &str| {
-            attrs
-                .get(key)
-                .cloned()
-                .unwrap_or_else(|| fail(file, line, &format!("missing attribute {key}")))
-        };
-        match element.name().as_ref() {
-            "ssd:System" => description = attrs.get("description").cloned().unwrap_or_default(),
-            "ssd:Component" => {
-                let source = get("source");
-                let identifier = Path::new(&source)
-                    .file_stem()
-                    .and_then(|s| s.to_str())
-                    .unwrap_or_else(|| fail(file, line, "a component's source names no FMU"))
-                    .to_string();
-                components.push((get("name"), identifier));
-            }
-            "ssd:Connection" => connections.push(Connection {
-                line,
-                from: (get("startElement"), get("startConnector")),
-                to: (get("endElement"), get("endConnector")),
-            }),
-            _ => {}
-        }
-    }
+    let line_of = |element: &str| {
+        let at = text.find(element).unwrap_or(0);
+        1 + text[..at].matches('\n').count()
+    };
+    let get = |element: &str, key: &str| -> String {
+        attribute(element, key).map(str::to_string).unwrap_or_else(|| {
+            fail(file, line_of(element), &format!("missing attribute {key}"))
+        })
+    };
+    let description = raw_elements(text, "<ssd:System ", "</ssd:System>")
+        .first()
+        .and_then(|e| attribute(e, "description").map(str::to_string))
+        .unwrap_or_default();
+    let components = raw_elements(text, "<ssd:Component ", "</ssd:Component>")
+        .iter()
+        .map(|e| {
+            let source = get(e, "source");
+            let identifier = Path::new(&source)
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or_else(|| fail(file, line_of(e), "a component's source names no FMU"))
+                .to_string();
+            (get(e, "name"), identifier)
+        })
+        .collect();
+    let connections = raw_elements(text, "<ssd:Connection ", "</ssd:Connection>")
+        .iter()
+        .map(|e| Connection {
+            line: line_of(e),
+            from: (get(e, "startElement"), get(e, "startConnector")),
+            to: (get(e, "endElement"), get(e, "endConnector")),
+        })
+        .collect();
     (description, components, connections)
 }
 
@@ -458,14 +475,14 @@ impl Wiring {
                 &components[fp].md.variables[fv],
                 &components[tp].md.variables[tv],
             );
-            if from.causality != "output" || to.causality != "input" {
+            if from.causality != Causality::Output || to.causality != Causality::Input {
                 fail(
                     ssd,
                     c.line,
                     "a connection must lead from an output to an input",
                 );
             }
-            if from.kind != "Real" || to.kind != "Real" {
+            if !is_real(from) || !is_real(to) {
                 fail(ssd, c.line, "only Real connections are supported");
             }
             if !connected.insert((tp, tv)) {
@@ -484,7 +501,7 @@ impl Wiring {
         for (k, tie) in ties.iter().enumerate() {
             let (p, v) = variable(ties_file, tie.line, &tie.follower);
             let follower = &components[p].md.variables[v];
-            if follower.causality != "parameter" && follower.causality != "input" {
+            if !matches!(follower.causality, Causality::Parameter | Causality::Input) {
                 fail(
                     ties_file,
                     tie.line,
@@ -499,7 +516,7 @@ impl Wiring {
             for name in &names {
                 let (sp, sv) = variable(ties_file, tie.line, name);
                 let source = &components[sp].md.variables[sv];
-                if (source.kind == "Real") != (follower.kind == "Real") {
+                if is_real(source) != is_real(follower) {
                     fail(
                         ties_file,
                         tie.line,
@@ -508,7 +525,7 @@ impl Wiring {
                 }
                 sources.insert((sp, sv));
             }
-            if follower.kind != "Real" && !matches!(tie.expr, Expr::Name(..)) {
+            if !is_real(follower) && !matches!(tie.expr, Expr::Name(..)) {
                 fail(
                     ties_file,
                     tie.line,
@@ -529,7 +546,10 @@ impl Wiring {
 
         let mut variables = vec![CompositeVariable {
             xml: "<ScalarVariable name=\"macro_step\" causality=\"parameter\" variability=\"fixed\" description=\"macro step: the parts exchange their signals every macro step, in the SSD's order (Gauss-Seidel); the controllers sample at their own periods\"><Real unit=\"s\" start=\"0.001\" min=\"1e-5\" max=\"0.1\"/></ScalarVariable>".into(),
-            route: "Route::MacroStep".into(),
+            route: "Route::Own".into(),
+        }, CompositeVariable {
+            xml: "<ScalarVariable name=\"max_substeps\" causality=\"parameter\" variability=\"tunable\" description=\"largest number of macro steps that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)\"><Integer start=\"100000\" min=\"1\"/></ScalarVariable>".into(),
+            route: "Route::Own".into(),
         }];
         let starts: BTreeMap<&str, String> = scenario_starts().into_iter().collect();
         let mut follower_vr = BTreeMap::new();
@@ -537,13 +557,13 @@ impl Wiring {
         for (p, c) in components.iter().enumerate() {
             for (v, var) in c.md.variables.iter().enumerate() {
                 let tied = followers.contains_key(&(p, v));
-                match var.causality.as_str() {
-                    "parameter" if tied && var.kind != "Real" => {}
-                    "parameter" => {
+                match var.causality {
+                    Causality::Parameter if tied && !is_real(var) => {}
+                    Causality::Parameter => {
                         let name = format!("{}.{}", c.name, var.name);
                         let mut xml = renamed(&c.raw[v], &name);
                         if let Some(start) = starts.get(name.as_str()) {
-                            xml = with_attribute(&xml, &var.kind, "start", start);
+                            xml = with_attribute(&xml, &kind_name(var), "start", start);
                         }
                         let route = if tied {
                             follower_vr.insert((p, v), variables.len());
@@ -561,7 +581,7 @@ impl Wiring {
                             ),
                         });
                     }
-                    "input" if !connected.contains(&(p, v)) && !tied => free_inputs.push((p, v)),
+                    Causality::Input if !connected.contains(&(p, v)) && !tied => free_inputs.push((p, v)),
                     _ => {}
                 }
             }
@@ -580,7 +600,7 @@ impl Wiring {
             };
             let mut xml = renamed(&components[p].raw[v], &name);
             if let Some(start) = starts.get(name.as_str()) {
-                xml = with_attribute(&xml, &var.kind, "start", start);
+                xml = with_attribute(&xml, &kind_name(var), "start", start);
             }
             variables.push(CompositeVariable {
                 xml,
@@ -593,7 +613,7 @@ impl Wiring {
         }
         for (p, c) in components.iter().enumerate() {
             for (v, var) in c.md.variables.iter().enumerate() {
-                if var.causality == "output" {
+                if var.causality == Causality::Output {
                     variables.push(CompositeVariable {
                         xml: renamed(&c.raw[v], &format!("{}.{}", c.name, var.name)),
                         route: format!(
@@ -761,6 +781,24 @@ impl Wiring {
             );
         }
         let _ = writeln!(r, "];");
+        let ranges: Vec<String> = (0..components.len())
+            .map(|p| {
+                let first = self.connections.iter().position(|c| c.2 == p);
+                let count = self.connections.iter().filter(|c| c.2 == p).count();
+                let first = first.unwrap_or(0);
+                format!("({first}, {})", first + count)
+            })
+            .collect();
+        let _ = writeln!(
+            r,
+            "/// The connections into each part: `CONNECTIONS[first..end]`."
+        );
+        let _ = writeln!(
+            r,
+            "pub const INPUTS: [(usize, usize); {}] = [{}];",
+            components.len(),
+            ranges.join(", ")
+        );
         let _ = writeln!(
             r,
             "/// Where each composite variable lives, by composite value reference."
@@ -795,7 +833,7 @@ impl Wiring {
                 "    // {}.{} (SbwVehicle.ties line {})",
                 tie.follower.0, tie.follower.1, tie.line
             );
-            if follower.kind != "Real" {
+            if !is_real(follower) {
                 if let Expr::Name(c, v) = &tie.expr {
                     let (sp, source) = index(&(c.clone(), v.clone()));
                     let _ = writeln!(

@@ -7,13 +7,14 @@
 //! the instance in the state it was in, with its previous values, so the importer may correct
 //! the call and go on; only a failed computation moves it to the `Error` state.
 
+use super::checks;
 use super::logger::Logger;
 use super::model::Model;
 use super::snapshot::{self, Clock, Snapshot, SnapshotStore};
 use super::state::{ModelState, States, allowed};
-use super::submodel::{Integrator, start_sampling};
 use super::types::{Fmi2Boolean, Interface, Status};
 use super::variables::{Kind, ModelDescription, VariableInfo};
+use super::submodel::{Integrator, start_sampling};
 use std::ffi::CStr;
 
 /// What a call body returns: the status to hand back, or why the call is refused.
@@ -30,6 +31,8 @@ pub struct Instance<M: Model> {
     pub(super) dirty: bool,
     /// RK4 work space of `fmi2DoStep`.
     pub(super) integrator: Integrator,
+    /// The stop time of `fmi2SetupExperiment`, if one was defined: no step may pass it.
+    pub(super) stop_time: Option<f64>,
     snapshots: SnapshotStore<M>,
 }
 
@@ -55,6 +58,7 @@ impl<M: Model> Instance<M> {
             model: M::new(),
             dirty: true,
             integrator: Integrator::new::<M>(),
+            stop_time: None,
             snapshots: SnapshotStore::default(),
         })
     }
@@ -142,22 +146,7 @@ impl<M: Model> Instance<M> {
     fn check_value(&self, vr: u32, kinds: &[Kind], value: f64) -> Result<(), String> {
         let v = Self::variable(vr, kinds)?;
         self.settable(v)?;
-        if !value.is_finite() {
-            return Err(format!("{} = {value} refused: not a finite number", v.name));
-        }
-        if value < v.min {
-            return Err(format!(
-                "{} = {value} refused: below its minimum {}",
-                v.name, v.min
-            ));
-        }
-        if value > v.max {
-            return Err(format!(
-                "{} = {value} refused: above its maximum {}",
-                v.name, v.max
-            ));
-        }
-        Ok(())
+        checks::real_in_range(v, value)
     }
 
     /// Logs the creation of the instance (category `logEvents`).
@@ -278,6 +267,7 @@ impl<M: Model> Common for Instance<M> {
                 last_successful_time: start_time,
                 ..Clock::default()
             };
+            s.stop_time = stop_time;
             s.dirty = true;
             Ok(Status::Ok)
         })
@@ -300,6 +290,7 @@ impl<M: Model> Common for Instance<M> {
             "fmi2ExitInitializationMode",
             allowed::EXIT_INITIALIZATION_MODE,
             |s| {
+                s.model.validate()?;
                 s.model.exit_initialization()?;
                 s.dirty = true;
                 start_sampling(&mut s.model, &mut s.clock)?;
@@ -326,6 +317,7 @@ impl<M: Model> Common for Instance<M> {
             s.model = M::new();
             s.state = ModelState::Instantiated;
             s.clock = Clock::default();
+            s.stop_time = None;
             s.dirty = true;
             s.log.event("reset to the state after fmi2Instantiate");
             Ok(Status::Ok)
@@ -336,9 +328,24 @@ impl<M: Model> Common for Instance<M> {
         self.run("fmi2GetReal", allowed::GET_VALUES, |s| {
             let (vrs, values) = arrays(vrs, values)?;
             s.refresh();
-            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            for &vr in vrs {
                 Self::variable(vr, &[Kind::Real])?;
+            }
+            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
                 *out = s.model.get_real(vr);
+            }
+            if let Some((&vr, value)) = vrs.iter().zip(values.iter()).find(|(_, v)| !v.is_finite())
+            {
+                s.log.warning(
+                    Status::Discard,
+                    &format!(
+                        "fmi2GetReal: {} is {value} at t = {}: the states have left the \
+                         model's domain",
+                        M::DESCRIPTION.variables[vr as usize].name,
+                        s.clock.time
+                    ),
+                );
+                return Ok(Status::Discard);
             }
             Ok(Status::Ok)
         })
@@ -401,22 +408,8 @@ impl<M: Model> Common for Instance<M> {
             let (vrs, values) = arrays(vrs, values)?;
             for (&vr, &value) in vrs.iter().zip(values) {
                 let v = Self::variable(vr, &[Kind::Integer, Kind::Enumeration])?;
-                if v.kind == Kind::Integer {
-                    s.check_value(vr, &[Kind::Integer], f64::from(value))?;
-                }
                 s.settable(v)?;
-                if v.kind == Kind::Enumeration && !v.items.iter().any(|i| i.value == value) {
-                    let names: Vec<String> = v
-                        .items
-                        .iter()
-                        .map(|i| format!("{}={}", i.name, i.value))
-                        .collect();
-                    return Err(format!(
-                        "{} = {value} refused: not one of {}",
-                        v.name,
-                        names.join(", ")
-                    ));
-                }
+                checks::integer_allowed(v, value)?;
                 s.model
                     .check_integer(vr, value)
                     .map_err(|why| format!("{} = {value} refused: {why}", v.name))?;
@@ -532,11 +525,13 @@ impl<M: Model> Common for Instance<M> {
         self.run("fmi2DeSerializeFMUstate", allowed::FMU_STATE, |s| {
             let bytes = bytes.ok_or("serializedState is NULL")?;
             let token = token.ok_or("FMUstate is NULL")?;
-            let snapshot = snapshot::deserialize(M::DESCRIPTION.guid, bytes, M::new(), |m, v| {
-                m.visit_state(v)
-            })?;
-            ModelState::from_code(snapshot.state_code)
-                .ok_or_else(|| format!("unknown state code {}", snapshot.state_code))?;
+            let layout = snapshot::layout_of(M::DESCRIPTION);
+            let snapshot =
+                snapshot::deserialize(M::DESCRIPTION.guid, layout, bytes, M::new(), |m, v| {
+                    m.visit_state(v)
+                })?;
+            checks::restored_state(s.interface, &snapshot)
+                .map_err(|why| format!("the state is refused as a whole: {why}"))?;
             if *token != 0 && s.snapshots.replace(*token, snapshot.clone()) {
                 return Ok(Status::Ok);
             }
@@ -570,6 +565,7 @@ impl<M: Model> Instance<M> {
             .ok_or_else(|| format!("FMUstate {token:#x} is not a state of this instance"))?;
         Ok(snapshot::serialize(
             M::DESCRIPTION.guid,
+            snapshot::layout_of(M::DESCRIPTION),
             snapshot,
             |m, v| m.visit_state(v),
         ))

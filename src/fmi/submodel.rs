@@ -6,8 +6,11 @@
 //! FMU) runs the same function on each of its parts through [`Submodel`], so a part takes
 //! exactly the steps its own FMU would take under an external master.
 
+use super::checks::restored_state;
 use super::model::{Model, StateVisitor};
-use super::snapshot::Clock;
+use super::snapshot::{Clock, Snapshot};
+use super::state::ModelState;
+use super::types::Interface;
 use super::variables::ModelDescription;
 use crate::solver::{Ode, Rk4};
 
@@ -24,10 +27,10 @@ impl<M: Model> Ode for ModelOde<'_, M> {
     }
 }
 
-/// How far a communication point may lie from the instance's time: a millionth of the
-/// step, plus rounding of the time itself.
-pub fn time_tolerance(time: f64, step: f64) -> f64 {
-    1e-6 * step + 8.0 * f64::EPSILON * time.abs()
+/// How close to the end of a step a sample instant may fall and still be taken in it: a
+/// millionth of the shorter of the step and the period, plus the rounding of the time.
+pub fn sample_tolerance(time: f64, step: f64, period: f64) -> f64 {
+    1e-6 * step.min(period) + 8.0 * f64::EPSILON * time.abs()
 }
 
 /// Why a step stopped early.
@@ -96,7 +99,8 @@ impl Integrator {
         step: f64,
     ) -> Result<(), StepFailure> {
         let end = t + step;
-        let tolerance = time_tolerance(end, step);
+        let period = model.sample_period().unwrap_or(f64::INFINITY);
+        let tolerance = sample_tolerance(end, step, period);
         while let Some(sample_time) = next_sample(model, clock).filter(|&ts| ts <= end + tolerance)
         {
             self.advance(model, clock, sample_time.max(clock.time))?;
@@ -141,6 +145,10 @@ pub trait Submodel: Send {
     fn set_boolean(&mut self, vr: u32, value: bool);
     /// The model's own consistency check and design work (`fmi2ExitInitializationMode`).
     fn exit_initialization(&mut self) -> Result<(), String>;
+    /// The checks of a restored FMU state (`checks::restored_state`) on the part: its
+    /// parameters, inputs and states in range, its clock, and once `started`, its sampling
+    /// and [`Model::validate`].
+    fn validate(&self, started: bool) -> Result<(), String>;
     /// Starts the part's clock at `time` and takes its first sample.
     fn start(&mut self, time: f64) -> Result<(), String>;
     /// One step from the communication point `t`, as `fmi2DoStep(t, step)` would take it.
@@ -195,7 +203,21 @@ impl<M: Model> Submodel for Part<M> {
         self.model.set_boolean(vr, value);
     }
     fn exit_initialization(&mut self) -> Result<(), String> {
+        self.model.validate()?;
         self.model.exit_initialization()
+    }
+    fn validate(&self, started: bool) -> Result<(), String> {
+        let state = if started {
+            ModelState::StepComplete
+        } else {
+            ModelState::Instantiated
+        };
+        let snapshot = Snapshot {
+            model: self.model.clone(),
+            clock: self.clock,
+            state_code: state.code(),
+        };
+        restored_state(Interface::CoSimulation, &snapshot)
     }
     fn start(&mut self, time: f64) -> Result<(), String> {
         self.clock = Clock {

@@ -16,15 +16,10 @@
 use super::find_by_identifier;
 use crate::fmi::submodel::{StepFailure, Submodel};
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::{Kind, ModelDescription};
+use crate::fmi::variables::Kind;
 use crate::fmi::{Model, StateVisitor};
 
-#[allow(dead_code)]
-mod md {
-    include!(concat!(env!("OUT_DIR"), "/SbwVehicle.rs"));
-}
-
-/// The generated coupling: `PARTS`, `CONNECTIONS`, `ROUTES` and `apply_ties`.
+/// The generated coupling: `PARTS`, `CONNECTIONS`, `INPUTS`, `ROUTES` and `apply_ties`.
 #[allow(unused_parens)]
 mod wiring {
     use super::{Connection, Route, follow, python_min};
@@ -45,8 +40,8 @@ pub struct Connection {
 
 /// Where a composite variable lives.
 pub enum Route {
-    /// The macro step, the composite's own parameter.
-    MacroStep,
+    /// A parameter of the composite itself (the macro step, the work bound).
+    Own,
     /// A parameter or an unconnected input of a part; `source` when a tie reads it.
     Part { part: usize, vr: u32, source: bool },
     /// A tied parameter of a part: 0 follows the tie, any other value overrides it.
@@ -91,6 +86,8 @@ pub struct SbwVehicleFmu {
     started: bool,
 }
 
+binding!(SbwVehicleFmu, "SbwVehicle");
+
 impl SbwVehicleFmu {
     fn macro_step(&self) -> f64 {
         self.values.real(md::vr::MACRO_STEP)
@@ -121,7 +118,7 @@ impl SbwVehicleFmu {
                 }
             }
             Route::Tied { .. } => wiring::apply_ties(&mut self.parts, &self.values),
-            Route::MacroStep | Route::Output { .. } => {}
+            Route::Own | Route::Output { .. } => {}
         }
     }
 
@@ -129,18 +126,17 @@ impl SbwVehicleFmu {
     /// computes its outputs.
     fn macro_step_parts(&mut self) -> Result<(), String> {
         let (t, h) = (self.macro_time, self.macro_step());
-        for i in 0..self.parts.len() {
-            for c in wiring::CONNECTIONS.iter().filter(|c| c.to == i) {
+        for (i, (&(first, end), (name, _))) in wiring::INPUTS.iter().zip(PARTS).enumerate() {
+            for c in &wiring::CONNECTIONS[first..end] {
                 let value = self.parts[c.from].get_real(c.output);
                 self.parts[i].set_real(c.input, value);
             }
             self.parts[i].step(t, h).map_err(|failure| match failure {
-                StepFailure::NonFinite(reached) => format!(
-                    "{}: a state became non-finite after t = {reached}",
-                    PARTS[i].0
-                ),
+                StepFailure::NonFinite(reached) => {
+                    format!("{name}: a state became non-finite after t = {reached}")
+                }
                 StepFailure::Sample(time, why) => {
-                    format!("{}: the update at t = {time} failed: {why}", PARTS[i].0)
+                    format!("{name}: the update at t = {time} failed: {why}")
                 }
             })?;
             self.parts[i].refresh();
@@ -151,16 +147,6 @@ impl SbwVehicleFmu {
 }
 
 impl Model for SbwVehicleFmu {
-    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
-
-    fn values(&self) -> &ValueStore {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut ValueStore {
-        &mut self.values
-    }
-
     fn new() -> Self {
         let parts = PARTS
             .iter()
@@ -206,6 +192,16 @@ impl Model for SbwVehicleFmu {
                 }
             }
         }
+    }
+
+    /// Every part's own checks: its parameters and inputs in their ranges, its clock, its
+    /// consistency (so a forged serialized state cannot hide a bad value inside a part).
+    fn validate(&self) -> Result<(), String> {
+        for (part, (name, _)) in self.parts.iter().zip(PARTS) {
+            part.validate(self.started)
+                .map_err(|why| format!("{name}: {why}"))?;
+        }
+        Ok(())
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
