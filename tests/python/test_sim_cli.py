@@ -203,9 +203,10 @@ def test_the_main_job_runs_the_whole_car_fmu_by_default_and_its_table_fits_a_ter
     assert cli.main(["--duration", "2", "--no-plots", "--out", str(tmp_path)]) == 3  # 2 s: the course is not done
     captured = capsys.readouterr()
     assert "(SbwVehicle.fmu)" in captured.err
-    rows = [line for line in captured.out.splitlines() if line.split() and line.split()[0] in ("FrontOnly", "Horiuchi", "HoriuchiGuard")]
+    rows = [line for line in captured.out.splitlines() if line.split()[:1] in (["FrontOnly"], ["Horiuchi"], ["HoriuchiGuard"])
+            and "coincides" not in line]
     assert len(rows) == 3 and all(row.split()[1] == "NO" for row in rows)
-    assert all(len(line) <= 80 for line in captured.out.splitlines() if not line.startswith(("written", "FrontOnly:", "Horiuchi")))
+    assert all(len(line) <= 80 for line in captured.out.splitlines() if not line.startswith(("FrontOnly:", "Horiuchi:", "HoriuchiGuard:")))
     header = captured.out.splitlines()[0].split()
     assert header[:3] == ["mode", "finished", "sideslip"] and "cone" in header
 
