@@ -253,4 +253,4 @@ def dispatch(subcommands: dict[str, str], argv: Sequence[str]) -> int:
         module = importlib.import_module(subcommands[argv[0]])
         return int(module.main(list(argv[1:])) or 0)
     rest = list(argv[1:]) if argv and argv[0] in subcommands else list(argv)
-    return main(rest, [n for n in subcommands])
+    return main(rest, list(subcommands))
