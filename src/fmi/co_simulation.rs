@@ -2,12 +2,19 @@
 //! continuous states with RK4 in equal sub-steps no longer than the model's `solver_step`,
 //! and the status queries. Steps are synchronous; input interpolation and output derivatives
 //! are not provided (`canInterpolateInputs="false"`, `maxOutputDerivativeOrder="0"`).
+//!
+//! Every step is checked before any work is done: the step size is finite and positive, the
+//! communication point is the instance's time (within [`time_tolerance`], relative to the
+//! time and not to the step), the step does not pass a stop time given to
+//! `fmi2SetupExperiment`, and its work — RK4 sub-steps plus samples — stays within the
+//! model's `max_substeps` parameter, as CVODE's `mxstep` bounds an integrator's steps. A
+//! refused step returns `fmi2Error` with a log line and leaves the instance as it was.
 
 use super::instance::Instance;
 use super::model::Model;
 use super::state::{ModelState, allowed};
 use super::types::{FMI2_FALSE, FMI2_TRUE, Fmi2Boolean, Interface, Status, StatusKind};
-use crate::solver::Ode;
+use super::submodel::{StepFailure, next_sample, sample_tolerance};
 
 /// The Co-Simulation functions on safe arguments (`None` = a NULL pointer).
 pub trait CoSimulation {
@@ -26,65 +33,74 @@ pub trait CoSimulation {
     fn get_string_status(&mut self, kind: Option<StatusKind>) -> Status;
 }
 
-/// The model seen as an ODE in its continuous states, inputs frozen over the step.
-struct ModelOde<'a, M>(&'a mut M);
-
-impl<M: Model> Ode for ModelOde<'_, M> {
-    fn dimension(&self) -> usize {
-        M::DESCRIPTION.states.len()
-    }
-    fn derivatives(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
-        self.0.set_continuous_states(x);
-        self.0.derivatives(t, dx);
-    }
-}
-
-/// How far the master's communication point may lie from the instance's time: a millionth
-/// of the step, plus rounding of the time itself.
-fn time_tolerance(time: f64, step: f64) -> f64 {
-    1e-6 * step + 8.0 * f64::EPSILON * time.abs()
+/// How far the master's communication point may lie from the instance's time, and the end
+/// of a step beyond the stop time: a billionth of the time, at least of one second. That
+/// covers a master that computes `t = k h` instead of adding `h` up (or rounds its time to
+/// 12 digits), and never a whole step: the tolerance does not grow with the step size.
+pub fn time_tolerance(time: f64) -> f64 {
+    1e-9 * time.abs().max(1.0)
 }
 
 impl<M: Model> Instance<M> {
-    /// Time of the next sample of a sampled model.
-    fn next_sample(&self) -> Option<f64> {
-        let period = self.model.sample_period()?;
-        Some(self.clock.sample_origin + self.clock.samples_taken as f64 * period)
+    /// Samples that fall in a step ending at `end`, as a float (it may be astronomically
+    /// large for a garbage step size).
+    fn samples_until(&self, end: f64, tolerance: f64) -> f64 {
+        match (
+            self.model.sample_period(),
+            next_sample(&self.model, &self.clock),
+        ) {
+            (Some(period), Some(next)) if next <= end + tolerance => {
+                ((end + tolerance - next) / period).floor() + 1.0
+            }
+            _ => 0.0,
+        }
     }
 
-    /// Integrates the continuous states from the instance time to `target`. When a state
-    /// turns non-finite, stops at the last good sub-step, enters `StepFailed` and returns
-    /// the `fmi2Discard` to report.
-    fn advance(&mut self, target: f64) -> Result<(), Status> {
-        let start = self.clock.time;
-        let duration = target - start;
-        if !self.x.is_empty() && duration > 0.0 {
-            self.model.continuous_states(&mut self.x);
-            let max_step = self.model.solver_step();
-            let result = {
-                let mut ode = ModelOde(&mut self.model);
-                self.solver
-                    .integrate(&mut ode, start, duration, max_step, &mut self.x)
-            };
-            self.model.set_continuous_states(&self.x);
-            self.dirty = true;
-            if let Err((reached, _)) = result {
-                self.clock.time = reached;
-                self.clock.last_successful_time = reached;
-                self.state = ModelState::StepFailed;
-                self.log.warning(
-                    Status::Discard,
-                    &format!(
-                        "fmi2DoStep: a state became non-finite after t = {reached}; \
-                         the step stops there instead of at {target}"
-                    ),
-                );
-                return Err(Status::Discard);
-            }
+    /// Refuses a step whose RK4 sub-steps plus samples would exceed `max_substeps`, before
+    /// any of it is done.
+    fn check_work(&self, step: f64, end: f64) -> Result<(), String> {
+        let Some(vr) = M::DESCRIPTION.max_substeps else {
+            return Ok(());
+        };
+        let limit = self.model.get_integer(vr);
+        let period = self.model.sample_period().unwrap_or(f64::INFINITY);
+        let samples = self.samples_until(end, sample_tolerance(end, step, period));
+        let substeps = if M::DESCRIPTION.states.is_empty() {
+            0.0
+        } else {
+            // Each sample instant splits one sub-step in two at most.
+            (step / self.model.solver_step()).ceil() + samples
+        };
+        let work = substeps + samples;
+        if work.is_nan() || work > f64::from(limit) {
+            return Err(format!(
+                "communicationStepSize = {step} needs {work:e} solver sub-steps and samples \
+                 ({substeps:e} sub-steps of at most {} s, {samples:e} samples), more than \
+                 the limit max_substeps = {limit}; take shorter steps or raise the parameter \
+                 max_substeps",
+                self.model.solver_step()
+            ));
         }
-        self.clock.time = target;
-        self.clock.last_successful_time = target;
         Ok(())
+    }
+
+    /// Logs a step that stopped early, enters `StepFailed` and gives the status to return.
+    fn step_failed(&mut self, failure: StepFailure, target: f64) -> Status {
+        self.state = ModelState::StepFailed;
+        let why = match failure {
+            StepFailure::NonFinite(reached) => {
+                format!("a state became non-finite after t = {reached}")
+            }
+            StepFailure::Sample(time, why) => format!("the update at t = {time} failed: {why}"),
+        };
+        self.log.warning(
+            Status::Discard,
+            &format!(
+                "fmi2DoStep: {why}; the step stops at t = {} instead of {target}",
+                self.clock.time
+            ),
+        );
+        Status::Discard
     }
 }
 
@@ -119,25 +135,27 @@ impl<M: Model> CoSimulation for Instance<M> {
                     ));
                 }
                 let t = current_communication_point;
-                if !t.is_finite() || (t - s.clock.time).abs() > time_tolerance(s.clock.time, step) {
+                if !t.is_finite() || (t - s.clock.time).abs() > time_tolerance(s.clock.time) {
                     return Err(format!(
                         "currentCommunicationPoint = {t} does not match the instance time {}",
                         s.clock.time
                     ));
                 }
                 let end = t + step;
-                let tolerance = time_tolerance(end, step);
-                while let Some(sample_time) = s.next_sample().filter(|&ts| ts <= end + tolerance) {
-                    if let Err(status) = s.advance(sample_time.max(s.clock.time)) {
-                        return Ok(status);
-                    }
-                    s.model.sample(sample_time);
-                    s.clock.samples_taken += 1;
-                    s.dirty = true;
+                if let Some(stop) = s.stop_time
+                    && end > stop + 2.0 * time_tolerance(stop)
+                {
+                    return Err(format!(
+                        "the step from {t} by {step} ends at {end}, after the stop time {stop} \
+                         given to fmi2SetupExperiment"
+                    ));
                 }
-                match s.advance(end) {
+                s.check_work(step, end)?;
+                let result = s.integrator.step(&mut s.model, &mut s.clock, t, step);
+                s.dirty = true;
+                match result {
                     Ok(()) => Ok(Status::Ok),
-                    Err(status) => Ok(status),
+                    Err(failure) => Ok(s.step_failed(failure, end)),
                 }
             },
         )

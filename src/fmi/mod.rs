@@ -2,6 +2,7 @@
 //! argument checks, logging, FMU-state snapshots and their serialization, Model Exchange and
 //! the Co-Simulation loop. It knows one trait, [`model::Model`], and nothing of vehicles.
 
+pub mod checks;
 pub mod co_simulation;
 pub mod instance;
 pub mod logger;
@@ -9,6 +10,7 @@ pub mod model;
 pub mod model_exchange;
 pub mod snapshot;
 pub mod state;
+pub mod submodel;
 pub mod types;
 pub mod values;
 pub mod variables;

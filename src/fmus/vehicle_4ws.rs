@@ -2,21 +2,20 @@
 //! `modelDescription/Vehicle4WS.xml`: parameters and inputs come from the value store, the
 //! 16 states are those of `models::vehicle::state` in `Derivatives` order, and every output
 //! and derivative is written back by `update`.
+//!
+//! The model with what follows from its parameters alone (geometry, axle tyres) is kept
+//! between calls and rebuilt only when a parameter changes; inputs are copied into it when
+//! they are set. So a right-hand side of the RK4 step costs one evaluation of the equations,
+//! and the outputs after a step one more.
 
-use crate::fmi::Model;
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::ModelDescription;
+use crate::fmi::variables::Causality;
+use crate::fmi::{Model, StateVisitor};
 use crate::models::tyre::TyreModel;
 use crate::models::vehicle::{
     N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state, nominals,
 };
 use crate::solver::Ode;
-
-#[allow(dead_code)]
-mod md {
-    include!(concat!(env!("OUT_DIR"), "/Vehicle4WS.rs"));
-}
-use md::vr;
 
 /// Value references of a per-wheel quantity, wheel order fl, fr, rl, rr.
 type Wheels = [u32; 4];
@@ -32,13 +31,22 @@ const KAPPA: Wheels = [vr::KAPPA_FL, vr::KAPPA_FR, vr::KAPPA_RL, vr::KAPPA_RR];
 const MZ: Wheels = [vr::MZ_FL, vr::MZ_FR, vr::MZ_RL, vr::MZ_RR];
 const GRIP: Wheels = [vr::GRIP_FL, vr::GRIP_FR, vr::GRIP_RL, vr::GRIP_RR];
 
-/// Enumeration value of `tire_model` for Dugoff (1 is the Magic Formula).
-const TIRE_MODEL_DUGOFF: i32 = 2;
-
 /// The Vehicle4WS FMU.
 #[derive(Clone)]
 pub struct Vehicle4WsFmu {
     values: ValueStore,
+    /// The model at the stored parameters and inputs.
+    vehicle: Vehicle,
+}
+
+binding!(Vehicle4WsFmu, "Vehicle4WS");
+
+/// The tyre model for the XML's enumeration value.
+fn tyre_model(value: i32) -> TyreModel {
+    match value {
+        items::tire_model::DUGOFF => TyreModel::Dugoff,
+        _ => TyreModel::MagicFormula,
+    }
 }
 
 impl Vehicle4WsFmu {
@@ -53,11 +61,7 @@ impl Vehicle4WsFmu {
             c_alpha_r: v(vr::C_ALPHA_R),
             c_s: v(vr::C_S),
             a_s: v(vr::A_S),
-            tire_model: if self.values.integer(vr::TIRE_MODEL) == TIRE_MODEL_DUGOFF {
-                TyreModel::Dugoff
-            } else {
-                TyreModel::MagicFormula
-            },
+            tire_model: tyre_model(self.values.integer(vr::TIRE_MODEL)),
             vx0: v(vr::VX0),
             track_f: v(vr::TRACK_F),
             track_r: v(vr::TRACK_R),
@@ -107,14 +111,33 @@ impl Vehicle4WsFmu {
         vrs.map(|vr| self.values.real(vr))
     }
 
-    fn vehicle(&self) -> Vehicle {
-        Vehicle {
-            params: self.params(),
-            inputs: VehicleInputs {
-                delta: self.wheels(DELTA),
-                torque: self.wheels(TORQUE),
-                mu: self.wheels(MU),
-            },
+    fn inputs(&self) -> VehicleInputs {
+        VehicleInputs {
+            delta: self.wheels(DELTA),
+            torque: self.wheels(TORQUE),
+            mu: self.wheels(MU),
+        }
+    }
+
+    /// Rebuilds the model from the stored parameters and inputs.
+    fn rebuild(&mut self) {
+        self.vehicle = Vehicle::new(self.params());
+        self.vehicle.inputs = self.inputs();
+    }
+
+    /// Brings the model up to date after the variable `vr` was written.
+    fn changed(&mut self, vr: u32) {
+        let wheel = |vrs: Wheels| vrs.iter().position(|&w| w == vr);
+        let inputs = &mut self.vehicle.inputs;
+        let value = self.values.real(vr);
+        if let Some(j) = wheel(DELTA) {
+            inputs.delta[j] = value;
+        } else if let Some(j) = wheel(TORQUE) {
+            inputs.torque[j] = value;
+        } else if let Some(j) = wheel(MU) {
+            inputs.mu[j] = value;
+        } else if md::DESCRIPTION.variables[vr as usize].causality == Causality::Parameter {
+            self.rebuild();
         }
     }
 
@@ -141,37 +164,33 @@ impl Vehicle4WsFmu {
 }
 
 impl Model for Vehicle4WsFmu {
-    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
-
-    fn values(&self) -> &ValueStore {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut ValueStore {
-        &mut self.values
-    }
-
     fn new() -> Self {
         let mut fmu = Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
+            vehicle: Vehicle::default(),
         };
+        fmu.rebuild();
         fmu.start_rolling();
         fmu
     }
 
     fn set_real(&mut self, vr: u32, value: f64) {
         self.values.set_real(vr, value);
+        self.changed(vr);
         if vr == vr::VX0 || vr == vr::RW {
             self.start_rolling();
         }
     }
 
-    fn update(&mut self, time: f64) {
-        let mut vehicle = self.vehicle();
+    fn set_integer(&mut self, vr: u32, value: i32) {
+        self.values.set_integer(vr, value);
+        self.changed(vr);
+    }
+
+    fn update(&mut self, _time: f64) {
         let x = self.states();
-        let out = vehicle.outputs(&x);
         let mut dx = [0.0; N_STATES];
-        vehicle.derivatives(time, &x, &mut dx);
+        let out = self.vehicle.outputs_and_derivatives(&x, &mut dx);
         self.values.scatter(&md::DERIVATIVE_VRS, &dx);
         self.values.set_real(vr::BETA, out.beta);
         self.values.set_real(vr::AX, out.ax);
@@ -186,21 +205,17 @@ impl Model for Vehicle4WsFmu {
         self.write_wheels(GRIP, out.grip);
     }
 
+    fn validate(&self) -> Result<(), String> {
+        self.params().validate()
+    }
+
     fn exit_initialization(&mut self) -> Result<(), String> {
         self.params().validate()
     }
 
-    fn continuous_states(&self, x: &mut [f64]) {
-        self.values.gather(&md::STATE_VRS, x);
-    }
-
-    fn set_continuous_states(&mut self, x: &[f64]) {
-        self.values.scatter(&md::STATE_VRS, x);
-    }
-
     fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
         let x = self.states();
-        self.vehicle().derivatives(time, &x, dx);
+        self.vehicle.derivatives(time, &x, dx);
     }
 
     fn nominals(&self, nominal: &mut [f64]) {
@@ -209,5 +224,30 @@ impl Model for Vehicle4WsFmu {
 
     fn solver_step(&self) -> f64 {
         self.values.real(vr::SOLVER_STEP)
+    }
+
+    fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
+        self.values.visit(visitor);
+        self.rebuild();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The XML's start values are the model's defaults, parameter by parameter.
+    #[test]
+    fn start_values_are_the_model_defaults() {
+        assert_eq!(Vehicle4WsFmu::new().params(), VehicleParams::default());
+    }
+
+    #[test]
+    fn tyre_models_map_by_name() {
+        assert_eq!(tyre_model(items::tire_model::DUGOFF), TyreModel::Dugoff);
+        assert_eq!(
+            tyre_model(items::tire_model::MAGIC_FORMULA),
+            TyreModel::MagicFormula
+        );
     }
 }

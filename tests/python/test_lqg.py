@@ -31,7 +31,7 @@ Tolerances and why:
   error, so the bounds sit at about twice the measured values (0.24 -> 0.5; voltage ratio
   0.05 -> 0.2).
 
-The driver's arm: the hand wheel gets ``K1 = 10 N m/rad`` (DESIGN.md: "a positive K1 stands
+The driver's arm: the hand wheel gets ``K1 = 10 N m/rad`` (docs/design.md: "a positive K1 stands
 for a driver holding the wheel"), on the plant and in the controller's model, so a torque
 step has a finite, quick answer that does not depend on the 1 % shortfall of the feel law
 alone (with the default ``K1 = 0`` only the virtual feel spring ``g K2 = n K2 / (eta Q)
@@ -45,19 +45,18 @@ import json
 import math
 import subprocess
 import zipfile
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import Iterator, Mapping, Sequence
 
 import numpy as np
 import pytest
 import scipy.linalg as sl
+from cosim import CoSim, Stage, Trace, open_stage, set_value
+from fmi_importer import Importer, Instance
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
-
-from cosim import CoSim, Stage, Trace, open_stage, set_value
-from fmi_importer import Importer, Instance
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 LQG_FMU = REPO_ROOT / "dist" / "LqgController.fmu"
@@ -110,7 +109,7 @@ def sbw(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Importer]:
     importer.close()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def xml_defaults() -> dict[str, float]:
     """Start values of LqgController.xml (Real, Integer, Boolean as float; architecture
     as its enumeration value)."""
@@ -131,7 +130,7 @@ def run_design(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([str(DESIGN_EXAMPLE), *args], capture_output=True, text=True, timeout=30)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def report(*args: str) -> dict[str, object]:
     """The design report for ``LqgParams::default()`` with ``NAME=VALUE`` overrides, with
     every matrix as a float ndarray."""
