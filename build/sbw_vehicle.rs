@@ -545,10 +545,10 @@ impl Wiring {
         }
 
         let mut variables = vec![CompositeVariable {
-            xml: "<ScalarVariable name=\"macro_step\" causality=\"parameter\" variability=\"fixed\" description=\"macro step: the parts exchange their signals every macro step, in the SSD's order (Gauss-Seidel); the controllers sample at their own periods\"><Real unit=\"s\" start=\"0.001\" min=\"1e-5\" max=\"0.1\"/></ScalarVariable>".into(),
+            xml: "<ScalarVariable name=\"macro_step\" valueReference=\"0\" causality=\"parameter\" variability=\"fixed\" description=\"macro step: the parts exchange their signals every macro step, in the SSD's order (Gauss-Seidel); the controllers sample at their own periods\"><Real unit=\"s\" start=\"0.001\" min=\"1e-5\" max=\"0.1\"/></ScalarVariable>".into(),
             route: "Route::Own".into(),
         }, CompositeVariable {
-            xml: "<ScalarVariable name=\"max_substeps\" causality=\"parameter\" variability=\"tunable\" description=\"largest number of macro steps that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)\"><Integer start=\"100000\" min=\"1\"/></ScalarVariable>".into(),
+            xml: "<ScalarVariable name=\"max_substeps\" valueReference=\"0\" causality=\"parameter\" variability=\"tunable\" description=\"largest number of macro steps that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)\"><Integer start=\"100000\" min=\"1\"/></ScalarVariable>".into(),
             route: "Route::Own".into(),
         }];
         let starts: BTreeMap<&str, String> = scenario_starts().into_iter().collect();
