@@ -15,11 +15,14 @@ from test_packaging import variable_rows
 
 #: The FMUs the packager wrote, one per entry of the library's registry.
 IDENTIFIERS = sorted(p.stem for p in (REPO_ROOT / "dist").glob("*.fmu"))
+#: FMUs whose model description the build generates (the whole car, from its SSD, its ties
+#: and the components' XMLs; tests/python/test_sbw_vehicle.py checks it).
+GENERATED = sorted(p.stem for p in (REPO_ROOT / "modelDescription").glob("*.ties"))
 
 
 def test_every_model_description_is_packaged() -> None:
     """dist/ holds exactly one FMU per model description (the registry and the XMLs agree)."""
-    sources = sorted(p.stem for p in (REPO_ROOT / "modelDescription").glob("*.xml"))
+    sources = sorted([p.stem for p in (REPO_ROOT / "modelDescription").glob("*.xml")] + GENERATED)
     assert IDENTIFIERS, "dist/ holds no FMU: run `make fmus`"
     assert IDENTIFIERS == sources
 
@@ -40,7 +43,8 @@ def test_archive_layout(fmu: Path) -> None:
     with zipfile.ZipFile(fmu) as archive:
         names = archive.namelist()
         assert archive.testzip() is None
-        assert archive.read("modelDescription.xml") == (REPO_ROOT / "modelDescription" / f"{fmu.stem}.xml").read_bytes()
+        if fmu.stem not in GENERATED:
+            assert archive.read("modelDescription.xml") == (REPO_ROOT / "modelDescription" / f"{fmu.stem}.xml").read_bytes()
     for entry in ["modelDescription.xml", "documentation/index.html", f"binaries/linux64/{fmu.stem}.so"]:
         assert entry in names, entry
     assert names == sorted(names)
