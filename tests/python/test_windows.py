@@ -84,6 +84,7 @@ def _vr(fmu: Path, name: str) -> int:
 CASES = {
     "SteerByWire": ({"T_hum": 2.0, "K1": 10.0}, ["theta1", "omega1", "theta2", "delta_f"]),
     "Vehicle4WS": ({"delta_fl": 0.03, "delta_fr": 0.03, "T_rl": 200.0}, ["vx", "vy", "yaw_rate", "x", "y", "Fz_fl", "T_kingpin_f"]),
+    "SbwVehicle": ({"mu_fl": 0.6, "mu_fr": 0.6}, ["vehicle.x", "vehicle.y", "vehicle.yaw_rate", "sbw.theta1", "fourws.delta_rl"]),
 }
 
 
