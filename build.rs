@@ -29,14 +29,13 @@ fn module(root: &Path, file: &Path, out: &Path) {
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or_default();
-    let text = std::fs::read_to_string(file)
-        .unwrap_or_else(|e| fail(file, &format!("cannot read: {e}")));
+    let text =
+        std::fs::read_to_string(file).unwrap_or_else(|e| fail(file, &format!("cannot read: {e}")));
     let mut code = sbw4ws_codegen::process(stem, &file.display().to_string(), &text)
         .unwrap_or_else(|e| fail(file, &e.to_string()));
     code.push_str(&documentation(root, stem));
     let target = out.join(format!("{stem}.rs"));
-    std::fs::write(&target, code)
-        .unwrap_or_else(|e| fail(&target, &format!("cannot write: {e}")));
+    std::fs::write(&target, code).unwrap_or_else(|e| fail(&target, &format!("cannot write: {e}")));
 }
 
 /// The XML files of `dir`, sorted.

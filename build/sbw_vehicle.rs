@@ -26,8 +26,7 @@ fn fail(file: &Path, line: usize, message: &str) -> ! {
 
 /// A component's model description, read by the code generator.
 fn parse(file: &Path, text: &str) -> ModelDescription {
-    sbw4ws_codegen::description::parse(text)
-        .unwrap_or_else(|e| fail(file, e.line, &e.message))
+    sbw4ws_codegen::description::parse(text).unwrap_or_else(|e| fail(file, e.line, &e.message))
 }
 
 /// The element name of a variable's type: `Real`, `Integer`, ...
@@ -240,9 +239,9 @@ fn read_ssd(file: &Path, text: &str) -> Ssd {
         1 + text[..at].matches('\n').count()
     };
     let get = |element: &str, key: &str| -> String {
-        attribute(element, key).map(str::to_string).unwrap_or_else(|| {
-            fail(file, line_of(element), &format!("missing attribute {key}"))
-        })
+        attribute(element, key)
+            .map(str::to_string)
+            .unwrap_or_else(|| fail(file, line_of(element), &format!("missing attribute {key}")))
     };
     let description = raw_elements(text, "<ssd:System ", "</ssd:System>")
         .first()
@@ -581,7 +580,9 @@ impl Wiring {
                             ),
                         });
                     }
-                    Causality::Input if !connected.contains(&(p, v)) && !tied => free_inputs.push((p, v)),
+                    Causality::Input if !connected.contains(&(p, v)) && !tied => {
+                        free_inputs.push((p, v))
+                    }
                     _ => {}
                 }
             }

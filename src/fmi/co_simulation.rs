@@ -13,8 +13,8 @@
 use super::instance::Instance;
 use super::model::Model;
 use super::state::{ModelState, allowed};
-use super::types::{FMI2_FALSE, FMI2_TRUE, Fmi2Boolean, Interface, Status, StatusKind};
 use super::submodel::{StepFailure, next_sample, sample_tolerance};
+use super::types::{FMI2_FALSE, FMI2_TRUE, Fmi2Boolean, Interface, Status, StatusKind};
 
 /// The Co-Simulation functions on safe arguments (`None` = a NULL pointer).
 pub trait CoSimulation {

@@ -12,9 +12,9 @@ use super::logger::Logger;
 use super::model::Model;
 use super::snapshot::{self, Clock, Snapshot, SnapshotStore};
 use super::state::{ModelState, States, allowed};
+use super::submodel::{Integrator, start_sampling};
 use super::types::{Fmi2Boolean, Interface, Status};
 use super::variables::{Kind, ModelDescription, VariableInfo};
-use super::submodel::{Integrator, start_sampling};
 use std::ffi::CStr;
 
 /// What a call body returns: the status to hand back, or why the call is refused.
