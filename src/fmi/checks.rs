@@ -1,5 +1,6 @@
-//! The checks a value must pass before it enters an instance, shared by `fmi2Set*` and by
-//! `fmi2DeSerializeFMUstate`, so a state buffer can hold nothing a setter would refuse:
+//! The checks a value must pass before it enters an instance, shared by the setters
+//! (`fmi2Set*`) and by restored states (`fmi2DeSerializeFMUstate`), so a state buffer can
+//! hold nothing a setter would refuse:
 //! Reals finite and inside the XML's `[min, max]`, Integers inside theirs, Enumerations one
 //! of their items, the model's own check of each parameter and input, and, for a state past
 //! initialization, the model's validation of all parameters together (FMI 2.0 sections
@@ -7,8 +8,6 @@
 
 use super::model::Model;
 use super::snapshot::Snapshot;
-use super::state::ModelState;
-use super::types::Interface;
 use super::variables::{Causality, Kind, VariableInfo};
 
 /// A Real is finite and inside the variable's `[min, max]`.
@@ -51,30 +50,11 @@ pub fn integer_allowed(v: &VariableInfo, value: i32) -> Result<(), String> {
     real_in_range(v, f64::from(value))
 }
 
-/// The states an instance of `interface` can be in when it takes a snapshot.
-fn reachable(interface: Interface, state: ModelState) -> bool {
-    use ModelState::*;
-    match state {
-        Instantiated | InitializationMode | Terminated | Error => true,
-        EventMode | ContinuousTimeMode => interface == Interface::ModelExchange,
-        StepComplete | StepFailed => interface == Interface::CoSimulation,
-        Fatal => false,
-    }
-}
-
 /// Everything a deserialized snapshot holds is something the instance could have reached
-/// through its setters and steps; the first thing that is not is named.
-pub fn restored_state<M: Model>(
-    interface: Interface,
-    snapshot: &Snapshot<M>,
-) -> Result<(), String> {
-    let state = ModelState::from_code(snapshot.state_code)
-        .ok_or_else(|| format!("unknown state code {}", snapshot.state_code))?;
-    if !reachable(interface, state) {
-        return Err(format!(
-            "state {state:?} does not exist for a {interface:?} instance"
-        ));
-    }
+/// through its setters and steps; the first thing that is not is named. `initialized`: the
+/// snapshot was taken after initialization, so the parameters must also pass the model's
+/// validation and a sampled model's clock must be running.
+pub fn restored_content<M: Model>(snapshot: &Snapshot<M>, initialized: bool) -> Result<(), String> {
     let clock = &snapshot.clock;
     for (name, t) in [
         ("time", clock.time),
@@ -92,10 +72,6 @@ pub fn restored_state<M: Model>(
         ));
     }
     let model = &snapshot.model;
-    let initialized = !matches!(
-        state,
-        ModelState::Instantiated | ModelState::InitializationMode
-    );
     for v in M::DESCRIPTION.variables {
         let vr = v.value_reference;
         let known = matches!(v.causality, Causality::Parameter | Causality::Input)

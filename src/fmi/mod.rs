@@ -1,58 +1,25 @@
-//! The FMI 2.0 machinery, free of any particular model: C types, the instance state machine,
-//! argument checks, logging, FMU-state snapshots and their serialization, Model Exchange and
-//! the Co-Simulation loop. It knows one trait, [`model::Model`], and nothing of vehicles.
+//! The FMI machinery, free of any particular model. It knows one trait, [`model::Model`],
+//! and nothing of vehicles.
+//!
+//! Version-neutral (any FMI edge uses them): the [`model::Model`] trait, the value store
+//! ([`values`]), the generated variable tables ([`variables`]), FMU-state snapshots and
+//! their serialization ([`snapshot`]), the checks shared by setters and restored states
+//! ([`checks`]) and the Co-Simulation loop ([`stepping`]).
+//!
+//! FMI 2.0 ([`fmi2`]): the C types, the state machine, logging through the importer's
+//! callback, the instance and its Model Exchange and Co-Simulation functions. Its modules
+//! are re-exported here under their old paths (`fmi::types`, `fmi::state`, ...).
 
 pub mod checks;
-pub mod co_simulation;
-pub mod instance;
-pub mod logger;
+pub mod fmi2;
 pub mod model;
-pub mod model_exchange;
 pub mod snapshot;
-pub mod state;
-pub mod types;
+pub mod stepping;
 pub mod values;
 pub mod variables;
 
-use std::ffi::CStr;
-
-pub use instance::{Common, Instance};
+pub use fmi2::{
+    Common, Component, Instance, InstantiateArgs, Interface, Status, co_simulation, instance,
+    instantiate, logger, model_exchange, required_str, state, types,
+};
 pub use model::{Model, StateVisitor};
-pub use types::{Interface, Status};
-
-/// Everything an exported instance can do: the union of the three interfaces.
-pub trait Component: Common + model_exchange::ModelExchange + co_simulation::CoSimulation {}
-
-impl<T: Common + model_exchange::ModelExchange + co_simulation::CoSimulation> Component for T {}
-
-/// What `fmi2Instantiate` was given, after the C strings were read.
-pub struct InstantiateArgs<'a> {
-    pub instance_name: &'a str,
-    pub interface: Interface,
-    pub callbacks: Option<&'a types::CallbackFunctions>,
-    pub logging_on: bool,
-}
-
-/// Creates an instance of `M` as a trait object, or logs why not.
-pub fn instantiate<M: Model>(args: &InstantiateArgs) -> Option<Box<dyn Component>> {
-    let log = logger::Logger::new(args.callbacks, args.instance_name, args.logging_on);
-    match Instance::<M>::new(args.interface, log) {
-        Ok(instance) => {
-            instance.log_event_instantiated();
-            Some(Box::new(instance))
-        }
-        Err(message) => {
-            logger::Logger::new(args.callbacks, args.instance_name, true)
-                .error(&format!("fmi2Instantiate: {message}"));
-            None
-        }
-    }
-}
-
-/// Reads a C string argument that must be present.
-pub fn required_str<'a>(value: Option<&'a CStr>, what: &str) -> Result<&'a str, String> {
-    value
-        .ok_or_else(|| format!("{what} is NULL"))?
-        .to_str()
-        .map_err(|_| format!("{what} is not UTF-8"))
-}

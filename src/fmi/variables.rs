@@ -1,9 +1,6 @@
 //! The static description of an FMU's variables, generated at build time by the
 //! `sbw4ws-codegen` crate from its `modelDescription.xml` (FMI 2.0 section 2.2.7,
-//! `ScalarVariable`), whose attribute enums it shares, and the rules of sections 3.2.3 and
-//! 4.2.4 saying when a variable may be set.
-
-use super::state::ModelState;
+//! `ScalarVariable`), whose attribute enums it shares.
 
 pub use sbw4ws_codegen::vocabulary::{Causality, Initial, Kind, Variability};
 
@@ -69,29 +66,5 @@ impl ModelDescription {
     /// The variable with this value reference, if any.
     pub fn variable(&self, vr: u32) -> Option<&'static VariableInfo> {
         self.variables.get(vr as usize)
-    }
-}
-
-impl VariableInfo {
-    /// Whether `fmi2Set*` may write this variable in `state` (FMI 2.0 tables in 3.2.3 and
-    /// 4.2.4). `continuous_time` is the Model Exchange continuous-time mode, where only
-    /// continuous inputs may change.
-    pub fn settable_in(&self, state: ModelState) -> bool {
-        if self.variability == Variability::Constant {
-            return false;
-        }
-        let input = self.causality == Causality::Input;
-        let has_start = matches!(self.initial, Initial::Exact | Initial::Approx);
-        match state {
-            ModelState::Instantiated => has_start || input,
-            ModelState::InitializationMode => self.initial == Initial::Exact || input,
-            ModelState::EventMode | ModelState::StepComplete => {
-                input
-                    || (self.causality == Causality::Parameter
-                        && self.variability == Variability::Tunable)
-            }
-            ModelState::ContinuousTimeMode => input && self.variability == Variability::Continuous,
-            _ => false,
-        }
     }
 }

@@ -1,6 +1,8 @@
 //! The FMI 2.0 instance state machine: the states of sections 3.2.3 (Model Exchange) and
 //! 4.2.4 (Co-Simulation), and for each function the set of states in which the standard
-//! allows it to be called.
+//! allows it to be called, and when a variable may be set.
+
+use crate::fmi::variables::{Causality, Initial, Variability, VariableInfo};
 
 /// The state of an instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -71,6 +73,25 @@ impl States {
 }
 
 use ModelState::*;
+
+/// Whether `fmi2Set*` may write the variable `v` in `state` (FMI 2.0 tables in 3.2.3 and
+/// 4.2.4). In the Model Exchange continuous-time mode only continuous inputs may change.
+pub fn settable_in(v: &VariableInfo, state: ModelState) -> bool {
+    if v.variability == Variability::Constant {
+        return false;
+    }
+    let input = v.causality == Causality::Input;
+    let has_start = matches!(v.initial, Initial::Exact | Initial::Approx);
+    match state {
+        Instantiated => has_start || input,
+        InitializationMode => v.initial == Initial::Exact || input,
+        EventMode | StepComplete => {
+            input || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+        }
+        ContinuousTimeMode => input && v.variability == Variability::Continuous,
+        _ => false,
+    }
+}
 
 /// Where each FMI function may be called (the tables closing sections 3.2.3 and 4.2.4).
 pub mod allowed {

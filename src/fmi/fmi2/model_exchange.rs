@@ -3,9 +3,9 @@
 //! no time events, so event mode only passes the importer through.
 
 use super::instance::Instance;
-use super::model::Model;
 use super::state::{ModelState, allowed};
 use super::types::{EventInfo, FMI2_FALSE, Fmi2Boolean, Interface, Status};
+use crate::fmi::model::Model;
 
 /// The Model Exchange functions on safe arguments (`None` = a NULL pointer).
 pub trait ModelExchange {
@@ -99,8 +99,8 @@ impl<M: Model> ModelExchange for Instance<M> {
                 if !time.is_finite() {
                     return Err(format!("time = {time} is not finite"));
                 }
-                s.clock.time = time;
-                s.dirty = true;
+                s.sim.clock.time = time;
+                s.sim.dirty = true;
                 Ok(Status::Ok)
             },
         )
@@ -120,8 +120,8 @@ impl<M: Model> ModelExchange for Instance<M> {
                         Self::description().variables[Self::description().states[i] as usize].name;
                     return Err(format!("x[{i}] ({name}) = {} refused: not finite", x[i]));
                 }
-                s.model.set_continuous_states(x);
-                s.dirty = true;
+                s.sim.model.set_continuous_states(x);
+                s.sim.dirty = true;
                 Ok(Status::Ok)
             },
         )
@@ -136,14 +136,14 @@ impl<M: Model> ModelExchange for Instance<M> {
             |s| {
                 let n = Self::description().states.len();
                 let dx = state_array(dx, len, n, "derivatives")?;
-                s.refresh();
-                s.model.derivatives(s.clock.time, dx);
+                s.sim.refresh();
+                s.sim.model.derivatives(s.sim.clock.time, dx);
                 if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
                     s.log.warning(
                         Status::Discard,
                         &format!(
                             "fmi2GetDerivatives: derivative {i} is {} at t = {}",
-                            dx[i], s.clock.time
+                            dx[i], s.sim.clock.time
                         ),
                     );
                     return Ok(Status::Discard);
@@ -176,7 +176,7 @@ impl<M: Model> ModelExchange for Instance<M> {
             allowed::GET_CONTINUOUS_STATES,
             |s| {
                 let n = Self::description().states.len();
-                s.model.continuous_states(state_array(x, len, n, "x")?);
+                s.sim.model.continuous_states(state_array(x, len, n, "x")?);
                 Ok(Status::Ok)
             },
         )
@@ -190,7 +190,9 @@ impl<M: Model> ModelExchange for Instance<M> {
             allowed::GET_NOMINALS,
             |s| {
                 let n = Self::description().states.len();
-                s.model.nominals(state_array(nominal, len, n, "x_nominal")?);
+                s.sim
+                    .model
+                    .nominals(state_array(nominal, len, n, "x_nominal")?);
                 Ok(Status::Ok)
             },
         )

@@ -7,14 +7,14 @@
 //! the instance in the state it was in, with its previous values, so the importer may correct
 //! the call and go on; only a failed computation moves it to the `Error` state.
 
-use super::checks;
 use super::logger::Logger;
-use super::model::Model;
-use super::snapshot::{self, Clock, Snapshot, SnapshotStore};
-use super::state::{ModelState, States, allowed};
+use super::state::{ModelState, States, allowed, settable_in};
 use super::types::{Fmi2Boolean, Interface, Status};
-use super::variables::{Kind, ModelDescription, VariableInfo};
-use crate::solver::Rk4;
+use crate::fmi::checks;
+use crate::fmi::model::Model;
+use crate::fmi::snapshot::{self, Clock, Snapshot, SnapshotStore};
+use crate::fmi::stepping::Simulation;
+use crate::fmi::variables::{Kind, ModelDescription, VariableInfo};
 use std::ffi::CStr;
 
 /// What a call body returns: the status to hand back, or why the call is refused.
@@ -25,15 +25,8 @@ pub struct Instance<M: Model> {
     pub(super) interface: Interface,
     pub(super) log: Logger,
     pub(super) state: ModelState,
-    pub(super) clock: Clock,
-    pub(super) model: M,
-    /// States and inputs changed since the model last computed its outputs.
-    pub(super) dirty: bool,
-    pub(super) solver: Rk4,
-    /// Work vector for the continuous states.
-    pub(super) x: Vec<f64>,
-    /// The stop time of `fmi2SetupExperiment`, if one was defined: no step may pass it.
-    pub(super) stop_time: Option<f64>,
+    /// The model, its clock and solver: the version-neutral part.
+    pub(super) sim: Simulation<M>,
     snapshots: SnapshotStore<M>,
 }
 
@@ -51,17 +44,11 @@ impl<M: Model> Instance<M> {
                 description.identifier
             ));
         }
-        let n = description.states.len();
         Ok(Self {
             interface,
             log,
             state: ModelState::Instantiated,
-            clock: Clock::default(),
-            model: M::new(),
-            dirty: true,
-            solver: Rk4::new(n),
-            x: vec![0.0; n],
-            stop_time: None,
+            sim: Simulation::new(),
             snapshots: SnapshotStore::default(),
         })
     }
@@ -113,14 +100,6 @@ impl<M: Model> Instance<M> {
         self.run(function, states, body)
     }
 
-    /// Lets the model recompute what depends on states and inputs, once per change.
-    pub(super) fn refresh(&mut self) {
-        if self.dirty {
-            self.model.update(self.clock.time);
-            self.dirty = false;
-        }
-    }
-
     fn variable(vr: u32, kinds: &[Kind]) -> Result<&'static VariableInfo, String> {
         let v = M::DESCRIPTION
             .variable(vr)
@@ -135,7 +114,7 @@ impl<M: Model> Instance<M> {
     }
 
     fn settable(&self, v: &VariableInfo) -> Result<(), String> {
-        if v.settable_in(self.state) {
+        if settable_in(v, self.state) {
             Ok(())
         } else {
             Err(format!(
@@ -164,8 +143,8 @@ impl<M: Model> Instance<M> {
 
     fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
-            model: self.model.clone(),
-            clock: self.clock,
+            model: self.sim.model.clone(),
+            clock: self.sim.clock,
             state_code: self.state.code(),
         }
     }
@@ -173,10 +152,10 @@ impl<M: Model> Instance<M> {
     fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), String> {
         let state = ModelState::from_code(snapshot.state_code)
             .ok_or_else(|| format!("unknown state code {}", snapshot.state_code))?;
-        self.model = snapshot.model.clone();
-        self.clock = snapshot.clock;
+        self.sim.model = snapshot.model.clone();
+        self.sim.clock = snapshot.clock;
         self.state = state;
-        self.dirty = true;
+        self.sim.dirty = true;
         Ok(())
     }
 }
@@ -265,13 +244,13 @@ impl<M: Model> Common for Instance<M> {
             {
                 return Err(format!("tolerance = {tol} must be > 0"));
             }
-            s.clock = Clock {
+            s.sim.clock = Clock {
                 time: start_time,
                 last_successful_time: start_time,
                 ..Clock::default()
             };
-            s.stop_time = stop_time;
-            s.dirty = true;
+            s.sim.stop_time = stop_time;
+            s.sim.dirty = true;
             Ok(Status::Ok)
         })
     }
@@ -293,16 +272,9 @@ impl<M: Model> Common for Instance<M> {
             "fmi2ExitInitializationMode",
             allowed::EXIT_INITIALIZATION_MODE,
             |s| {
-                s.model.validate()?;
-                s.model.exit_initialization()?;
-                s.dirty = true;
-                s.clock.last_successful_time = s.clock.time;
-                s.clock.sample_origin = s.clock.time;
-                s.clock.samples_taken = 0;
-                if s.model.sample_period().is_some() {
-                    s.model.sample(s.clock.time);
-                    s.clock.samples_taken = 1;
-                }
+                s.sim.model.validate()?;
+                s.sim.model.exit_initialization()?;
+                s.sim.start();
                 s.state = match s.interface {
                     Interface::ModelExchange => ModelState::EventMode,
                     Interface::CoSimulation => ModelState::StepComplete,
@@ -323,11 +295,8 @@ impl<M: Model> Common for Instance<M> {
 
     fn reset(&mut self) -> Status {
         self.run("fmi2Reset", allowed::RESET, |s| {
-            s.model = M::new();
+            s.sim = Simulation::new();
             s.state = ModelState::Instantiated;
-            s.clock = Clock::default();
-            s.stop_time = None;
-            s.dirty = true;
             s.log.event("reset to the state after fmi2Instantiate");
             Ok(Status::Ok)
         })
@@ -336,12 +305,12 @@ impl<M: Model> Common for Instance<M> {
     fn get_real(&mut self, vrs: Option<&[u32]>, values: Option<&mut [f64]>) -> Status {
         self.run("fmi2GetReal", allowed::GET_VALUES, |s| {
             let (vrs, values) = arrays(vrs, values)?;
-            s.refresh();
+            s.sim.refresh();
             for &vr in vrs {
                 Self::variable(vr, &[Kind::Real])?;
             }
             for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-                *out = s.model.get_real(vr);
+                *out = s.sim.model.get_real(vr);
             }
             if let Some((&vr, value)) = vrs.iter().zip(values.iter()).find(|(_, v)| !v.is_finite())
             {
@@ -351,7 +320,7 @@ impl<M: Model> Common for Instance<M> {
                         "fmi2GetReal: {} is {value} at t = {}: the states have left the \
                          model's domain",
                         M::DESCRIPTION.variables[vr as usize].name,
-                        s.clock.time
+                        s.sim.clock.time
                     ),
                 );
                 return Ok(Status::Discard);
@@ -363,10 +332,10 @@ impl<M: Model> Common for Instance<M> {
     fn get_integer(&mut self, vrs: Option<&[u32]>, values: Option<&mut [i32]>) -> Status {
         self.run("fmi2GetInteger", allowed::GET_VALUES, |s| {
             let (vrs, values) = arrays(vrs, values)?;
-            s.refresh();
+            s.sim.refresh();
             for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
                 Self::variable(vr, &[Kind::Integer, Kind::Enumeration])?;
-                *out = s.model.get_integer(vr);
+                *out = s.sim.model.get_integer(vr);
             }
             Ok(Status::Ok)
         })
@@ -375,10 +344,10 @@ impl<M: Model> Common for Instance<M> {
     fn get_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&mut [Fmi2Boolean]>) -> Status {
         self.run("fmi2GetBoolean", allowed::GET_VALUES, |s| {
             let (vrs, values) = arrays(vrs, values)?;
-            s.refresh();
+            s.sim.refresh();
             for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
                 Self::variable(vr, &[Kind::Boolean])?;
-                *out = Fmi2Boolean::from(s.model.get_boolean(vr));
+                *out = Fmi2Boolean::from(s.sim.model.get_boolean(vr));
             }
             Ok(Status::Ok)
         })
@@ -399,15 +368,15 @@ impl<M: Model> Common for Instance<M> {
             let (vrs, values) = arrays(vrs, values)?;
             for (&vr, &value) in vrs.iter().zip(values) {
                 s.check_value(vr, &[Kind::Real], value)?;
-                s.model.check_real(vr, value).map_err(|why| {
+                s.sim.model.check_real(vr, value).map_err(|why| {
                     let name = M::DESCRIPTION.variables[vr as usize].name;
                     format!("{name} = {value} refused: {why}")
                 })?;
             }
             for (&vr, &value) in vrs.iter().zip(values) {
-                s.model.set_real(vr, value);
+                s.sim.model.set_real(vr, value);
             }
-            s.dirty = true;
+            s.sim.dirty = true;
             Ok(Status::Ok)
         })
     }
@@ -419,14 +388,15 @@ impl<M: Model> Common for Instance<M> {
                 let v = Self::variable(vr, &[Kind::Integer, Kind::Enumeration])?;
                 s.settable(v)?;
                 checks::integer_allowed(v, value)?;
-                s.model
+                s.sim
+                    .model
                     .check_integer(vr, value)
                     .map_err(|why| format!("{} = {value} refused: {why}", v.name))?;
             }
             for (&vr, &value) in vrs.iter().zip(values) {
-                s.model.set_integer(vr, value);
+                s.sim.model.set_integer(vr, value);
             }
-            s.dirty = true;
+            s.sim.dirty = true;
             Ok(Status::Ok)
         })
     }
@@ -439,9 +409,9 @@ impl<M: Model> Common for Instance<M> {
                 s.settable(v)?;
             }
             for (&vr, &value) in vrs.iter().zip(values) {
-                s.model.set_boolean(vr, value != 0);
+                s.sim.model.set_boolean(vr, value != 0);
             }
-            s.dirty = true;
+            s.sim.dirty = true;
             Ok(Status::Ok)
         })
     }
@@ -469,7 +439,7 @@ impl<M: Model> Common for Instance<M> {
             }
             s.log.event(&format!(
                 "stored FMU state {token:#x} at t = {}",
-                s.clock.time
+                s.sim.clock.time
             ));
             Ok(Status::Ok)
         })
@@ -484,7 +454,7 @@ impl<M: Model> Common for Instance<M> {
             s.restore(&snapshot)?;
             s.log.event(&format!(
                 "restored FMU state {token:#x}, t = {}",
-                s.clock.time
+                s.sim.clock.time
             ));
             Ok(Status::Ok)
         })
@@ -539,7 +509,7 @@ impl<M: Model> Common for Instance<M> {
                 snapshot::deserialize(M::DESCRIPTION.guid, layout, bytes, M::new(), |m, v| {
                     m.visit_state(v)
                 })?;
-            checks::restored_state(s.interface, &snapshot)
+            restorable(s.interface, &snapshot)
                 .map_err(|why| format!("the state is refused as a whole: {why}"))?;
             if *token != 0 && s.snapshots.replace(*token, snapshot.clone()) {
                 return Ok(Status::Ok);
@@ -579,4 +549,32 @@ impl<M: Model> Instance<M> {
             |m, v| m.visit_state(v),
         ))
     }
+}
+
+/// The states an instance of `interface` can be in when it takes a snapshot.
+fn reachable(interface: Interface, state: ModelState) -> bool {
+    use ModelState::*;
+    match state {
+        Instantiated | InitializationMode | Terminated | Error => true,
+        EventMode | ContinuousTimeMode => interface == Interface::ModelExchange,
+        StepComplete | StepFailed => interface == Interface::CoSimulation,
+        Fatal => false,
+    }
+}
+
+/// A deserialized snapshot is one this instance could have reached: a state code of its
+/// interface, and content that passes the version-neutral checks of [`checks`].
+fn restorable<M: Model>(interface: Interface, snapshot: &Snapshot<M>) -> Result<(), String> {
+    let state = ModelState::from_code(snapshot.state_code)
+        .ok_or_else(|| format!("unknown state code {}", snapshot.state_code))?;
+    if !reachable(interface, state) {
+        return Err(format!(
+            "state {state:?} does not exist for a {interface:?} instance"
+        ));
+    }
+    let initialized = !matches!(
+        state,
+        ModelState::Instantiated | ModelState::InitializationMode
+    );
+    checks::restored_content(snapshot, initialized)
 }
