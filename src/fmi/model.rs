@@ -4,7 +4,7 @@
 //! `calculateValues`, `getFloat64`/`setFloat64`, `getContinuousStates`, `getDerivatives`),
 //! while the state machine, argument checks, logging, FMU-state snapshots and the
 //! Co-Simulation loop live once in `fmi/`. An implementation knows its variables (by the value
-//! references `build.rs` generated from its XML), parameters, states and derivatives, and
+//! references generated from its XML by `sbw4ws-codegen`), parameters, states and derivatives, and
 //! nothing of C pointers.
 //!
 //! The FMI layer guarantees, before it calls in: the value reference exists and has the

@@ -50,7 +50,7 @@ pub struct ModelDescription {
     pub xml: &'static str,
     pub model_exchange: bool,
     pub co_simulation: bool,
-    /// All variables; position = value reference (build.rs enforces it).
+    /// All variables; position = value reference (the code generator enforces it).
     pub variables: &'static [VariableInfo],
     /// Value references of the continuous states, in `Derivatives` order.
     pub states: &'static [u32],

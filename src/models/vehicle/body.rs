@@ -1,4 +1,4 @@
-//! Equations of motion of the body (Wideberg eqs 1.1–1.8, re-derived in DESIGN.md's form)
+//! Equations of motion of the body (Wideberg eqs 1.1–1.8, re-derived; `docs/vehicle.md` §3)
 //! and the one-pass evaluation of everything the derivatives and the outputs need.
 //!
 //! With the tyre forces rotated into the body frame,

@@ -3,7 +3,7 @@
 //! vertical loads with load transfer (1.11–1.17) and tyres (1.18–1.19, or Dugoff), as a
 //! plain ODE over [`crate::solver::Ode`].
 //!
-//! Conventions (DESIGN.md): ISO 8855 axes, x forward, y left, z up; yaw rate positive
+//! Conventions (`docs/vehicle.md` §1): ISO 8855 axes, x forward, y left, z up; yaw rate positive
 //! counter-clockwise from above; roll positive right side down; pitch positive nose down;
 //! steer angles positive to the left for all four wheels; wheel order fl, fr, rl, rr.
 //!

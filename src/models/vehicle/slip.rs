@@ -9,7 +9,7 @@
 //! vy_w = -(vx - y_j r) sin(delta_j) + (vy + x_j r) cos(delta_j)
 //! ```
 //!
-//! The slip angle of DESIGN.md, `alpha = delta - atan2(vy + x r, vx - y r)`, equals
+//! The slip angle of `docs/vehicle.md` §5, `alpha = delta - atan2(vy + x r, vx - y r)`, equals
 //! `-atan(vy_w / vx_w)` whenever the wheel rolls forwards; it is evaluated as
 //!
 //! ```text

@@ -1,5 +1,5 @@
 //! Manoeuvre tests of the Vehicle4WS model, integrated with `crate::solver::Rk4` at the
-//! 1 ms step of Co-Simulation (DESIGN.md, "Checks that the physics must pass").
+//! 1 ms step of Co-Simulation (the physics checks of `docs/vehicle.md`, section 10).
 
 use super::*;
 use crate::models::tyre::TyreModel;

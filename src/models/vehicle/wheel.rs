@@ -1,4 +1,4 @@
-//! Wheel spin dynamics (the last line of DESIGN.md's equations; the paper treats the wheel
+//! Wheel spin dynamics (`docs/vehicle.md` §3, "Wheels"; the paper treats the wheel
 //! speeds as given):
 //!
 //! ```text
