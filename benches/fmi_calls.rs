@@ -1,5 +1,5 @@
-//! Cost of the FMI hot paths of every plant FMU, through the exported C functions:
-//! `fmi2DoStep` over 1 ms and `fmi2GetReal` of all outputs.
+//! Cost of the FMI hot paths of every FMU of the registry, through the exported C
+//! functions: `fmi2DoStep` over 1 ms and `fmi2GetReal` of all outputs.
 
 #[path = "../tests/linked/mod.rs"]
 mod linked;
@@ -8,16 +8,15 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use linked::*;
 use std::hint::black_box;
 
-const FMUS: [&str; 5] = [
-    "SteerByWire",
-    "Vehicle4WS",
-    "LqgController",
-    "FourWsController",
-    "Driver",
-];
+/// Every FMU of the library, from the registry.
+fn fmus() -> impl Iterator<Item = &'static str> {
+    sbw4ws::fmus::REGISTRY
+        .iter()
+        .map(|r| r.description.identifier)
+}
 
 fn do_step(c: &mut Criterion) {
-    for id in FMUS {
+    for id in fmus() {
         let instance = initialized(id, 1);
         let mut t = 0.0;
         c.bench_function(&format!("{id}/fmi2DoStep 1 ms"), |b| {
@@ -34,7 +33,7 @@ fn do_step(c: &mut Criterion) {
 }
 
 fn get_outputs(c: &mut Criterion) {
-    for id in FMUS {
+    for id in fmus() {
         let instance = initialized(id, 1);
         let vrs = output_vrs(id);
         let mut values = vec![0.0; vrs.len()];
