@@ -30,6 +30,15 @@ fn sample_tolerance(time: f64, step: f64, period: f64) -> f64 {
     1e-6 * step.min(period) + 8.0 * f64::EPSILON * time.abs()
 }
 
+/// A count held as a float, in digits while it is exact and in exponent form beyond.
+fn count(n: f64) -> String {
+    if n.abs() < 1e15 {
+        format!("{n:.0}")
+    } else {
+        format!("{n:e}")
+    }
+}
+
 /// The model seen as an ODE in its continuous states, inputs frozen over the step.
 struct ModelOde<'a, M>(&'a mut M);
 
@@ -135,11 +144,14 @@ impl<M: Model> Simulation<M> {
         let work = substeps + samples;
         if work.is_nan() || work > f64::from(limit) {
             return Err(format!(
-                "communicationStepSize = {step} needs {work:e} solver sub-steps and samples \
-                 ({substeps:e} sub-steps of at most {} s, {samples:e} samples), more than \
-                 the limit max_substeps = {limit}; take shorter steps or raise the parameter \
+                "communicationStepSize = {step} needs {} solver sub-steps and samples \
+                 ({} sub-steps of at most {} s, {} samples), more than the limit \
+                 max_substeps = {limit}; take shorter steps or raise the parameter \
                  max_substeps",
-                self.model.solver_step()
+                count(work),
+                count(substeps),
+                self.model.solver_step(),
+                count(samples)
             ));
         }
         Ok(())
