@@ -65,12 +65,6 @@ pub fn restored_content<M: Model>(snapshot: &Snapshot<M>, initialized: bool) -> 
             return Err(format!("{name} = {t} is not finite"));
         }
     }
-    if clock.last_successful_time > clock.time {
-        return Err(format!(
-            "last successful time {} lies after the time {}",
-            clock.last_successful_time, clock.time
-        ));
-    }
     let model = &snapshot.model;
     for v in M::DESCRIPTION.variables {
         let vr = v.value_reference;
