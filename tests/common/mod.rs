@@ -202,8 +202,9 @@ pub fn fmu(identifier: &'static str) -> &'static Fmu {
 }
 
 /// What the packaged FMUs are built from.
-const SOURCES: [&str; 6] = [
+const SOURCES: [&str; 7] = [
     "src",
+    "codegen/src",
     "modelDescription",
     "docs/fmu",
     "build.rs",
