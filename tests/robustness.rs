@@ -492,3 +492,18 @@ fn crafted_states_failing_the_models_validation_are_refused() {
         i.last_message()
     );
 }
+
+/// A buffer of the old format version (1, before the layout hashes) is refused by its
+/// version, never misread, even with a valid checksum.
+#[test]
+fn a_buffer_of_another_format_version_is_refused_by_its_version() {
+    let i = Instance::initialized(fmu("SteerByWire"), CO_SIMULATION);
+    let bytes = state_bytes(&i);
+    let old = forge(&bytes, 8, &1u16.to_le_bytes());
+    assert_eq!(deserialize(&i, &old), ERROR);
+    assert!(
+        i.last_message().contains("format version 1 is not 2"),
+        "{}",
+        i.last_message()
+    );
+}
