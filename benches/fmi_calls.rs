@@ -1,7 +1,8 @@
-//! Cost of the FMI hot paths of every FMU, through the exported C functions: `fmi2DoStep`
-//! over 1 ms and `fmi2GetReal` of all outputs; the full step of Vehicle4WS as a master
-//! takes it (inputs set, step, all outputs read); and the whole car, SbwVehicle, through
-//! its 10 s default lane change (its real-time factor is 10 s over the time per iteration).
+//! Cost of the FMI hot paths of every FMU of the registry, through the exported C
+//! functions: `fmi2DoStep` over 1 ms and `fmi2GetReal` of all outputs; the full step of
+//! Vehicle4WS as a master takes it (inputs set, step, all outputs read); and the whole car,
+//! SbwVehicle, through its 10 s default lane change (its real-time factor is 10 s over the
+//! time per iteration).
 
 #[path = "../tests/linked/mod.rs"]
 mod linked;
@@ -10,17 +11,15 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use linked::*;
 use std::hint::black_box;
 
-const FMUS: [&str; 6] = [
-    "SteerByWire",
-    "Vehicle4WS",
-    "LqgController",
-    "FourWsController",
-    "Driver",
-    "SbwVehicle",
-];
+/// Every FMU of the library, from the registry.
+fn fmus() -> impl Iterator<Item = &'static str> {
+    sbw4ws::fmus::REGISTRY
+        .iter()
+        .map(|r| r.description.identifier)
+}
 
 fn do_step(c: &mut Criterion) {
-    for id in FMUS {
+    for id in fmus() {
         let instance = initialized(id, 1);
         let mut t = 0.0;
         c.bench_function(&format!("{id}/fmi2DoStep 1 ms"), |b| {
@@ -37,7 +36,7 @@ fn do_step(c: &mut Criterion) {
 }
 
 fn get_outputs(c: &mut Criterion) {
-    for id in FMUS {
+    for id in fmus() {
         let instance = initialized(id, 1);
         let vrs = output_vrs(id);
         let mut values = vec![0.0; vrs.len()];
@@ -168,12 +167,5 @@ fn whole_car(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(
-    benches,
-    do_step,
-    get_outputs,
-    full_step,
-    lane_change,
-    whole_car
-);
+criterion_group!(benches, do_step, get_outputs, full_step, lane_change, whole_car);
 criterion_main!(benches);

@@ -7,14 +7,15 @@
 //! without continuous states whose period is the macro step: each sample is one macro step
 //! of the Gauss–Seidel scheme of the five-FMU master (`sbw4ws_sim.master`). Part by part, in
 //! order, the inputs are set from the latest outputs of the parts they are connected to, and
-//! the part takes the Co-Simulation step its own FMU would take (`fmi::submodel`: its
-//! samples at its own sample instants, RK4 sub-steps), then computes its outputs. The macro
+//! the part takes the Co-Simulation step its own FMU would take (`fmi::submodel` over
+//! `fmi::stepping`: its samples at its own sample instants, RK4 sub-steps), then computes
+//! its outputs. The macro
 //! time is `t + h` rounded to the picosecond, as the master keeps it, so the composite and
 //! the master hand the parts the same communication points and their trajectories agree bit
 //! for bit.
 
 use super::find_by_identifier;
-use crate::fmi::submodel::{StepFailure, Submodel};
+use crate::fmi::submodel::Submodel;
 use crate::fmi::values::ValueStore;
 use crate::fmi::variables::Kind;
 use crate::fmi::{Model, StateVisitor};
@@ -84,6 +85,8 @@ pub struct SbwVehicleFmu {
     macro_time: f64,
     /// Whether the parts' clocks have been started (the first sample).
     started: bool,
+    /// Why the last macro step failed, until `checked_sample` reports it.
+    failure: Option<String>,
 }
 
 binding!(SbwVehicleFmu, "SbwVehicle");
@@ -131,14 +134,9 @@ impl SbwVehicleFmu {
                 let value = self.parts[c.from].get_real(c.output);
                 self.parts[i].set_real(c.input, value);
             }
-            self.parts[i].step(t, h).map_err(|failure| match failure {
-                StepFailure::NonFinite(reached) => {
-                    format!("{name}: a state became non-finite after t = {reached}")
-                }
-                StepFailure::Sample(time, why) => {
-                    format!("{name}: the update at t = {time} failed: {why}")
-                }
-            })?;
+            self.parts[i]
+                .step(t, h)
+                .map_err(|why| format!("{name}: {why}"))?;
             self.parts[i].refresh();
         }
         self.macro_time = round_to_picosecond(t + h);
@@ -161,6 +159,7 @@ impl Model for SbwVehicleFmu {
             parts,
             macro_time: 0.0,
             started: false,
+            failure: None,
         };
         fmu.forward_all();
         fmu
@@ -218,17 +217,24 @@ impl Model for SbwVehicleFmu {
         Some(self.macro_step())
     }
 
-    fn checked_sample(&mut self, time: f64) -> Result<(), String> {
+    /// The first sample (at the end of initialization) starts the parts' clocks; every
+    /// later one is a macro step.
+    fn sample(&mut self, time: f64) {
         if self.started {
-            return self.macro_step_parts();
+            self.failure = self.macro_step_parts().err();
+            return;
         }
-        for (part, (name, _)) in self.parts.iter_mut().zip(PARTS) {
-            part.start(time).map_err(|why| format!("{name}: {why}"))?;
+        for part in &mut self.parts {
+            part.start(time);
             part.refresh();
         }
         self.macro_time = time;
         self.started = true;
-        Ok(())
+    }
+
+    fn checked_sample(&mut self, time: f64) -> Result<(), String> {
+        self.sample(time);
+        self.failure.take().map_or(Ok(()), Err)
     }
 
     fn solver_step(&self) -> f64 {
