@@ -167,5 +167,12 @@ fn whole_car(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, do_step, get_outputs, full_step, lane_change, whole_car);
+criterion_group!(
+    benches,
+    do_step,
+    get_outputs,
+    full_step,
+    lane_change,
+    whole_car
+);
 criterion_main!(benches);
