@@ -28,11 +28,16 @@ from sbw4ws_sim.ssd import read_ssd  # noqa: E402
 FMU = REPO_ROOT / "dist" / "SbwVehicle.fmu"
 SSD = REPO_ROOT / "modelDescription" / "SbwVehicle.ssd"
 WHEELS = ["fl", "fr", "rl", "rr"]
-#: The Driver FMU's own steering-law parameters. The five-FMU master gets them from the
-#: Driver's defaults; the composite derives them from the vehicle (SbwVehicle.ties), so the
-#: comparisons give the composite these values explicitly (which also shows that an
-#: explicit value wins over a tie).
-DRIVER_LAW = {"driver.wheelbase": 2.185, "driver.understeer_gradient": 0.0025}
+#: The Driver FMU's own steering-law parameters, given explicitly to both the composite
+#: (where they would otherwise follow the vehicle through SbwVehicle.ties) and the five-FMU
+#: master, so the comparisons hold whether or not the master applies the ties, and show that
+#: an explicit value wins over a tie.
+DRIVER_LAW = (("driver", "wheelbase", 2.185), ("driver", "understeer_gradient", 0.0025))
+
+
+def pinned(scenario: Scenario, *overrides: tuple[str, str, float]) -> Scenario:
+    """`scenario` with the Driver's own steering law and further explicit parameters."""
+    return replace(scenario, overrides=scenario.overrides + DRIVER_LAW + overrides)
 
 
 @pytest.fixture(scope="module")
@@ -136,10 +141,10 @@ def test_a_tool_writing_every_start_value_keeps_the_ties(fmu: Path) -> None:
 @pytest.mark.parametrize("architecture", ARCHITECTURES)
 @pytest.mark.parametrize("mode", MODES)
 def test_trajectories_equal_the_five_fmu_master_bit_for_bit(fmu: Path, mode: str, architecture: str) -> None:
-    scenario = replace(Scenario(), mode=mode, architecture=architecture)
+    scenario = pinned(replace(Scenario(), mode=mode, architecture=architecture))
     reference = run(scenario).data
     names = [n for n in reference.dtype.names if n != "time"]
-    ours = simulate({**composite_starts(scenario), **DRIVER_LAW}, names, scenario.duration)
+    ours = simulate(composite_starts(scenario), names, scenario.duration)
     assert len(ours) == len(reference)
     for name in names:
         assert np.array_equal(ours[name].astype(float), reference[name]), name
@@ -152,11 +157,12 @@ def test_within_the_jacobi_coupling_bound_of_simulate_ssp(fmu: Path) -> None:
     3 h max|dx/dt|."""
     h = 1e-3
     names = ["vehicle.yaw_rate", "vehicle.y", "sbw.delta_f"]
+    law = {f"{c}.{n}": v for c, n, v in DRIVER_LAW}
     own_defaults = {"driver.maneuver": 1, "driver.v_target": 20.0, "driver.preview_time": 0.6, "vehicle.vx0": 20.0,
-                    **{f"mu_{w}": 0.85 for w in WHEELS}, **DRIVER_LAW}
+                    **{f"mu_{w}": 0.85 for w in WHEELS}, **law}
     ours = simulate(own_defaults, names, 3.0, interval=h)
     ssp = simulate_ssp(str(REPO_ROOT / "dist" / "SbwVehicle.ssp"), stop_time=3.0, step_size=h)
-    with Master(read_ssd(SSD), REPO_ROOT / "dist", {}, h) as master:
+    with Master(read_ssd(SSD), REPO_ROOT / "dist", {"driver": {n: v for _, n, v in DRIVER_LAW}}, h) as master:
         reference = master.run(3.0, names, every=1)
     n = min(len(ssp), len(ours) - 1)
     for name in names:
@@ -169,11 +175,11 @@ def test_within_the_jacobi_coupling_bound_of_simulate_ssp(fmu: Path) -> None:
 
 def test_the_4ws_law_follows_the_vehicle_mass_and_an_override_wins(fmu: Path) -> None:
     scenario = replace(Scenario(), mode="Horiuchi", duration=4.0)
-    heavy = replace(scenario, overrides=(("vehicle", "m", 1800.0), ("fourws", "m", 1800.0)))
-    stale = replace(scenario, overrides=(("vehicle", "m", 1800.0),))
+    heavy = pinned(scenario, ("vehicle", "m", 1800.0), ("fourws", "m", 1800.0))
+    stale = pinned(scenario, ("vehicle", "m", 1800.0), ("fourws", "m", 1573.0))
     names = ["fourws.delta_rl", "fourws.delta_rr", "vehicle.yaw_rate"]
-    follows = simulate({**composite_starts(stale), **DRIVER_LAW}, names, 4.0)
-    overridden = simulate({**composite_starts(stale), **DRIVER_LAW, "fourws.m": 1573.0}, names, 4.0)
+    follows = simulate(composite_starts(pinned(scenario, ("vehicle", "m", 1800.0))), names, 4.0)
+    overridden = simulate(composite_starts(stale), names, 4.0)
     for ours, master in [(follows, run(heavy).data), (overridden, run(stale).data)]:
         for name in names:
             assert np.array_equal(ours[name], master[name]), name
