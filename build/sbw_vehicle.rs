@@ -26,8 +26,7 @@ fn fail(file: &Path, line: usize, message: &str) -> ! {
 
 /// A component's model description, read by the code generator.
 fn parse(file: &Path, text: &str) -> ModelDescription {
-    sbw4ws_codegen::description::parse(text)
-        .unwrap_or_else(|e| fail(file, e.line, &e.message))
+    sbw4ws_codegen::description::parse(text).unwrap_or_else(|e| fail(file, e.line, &e.message))
 }
 
 /// The element name of a variable's type: `Real`, `Integer`, ...
@@ -240,9 +239,9 @@ fn read_ssd(file: &Path, text: &str) -> Ssd {
         1 + text[..at].matches('\n').count()
     };
     let get = |element: &str, key: &str| -> String {
-        attribute(element, key).map(str::to_string).unwrap_or_else(|| {
-            fail(file, line_of(element), &format!("missing attribute {key}"))
-        })
+        attribute(element, key)
+            .map(str::to_string)
+            .unwrap_or_else(|| fail(file, line_of(element), &format!("missing attribute {key}")))
     };
     let description = raw_elements(text, "<ssd:System ", "</ssd:System>")
         .first()
@@ -545,10 +544,10 @@ impl Wiring {
         }
 
         let mut variables = vec![CompositeVariable {
-            xml: "<ScalarVariable name=\"macro_step\" causality=\"parameter\" variability=\"fixed\" description=\"macro step: the parts exchange their signals every macro step, in the SSD's order (Gauss-Seidel); the controllers sample at their own periods\"><Real unit=\"s\" start=\"0.001\" min=\"1e-5\" max=\"0.1\"/></ScalarVariable>".into(),
+            xml: "<ScalarVariable name=\"macro_step\" valueReference=\"0\" causality=\"parameter\" variability=\"fixed\" description=\"macro step: the parts exchange their signals every macro step, in the SSD's order (Gauss-Seidel); the controllers sample at their own periods\"><Real unit=\"s\" start=\"0.001\" min=\"1e-5\" max=\"0.1\"/></ScalarVariable>".into(),
             route: "Route::Own".into(),
         }, CompositeVariable {
-            xml: "<ScalarVariable name=\"max_substeps\" causality=\"parameter\" variability=\"tunable\" description=\"largest number of macro steps that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)\"><Integer start=\"100000\" min=\"1\"/></ScalarVariable>".into(),
+            xml: "<ScalarVariable name=\"max_substeps\" valueReference=\"0\" causality=\"parameter\" variability=\"tunable\" description=\"largest number of macro steps that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)\"><Integer start=\"100000\" min=\"1\"/></ScalarVariable>".into(),
             route: "Route::Own".into(),
         }];
         let starts: BTreeMap<&str, String> = scenario_starts().into_iter().collect();
@@ -581,7 +580,9 @@ impl Wiring {
                             ),
                         });
                     }
-                    Causality::Input if !connected.contains(&(p, v)) && !tied => free_inputs.push((p, v)),
+                    Causality::Input if !connected.contains(&(p, v)) && !tied => {
+                        free_inputs.push((p, v))
+                    }
                     _ => {}
                 }
             }
