@@ -1,7 +1,9 @@
 //! The Co-Simulation loop, free of any FMI version: a model, its clock and the RK4 solver,
 //! stepped from one communication point to the next. An FMI 2.0 `fmi2DoStep` (and an FMI
 //! 3.0 `fmi3DoStep` later) only adds its state machine and status codes around
-//! [`Simulation::step`].
+//! [`Simulation::step`], which checks the step and runs [`Integrator::step`]; the
+//! integrator works on any model and clock, so a composite FMU steps each of its parts
+//! exactly as the part's own FMU would be stepped.
 //!
 //! Every step is checked before any work is done: the step size is finite and positive, the
 //! communication point is the instance's time (within [`time_tolerance`], relative to the
@@ -26,7 +28,7 @@ pub fn time_tolerance(time: f64) -> f64 {
 
 /// How close to the end of a step a sample instant may fall and still be taken in it: a
 /// millionth of the shorter of the step and the period, plus the rounding of the time.
-fn sample_tolerance(time: f64, step: f64, period: f64) -> f64 {
+pub fn sample_tolerance(time: f64, step: f64, period: f64) -> f64 {
     1e-6 * step.min(period) + 8.0 * f64::EPSILON * time.abs()
 }
 
@@ -52,17 +54,108 @@ impl<M: Model> Ode for ModelOde<'_, M> {
     }
 }
 
-/// How a step that was not refused ended.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum StepEnd {
-    /// The instance is at the end of the step.
-    Completed,
-    /// A state turned non-finite; the instance stopped at the last good sub-step, at
-    /// `reached`, short of `target`.
-    Failed { reached: f64, target: f64 },
+/// Why a step stopped early.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepFailure {
+    /// A continuous state became non-finite after this time (the last good sub-step).
+    NonFinite(f64),
+    /// The model's sampled update failed at this sample time, for this reason.
+    Sample(f64, String),
 }
 
-/// A model with its time keeping and solver.
+/// The work space of the integration: RK4 stages and the state vector, allocated once. Its
+/// methods step any model with its clock, so a composite FMU can step each of its parts
+/// exactly as the part's own FMU would be stepped.
+#[derive(Clone)]
+pub struct Integrator {
+    solver: Rk4,
+    x: Vec<f64>,
+}
+
+impl Integrator {
+    /// Work space for a model of `M`'s continuous states.
+    pub fn new<M: Model>() -> Self {
+        let n = M::DESCRIPTION.states.len();
+        Self {
+            solver: Rk4::new(n),
+            x: vec![0.0; n],
+        }
+    }
+
+    /// Integrates the continuous states of `model` from `clock.time` to `target` and moves
+    /// the clock there; on a non-finite state stops at the last good sub-step.
+    pub fn advance<M: Model>(
+        &mut self,
+        model: &mut M,
+        clock: &mut Clock,
+        target: f64,
+    ) -> Result<(), StepFailure> {
+        let start = clock.time;
+        let duration = target - start;
+        if !self.x.is_empty() && duration > 0.0 {
+            model.continuous_states(&mut self.x);
+            let max_step = model.solver_step();
+            let result = {
+                let mut ode = ModelOde(model);
+                self.solver
+                    .integrate(&mut ode, start, duration, max_step, &mut self.x)
+            };
+            model.set_continuous_states(&self.x);
+            if let Err((reached, _)) = result {
+                clock.time = reached;
+                clock.last_successful_time = reached;
+                return Err(StepFailure::NonFinite(reached));
+            }
+        }
+        clock.time = target;
+        clock.last_successful_time = target;
+        Ok(())
+    }
+
+    /// One Co-Simulation step from the communication point `t` over `step` (checked by the
+    /// caller): every sample instant up to the end, then the rest of the way.
+    pub fn step<M: Model>(
+        &mut self,
+        model: &mut M,
+        clock: &mut Clock,
+        t: f64,
+        step: f64,
+    ) -> Result<(), StepFailure> {
+        let end = t + step;
+        let period = model.sample_period().unwrap_or(f64::INFINITY);
+        let tolerance = sample_tolerance(end, step, period);
+        while let Some(sample_time) = next_sample(model, clock).filter(|&ts| ts <= end + tolerance)
+        {
+            self.advance(model, clock, sample_time.max(clock.time))?;
+            model
+                .checked_sample(sample_time)
+                .map_err(|why| StepFailure::Sample(sample_time, why))?;
+            clock.samples_taken += 1;
+        }
+        self.advance(model, clock, end)
+    }
+}
+
+/// Time of the next sample of a sampled model.
+pub fn next_sample<M: Model>(model: &M, clock: &Clock) -> Option<f64> {
+    let period = model.sample_period()?;
+    Some(clock.sample_origin + clock.samples_taken as f64 * period)
+}
+
+/// What the end of initialization does to the clock and a sampled model: the samples count
+/// from now, and the first is taken now.
+pub fn start_sampling<M: Model>(model: &mut M, clock: &mut Clock) -> Result<(), String> {
+    clock.last_successful_time = clock.time;
+    clock.sample_origin = clock.time;
+    clock.samples_taken = 0;
+    if model.sample_period().is_some() {
+        model.checked_sample(clock.time)?;
+        clock.samples_taken = 1;
+    }
+    Ok(())
+}
+
+/// A model with its time keeping and solver: what an FMI instance steps.
 pub struct Simulation<M: Model> {
     pub model: M,
     pub clock: Clock,
@@ -70,22 +163,18 @@ pub struct Simulation<M: Model> {
     pub dirty: bool,
     /// The stop time of the experiment, if one was defined: no step may pass it.
     pub stop_time: Option<f64>,
-    solver: Rk4,
-    /// Work vector for the continuous states.
-    x: Vec<f64>,
+    integrator: Integrator,
 }
 
 impl<M: Model> Simulation<M> {
     /// The model at its start values, at time 0.
     pub fn new() -> Self {
-        let n = M::DESCRIPTION.states.len();
         Self {
             model: M::new(),
             clock: Clock::default(),
             dirty: true,
             stop_time: None,
-            solver: Rk4::new(n),
-            x: vec![0.0; n],
+            integrator: Integrator::new::<M>(),
         }
     }
 
@@ -98,27 +187,18 @@ impl<M: Model> Simulation<M> {
     }
 
     /// Starts the clock at the end of initialization and takes a sampled model's sample 0.
-    pub fn start(&mut self) {
+    pub fn start(&mut self) -> Result<(), String> {
         self.dirty = true;
-        self.clock.last_successful_time = self.clock.time;
-        self.clock.sample_origin = self.clock.time;
-        self.clock.samples_taken = 0;
-        if self.model.sample_period().is_some() {
-            self.model.sample(self.clock.time);
-            self.clock.samples_taken = 1;
-        }
-    }
-
-    /// Time of the next sample of a sampled model.
-    pub fn next_sample(&self) -> Option<f64> {
-        let period = self.model.sample_period()?;
-        Some(self.clock.sample_origin + self.clock.samples_taken as f64 * period)
+        start_sampling(&mut self.model, &mut self.clock)
     }
 
     /// Samples that fall in a step ending at `end`, as a float (it may be astronomically
     /// large for a garbage step size).
     fn samples_until(&self, end: f64, tolerance: f64) -> f64 {
-        match (self.model.sample_period(), self.next_sample()) {
+        match (
+            self.model.sample_period(),
+            next_sample(&self.model, &self.clock),
+        ) {
             (Some(period), Some(next)) if next <= end + tolerance => {
                 ((end + tolerance - next) / period).floor() + 1.0
             }
@@ -135,7 +215,7 @@ impl<M: Model> Simulation<M> {
         let limit = self.model.get_integer(vr);
         let period = self.model.sample_period().unwrap_or(f64::INFINITY);
         let samples = self.samples_until(end, sample_tolerance(end, step, period));
-        let substeps = if self.x.is_empty() {
+        let substeps = if M::DESCRIPTION.states.is_empty() {
             0.0
         } else {
             // Each sample instant splits one sub-step in two at most.
@@ -178,54 +258,22 @@ impl<M: Model> Simulation<M> {
         {
             return Err(format!(
                 "the step from {t} by {step} ends at {end}, after the stop time {stop} \
-                 given to fmi2SetupExperiment"
+                 of the experiment"
             ));
         }
         self.check_work(step, end)?;
         Ok(end)
     }
 
-    /// One communication step from `t` by `step`: refused (`Err`, nothing changed) or done.
-    pub fn step(&mut self, t: f64, step: f64) -> Result<StepEnd, String> {
-        let end = self.check_step(t, step)?;
-        let period = self.model.sample_period().unwrap_or(f64::INFINITY);
-        let tolerance = sample_tolerance(end, step, period);
-        while let Some(sample_time) = self.next_sample().filter(|&ts| ts <= end + tolerance) {
-            let reached = self.advance(sample_time.max(self.clock.time));
-            if reached != StepEnd::Completed {
-                return Ok(reached);
-            }
-            self.model.sample(sample_time);
-            self.clock.samples_taken += 1;
-            self.dirty = true;
-        }
-        Ok(self.advance(end))
-    }
-
-    /// Integrates the continuous states from the instance time to `target`; when a state
-    /// turns non-finite, stops at the last good sub-step.
-    fn advance(&mut self, target: f64) -> StepEnd {
-        let start = self.clock.time;
-        let duration = target - start;
-        if !self.x.is_empty() && duration > 0.0 {
-            self.model.continuous_states(&mut self.x);
-            let max_step = self.model.solver_step();
-            let result = {
-                let mut ode = ModelOde(&mut self.model);
-                self.solver
-                    .integrate(&mut ode, start, duration, max_step, &mut self.x)
-            };
-            self.model.set_continuous_states(&self.x);
-            self.dirty = true;
-            if let Err((reached, _)) = result {
-                self.clock.time = reached;
-                self.clock.last_successful_time = reached;
-                return StepEnd::Failed { reached, target };
-            }
-        }
-        self.clock.time = target;
-        self.clock.last_successful_time = target;
-        StepEnd::Completed
+    /// One communication step from `t` by `step`: refused with `Err(message)` before any
+    /// work (nothing changed), or taken, with the outcome of the integration.
+    pub fn step(&mut self, t: f64, step: f64) -> Result<Result<(), StepFailure>, String> {
+        self.check_step(t, step)?;
+        let outcome = self
+            .integrator
+            .step(&mut self.model, &mut self.clock, t, step);
+        self.dirty = true;
+        Ok(outcome)
     }
 }
 

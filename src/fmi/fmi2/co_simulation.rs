@@ -8,7 +8,28 @@ use super::instance::Instance;
 use super::state::{ModelState, allowed};
 use super::types::{FMI2_FALSE, FMI2_TRUE, Fmi2Boolean, Interface, Status, StatusKind};
 use crate::fmi::model::Model;
-use crate::fmi::stepping::StepEnd;
+use crate::fmi::stepping::StepFailure;
+
+impl<M: Model> Instance<M> {
+    /// Logs a step that stopped early, enters `StepFailed` and gives the status to return.
+    fn step_failed(&mut self, failure: StepFailure, target: f64) -> Status {
+        self.state = ModelState::StepFailed;
+        let why = match failure {
+            StepFailure::NonFinite(reached) => {
+                format!("a state became non-finite after t = {reached}")
+            }
+            StepFailure::Sample(time, why) => format!("the update at t = {time} failed: {why}"),
+        };
+        self.log.warning(
+            Status::Discard,
+            &format!(
+                "fmi2DoStep: {why}; the step stops at t = {} instead of {target}",
+                self.sim.clock.time
+            ),
+        );
+        Status::Discard
+    }
+}
 
 /// The Co-Simulation functions on safe arguments (`None` = a NULL pointer).
 pub trait CoSimulation {
@@ -52,18 +73,8 @@ impl<M: Model> CoSimulation for Instance<M> {
             "fmi2DoStep",
             allowed::DO_STEP,
             |s| match s.sim.step(current_communication_point, step)? {
-                StepEnd::Completed => Ok(Status::Ok),
-                StepEnd::Failed { reached, target } => {
-                    s.state = ModelState::StepFailed;
-                    s.log.warning(
-                        Status::Discard,
-                        &format!(
-                            "fmi2DoStep: a state became non-finite after t = {reached}; \
-                             the step stops there instead of at {target}"
-                        ),
-                    );
-                    Ok(Status::Discard)
-                }
+                Ok(()) => Ok(Status::Ok),
+                Err(failure) => Ok(s.step_failed(failure, current_communication_point + step)),
             },
         )
     }

@@ -274,7 +274,7 @@ impl<M: Model> Common for Instance<M> {
             |s| {
                 s.sim.model.validate()?;
                 s.sim.model.exit_initialization()?;
-                s.sim.start();
+                s.sim.start()?;
                 s.state = match s.interface {
                     Interface::ModelExchange => ModelState::EventMode,
                     Interface::CoSimulation => ModelState::StepComplete,
