@@ -118,7 +118,7 @@ pub trait Model: Bound {
     /// The discrete update at the sample instant `time`, with the inputs set for it.
     fn sample(&mut self, _time: f64) {}
     /// The discrete update where it can fail (a composite whose part failed): by default
-    /// [`Model::sample`], which cannot. On `Err` the step ends with a discard.
+    /// [`Model::sample`], which cannot. On `Err` the step ends with `fmi2Discard`.
     fn checked_sample(&mut self, time: f64) -> Result<(), String> {
         self.sample(time);
         Ok(())
