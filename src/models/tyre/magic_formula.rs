@@ -262,7 +262,7 @@ mod tests {
             assert!((best_f / (mu * fz0) - 1.0).abs() < 1e-6, "peak {best_f}");
             assert!((best_a - t.peak_slip_angle(fz0, mu)).abs() < 0.02 * deg);
             // Table 4.2's stiffness puts the tangent's crossing of mu Fz at 3.6-4.3 deg; the
-            // curve is within 6 % of its peak from 5.4 deg (the seed's "4 to 6 degrees") and
+            // curve is within 6 % of its peak from 5.4 deg (Wideberg's "4 to 6 degrees") and
             // peaks at 8.7-10.2 deg (see docs/vehicle.md).
             assert!(
                 best_a > 8.0 * deg && best_a < 10.5 * deg,
