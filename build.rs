@@ -62,6 +62,8 @@ struct ModelDescription {
     model_exchange: bool,
     co_simulation: bool,
     units: BTreeSet<String>,
+    /// Display units (`DisplayUnit` of section 2.2.2) by the unit they belong to.
+    display_units: BTreeMap<String, BTreeSet<String>>,
     enumerations: BTreeMap<String, Vec<(String, i64, String)>>,
     log_categories: Vec<String>,
     variables: Vec<Variable>,
@@ -82,6 +84,8 @@ struct Variable {
     kind: String,
     declared_type: String,
     unit: String,
+    display_unit: Option<String>,
+    nominal: Option<String>,
     start: Option<String>,
     min: Option<String>,
     max: Option<String>,
@@ -115,6 +119,7 @@ fn parse(file: &Path, text: &str) -> ModelDescription {
     let mut md = ModelDescription::default();
     let mut stack: Vec<String> = Vec::new();
     let mut current_enum: Option<String> = None;
+    let mut current_unit = String::new();
     loop {
         let position = reader.buffer_position() as usize;
         let line = 1 + text[..position.min(text.len())].matches('\n').count();
@@ -165,7 +170,29 @@ fn parse(file: &Path, text: &str) -> ModelDescription {
                 }
             }
             ("UnitDefinitions", "Unit") => {
-                md.units.insert(get("name").unwrap_or_default());
+                current_unit = get("name").unwrap_or_default();
+                md.units.insert(current_unit.clone());
+            }
+            ("Unit", "DisplayUnit") => {
+                let display =
+                    get("name").unwrap_or_else(|| fail(file, line, "DisplayUnit needs a name"));
+                let factor = get("factor").unwrap_or_else(|| "1".into());
+                if !factor
+                    .parse::<f64>()
+                    .is_ok_and(|f| f.is_finite() && f != 0.0)
+                {
+                    fail(
+                        file,
+                        line,
+                        &format!(
+                            "DisplayUnit {display:?}: factor {factor:?} must be a finite non-zero number"
+                        ),
+                    );
+                }
+                md.display_units
+                    .entry(current_unit.clone())
+                    .or_default()
+                    .insert(display);
             }
             ("SimpleType", "Enumeration") => {
                 let type_name = current_enum.clone().unwrap_or_default();
@@ -214,6 +241,8 @@ fn parse(file: &Path, text: &str) -> ModelDescription {
                 v.kind = kind.to_string();
                 v.declared_type = get("declaredType").unwrap_or_default();
                 v.unit = get("unit").unwrap_or_default();
+                v.display_unit = get("displayUnit");
+                v.nominal = get("nominal");
                 v.start = get("start");
                 v.min = get("min");
                 v.max = get("max");
@@ -336,8 +365,10 @@ fn check(file: &Path, md: &ModelDescription) {
         if let Some(start) = &v.start {
             check_start(md, v, start).unwrap_or_else(|m| at(m));
         }
+        check_display_unit_and_nominal(md, v).unwrap_or_else(|m| at(m));
     }
     check_model_structure(file, md);
+    check_state_nominals(file, md);
 }
 
 fn check_start(md: &ModelDescription, v: &Variable, start: &str) -> Result<(), String> {
@@ -381,6 +412,49 @@ fn check_start(md: &ModelDescription, v: &Variable, start: &str) -> Result<(), S
         _ => {}
     }
     Ok(())
+}
+
+/// A `displayUnit` must be one of its unit's `DisplayUnit`s; a `nominal` must be a finite
+/// positive number (FMI 2.0 section 2.2.7, attributes of `Real`).
+fn check_display_unit_and_nominal(md: &ModelDescription, v: &Variable) -> Result<(), String> {
+    if let Some(display) = &v.display_unit {
+        let known = md.display_units.get(&v.unit);
+        if !known.is_some_and(|k| k.contains(display)) {
+            return Err(format!(
+                "displayUnit {display:?} is not a DisplayUnit of unit {:?} in UnitDefinitions",
+                v.unit
+            ));
+        }
+    }
+    if let Some(nominal) = &v.nominal {
+        if v.kind != "Real" {
+            return Err("only a Real has a nominal".into());
+        }
+        if !nominal
+            .parse::<f64>()
+            .is_ok_and(|x| x.is_finite() && x > 0.0)
+        {
+            return Err(format!(
+                "nominal {nominal:?} must be a finite positive number"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Every continuous state carries an explicit `nominal`: the importer's error control
+/// scales by it, and `fmi2GetNominalsOfContinuousStates` returns it.
+fn check_state_nominals(file: &Path, md: &ModelDescription) {
+    for u in &md.derivatives {
+        let state = &md.variables[md.variables[u.index - 1].derivative.unwrap_or(1) - 1];
+        if state.nominal.is_none() {
+            fail(
+                file,
+                state.line,
+                &format!("state {:?} needs a nominal value", state.name),
+            );
+        }
+    }
 }
 
 fn check_model_structure(file: &Path, md: &ModelDescription) {
@@ -642,7 +716,7 @@ fn generate(file: &Path, md: &ModelDescription) -> String {
         };
         let _ = writeln!(
             w,
-            "    VariableInfo {{ name: {:?}, value_reference: {}, kind: Kind::{kind}, causality: Causality::{}, variability: Variability::{}, initial: Initial::{}, start: {start}, min: {}, max: {}, unit: {:?}, declared_type: {:?}, description: {:?}, items: {items} }},",
+            "    VariableInfo {{ name: {:?}, value_reference: {}, kind: Kind::{kind}, causality: Causality::{}, variability: Variability::{}, initial: Initial::{}, start: {start}, min: {}, max: {}, unit: {:?}, display_unit: {:?}, nominal: {}, declared_type: {:?}, description: {:?}, items: {items} }},",
             v.name,
             v.value_reference,
             camel(&v.causality),
@@ -651,6 +725,8 @@ fn generate(file: &Path, md: &ModelDescription) -> String {
             rust_f64(&min),
             rust_f64(&max),
             v.unit,
+            v.display_unit.as_deref().unwrap_or(""),
+            rust_f64(v.nominal.as_deref().unwrap_or("1")),
             v.declared_type,
             v.description,
         );

@@ -31,11 +31,11 @@
     <Unit name="N.m/rad"><BaseUnit kg="1" m="2" s="-2" rad="-1"/></Unit>
     <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
     <Unit name="m"><BaseUnit m="1"/></Unit>
-    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/><DisplayUnit name="km/h" factor="3.6"/></Unit>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="deg" factor="57.29577951308232"/></Unit>
     <Unit name="rad/(m.s)"><BaseUnit rad="1" m="-1" s="-1"/></Unit>
-    <Unit name="rad/s"><BaseUnit rad="1" s="-1"/></Unit>
+    <Unit name="rad/s"><BaseUnit rad="1" s="-1"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="s2"><BaseUnit s="2"/></Unit>
   </UnitDefinitions>
@@ -79,7 +79,7 @@
     <!-- 7 --><ScalarVariable name="dwell" valueReference="6" causality="parameter" variability="fixed" description="dwell at the second peak of SineWithDwell (FMVSS 126: 0.5 s)"><Real unit="s" start="0.5" min="0"/></ScalarVariable>
     <!-- 8 --><ScalarVariable name="cycles" valueReference="7" causality="parameter" variability="fixed" description="number of periods of Sine (0: without end)"><Real unit="1" start="0" min="0"/></ScalarVariable>
     <!-- 9 --><ScalarVariable name="delta_max" valueReference="8" causality="parameter" variability="fixed" description="largest road-wheel target; closed-loop targets are clipped to it"><Real unit="rad" displayUnit="deg" start="0.5" min="0.001" max="1"/></ScalarVariable>
-    <!-- 10 --><ScalarVariable name="v_target" valueReference="9" causality="parameter" variability="fixed" description="target speed"><Real unit="m/s" start="20" min="0" max="100"/></ScalarVariable>
+    <!-- 10 --><ScalarVariable name="v_target" valueReference="9" causality="parameter" variability="fixed" description="target speed"><Real unit="m/s" displayUnit="km/h" start="20" min="0" max="100"/></ScalarVariable>
     <!-- 11 --><ScalarVariable name="v_ramp" valueReference="10" causality="parameter" variability="fixed" description="speed ramp from t_start on (0: constant)"><Real unit="m/s2" start="0"/></ScalarVariable>
     <!-- 12 --><ScalarVariable name="coast" valueReference="11" causality="parameter" variability="fixed" description="from t_start on, release the drive (as FMVSS 126 runs the sine with dwell)"><Boolean start="false"/></ScalarVariable>
     <!-- 13 --><ScalarVariable name="kp_speed" valueReference="12" causality="parameter" variability="fixed" description="speed PI: total wheel torque per speed error"><Real unit="N.m.s/m" start="1000" min="0"/></ScalarVariable>
@@ -114,10 +114,10 @@
     <!-- 42 --><ScalarVariable name="x" valueReference="41" causality="input" variability="continuous" description="global x of the vehicle CG"><Real unit="m" start="0"/></ScalarVariable>
     <!-- 43 --><ScalarVariable name="y" valueReference="42" causality="input" variability="continuous" description="global y of the vehicle CG"><Real unit="m" start="0"/></ScalarVariable>
     <!-- 44 --><ScalarVariable name="psi" valueReference="43" causality="input" variability="continuous" description="heading"><Real unit="rad" displayUnit="deg" start="0"/></ScalarVariable>
-    <!-- 45 --><ScalarVariable name="vx" valueReference="44" causality="input" variability="continuous" description="forward speed"><Real unit="m/s" start="0"/></ScalarVariable>
-    <!-- 46 --><ScalarVariable name="yaw_rate" valueReference="45" causality="input" variability="continuous" description="yaw rate"><Real unit="rad/s" start="0"/></ScalarVariable>
+    <!-- 45 --><ScalarVariable name="vx" valueReference="44" causality="input" variability="continuous" description="forward speed"><Real unit="m/s" displayUnit="km/h" start="0"/></ScalarVariable>
+    <!-- 46 --><ScalarVariable name="yaw_rate" valueReference="45" causality="input" variability="continuous" description="yaw rate"><Real unit="rad/s" displayUnit="deg/s" start="0"/></ScalarVariable>
     <!-- 47 --><ScalarVariable name="theta1" valueReference="46" causality="input" variability="continuous" description="hand-wheel angle"><Real unit="rad" displayUnit="deg" start="0"/></ScalarVariable>
-    <!-- 48 --><ScalarVariable name="omega1" valueReference="47" causality="input" variability="continuous" description="hand-wheel speed"><Real unit="rad/s" start="0"/></ScalarVariable>
+    <!-- 48 --><ScalarVariable name="omega1" valueReference="47" causality="input" variability="continuous" description="hand-wheel speed"><Real unit="rad/s" displayUnit="deg/s" start="0"/></ScalarVariable>
     <!-- 49 --><ScalarVariable name="T_hum" valueReference="48" causality="output" variability="discrete" initial="calculated" description="driver torque on the hand wheel"><Real unit="N.m"/></ScalarVariable>
     <!-- 50 --><ScalarVariable name="T_fl" valueReference="49" causality="output" variability="discrete" initial="calculated" description="drive (+) or brake (-) torque at wheel fl"><Real unit="N.m"/></ScalarVariable>
     <!-- 51 --><ScalarVariable name="T_fr" valueReference="50" causality="output" variability="discrete" initial="calculated" description="drive (+) or brake (-) torque at wheel fr"><Real unit="N.m"/></ScalarVariable>
@@ -127,7 +127,7 @@
     <!-- 55 --><ScalarVariable name="delta_target" valueReference="54" causality="output" variability="discrete" initial="calculated" description="road-wheel target angle"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
     <!-- 56 --><ScalarVariable name="lateral_error" valueReference="55" causality="output" variability="discrete" initial="calculated" description="distance of the CG from the lane centre (DoubleLaneChange) or the circle (ConstantRadius)"><Real unit="m"/></ScalarVariable>
     <!-- 57 --><ScalarVariable name="cone_hit" valueReference="56" causality="output" variability="discrete" initial="calculated" description="the body has crossed a lane boundary of the ISO 3888-1 course (latched)"><Boolean/></ScalarVariable>
-    <!-- 58 --><ScalarVariable name="v_ref" valueReference="57" causality="output" variability="discrete" initial="calculated" description="speed reference of the speed controller"><Real unit="m/s"/></ScalarVariable>
+    <!-- 58 --><ScalarVariable name="v_ref" valueReference="57" causality="output" variability="discrete" initial="calculated" description="speed reference of the speed controller"><Real unit="m/s" displayUnit="km/h"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

@@ -26,9 +26,9 @@
     <Unit name="N/rad"><BaseUnit kg="1" m="1" s="-2" rad="-1"/></Unit>
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
     <Unit name="m"><BaseUnit m="1"/></Unit>
-    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/><DisplayUnit name="km/h" factor="3.6"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="deg" factor="57.29577951308232"/></Unit>
-    <Unit name="rad/s"><BaseUnit rad="1" s="-1"/></Unit>
+    <Unit name="rad/s"><BaseUnit rad="1" s="-1"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
 
@@ -61,14 +61,14 @@
     <!-- 7 --><ScalarVariable name="C_alpha_r" valueReference="6" causality="parameter" variability="fixed" description="cornering stiffness of one rear tyre (Table 4.2)"><Real unit="N/rad" start="62812" min="1"/></ScalarVariable>
     <!-- 8 --><ScalarVariable name="Rw" valueReference="7" causality="parameter" variability="fixed" description="tyre rolling radius, for the guard's hold of two revolutions"><Real unit="m" start="0.31" min="0.001"/></ScalarVariable>
     <!-- 9 --><ScalarVariable name="delta_r_max" valueReference="8" causality="parameter" variability="fixed" description="limit of the rear steer angle (5 deg)"><Real unit="rad" displayUnit="deg" start="0.08726646259971647" min="0" max="0.5"/></ScalarVariable>
-    <!-- 10 --><ScalarVariable name="v_min" valueReference="9" causality="parameter" variability="fixed" description="speed below which the yaw-rate gain k_Omega fades out"><Real unit="m/s" start="5" min="0.01"/></ScalarVariable>
+    <!-- 10 --><ScalarVariable name="v_min" valueReference="9" causality="parameter" variability="fixed" description="speed below which the yaw-rate gain k_Omega fades out"><Real unit="m/s" displayUnit="km/h" start="5" min="0.01"/></ScalarVariable>
     <!-- 11 --><ScalarVariable name="guard_factor" valueReference="10" causality="parameter" variability="fixed" description="fraction of its command a saturating wheel is cut to (Wideberg: 3/5)"><Real unit="1" start="0.6" min="0" max="1"/></ScalarVariable>
     <!-- 12 --><ScalarVariable name="guard_max_step" valueReference="11" causality="parameter" variability="fixed" description="largest change of a guarded wheel's angle per sample (1 deg)"><Real unit="rad" displayUnit="deg" start="0.017453292519943295" min="1e-6"/></ScalarVariable>
     <!-- 13 --><ScalarVariable name="guard_hold_revs" valueReference="12" causality="parameter" variability="fixed" description="tyre revolutions the cut is held"><Real unit="1" start="2" min="0"/></ScalarVariable>
-    <!-- 14 --><ScalarVariable name="v_hold_floor" valueReference="13" causality="parameter" variability="fixed" description="speed floor for counting the hold distance"><Real unit="m/s" start="1" min="0.01"/></ScalarVariable>
+    <!-- 14 --><ScalarVariable name="v_hold_floor" valueReference="13" causality="parameter" variability="fixed" description="speed floor for counting the hold distance"><Real unit="m/s" displayUnit="km/h" start="1" min="0.01"/></ScalarVariable>
     <!-- 15 --><ScalarVariable name="delta_f" valueReference="14" causality="input" variability="continuous" description="front road-wheel angle from the steering"><Real unit="rad" displayUnit="deg" start="0" min="-1" max="1"/></ScalarVariable>
-    <!-- 16 --><ScalarVariable name="vx" valueReference="15" causality="input" variability="continuous" description="forward speed"><Real unit="m/s" start="0"/></ScalarVariable>
-    <!-- 17 --><ScalarVariable name="yaw_rate" valueReference="16" causality="input" variability="continuous" description="yaw rate"><Real unit="rad/s" start="0"/></ScalarVariable>
+    <!-- 16 --><ScalarVariable name="vx" valueReference="15" causality="input" variability="continuous" description="forward speed"><Real unit="m/s" displayUnit="km/h" start="0"/></ScalarVariable>
+    <!-- 17 --><ScalarVariable name="yaw_rate" valueReference="16" causality="input" variability="continuous" description="yaw rate"><Real unit="rad/s" displayUnit="deg/s" start="0"/></ScalarVariable>
     <!-- 18 --><ScalarVariable name="Fz_fl" valueReference="17" causality="input" variability="continuous" description="vertical load of wheel fl"><Real unit="N" start="3900" min="0"/></ScalarVariable>
     <!-- 19 --><ScalarVariable name="Fz_fr" valueReference="18" causality="input" variability="continuous" description="vertical load of wheel fr"><Real unit="N" start="3900" min="0"/></ScalarVariable>
     <!-- 20 --><ScalarVariable name="Fz_rl" valueReference="19" causality="input" variability="continuous" description="vertical load of wheel rl"><Real unit="N" start="3900" min="0"/></ScalarVariable>

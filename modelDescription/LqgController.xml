@@ -37,7 +37,7 @@
     <Unit name="V.s/rad"><BaseUnit kg="1" m="2" s="-2" A="-1" rad="-1"/></Unit>
     <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="deg" factor="57.29577951308232"/></Unit>
-    <Unit name="rad/s"><BaseUnit rad="1" s="-1"/></Unit>
+    <Unit name="rad/s"><BaseUnit rad="1" s="-1"/><DisplayUnit name="deg/s" factor="57.29577951308232"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="s2/rad2"><BaseUnit s="2" rad="-2"/></Unit>
   </UnitDefinitions>
@@ -102,9 +102,9 @@
     <!-- 39 --><ScalarVariable name="theta1_meas" valueReference="38" causality="output" variability="discrete" initial="calculated" description="measured hand-wheel angle (with sensor noise)"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="theta2_meas" valueReference="39" causality="output" variability="discrete" initial="calculated" description="measured actuator angle (with sensor noise)"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
     <!-- 41 --><ScalarVariable name="theta1_hat" valueReference="40" causality="output" variability="discrete" initial="calculated" description="estimated hand-wheel angle"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
-    <!-- 42 --><ScalarVariable name="omega1_hat" valueReference="41" causality="output" variability="discrete" initial="calculated" description="estimated hand-wheel speed"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 42 --><ScalarVariable name="omega1_hat" valueReference="41" causality="output" variability="discrete" initial="calculated" description="estimated hand-wheel speed"><Real unit="rad/s" displayUnit="deg/s"/></ScalarVariable>
     <!-- 43 --><ScalarVariable name="theta2_hat" valueReference="42" causality="output" variability="discrete" initial="calculated" description="estimated actuator angle"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
-    <!-- 44 --><ScalarVariable name="omega2_hat" valueReference="43" causality="output" variability="discrete" initial="calculated" description="estimated actuator speed"><Real unit="rad/s"/></ScalarVariable>
+    <!-- 44 --><ScalarVariable name="omega2_hat" valueReference="43" causality="output" variability="discrete" initial="calculated" description="estimated actuator speed"><Real unit="rad/s" displayUnit="deg/s"/></ScalarVariable>
     <!-- 45 --><ScalarVariable name="T_hum_hat" valueReference="44" causality="output" variability="discrete" initial="calculated" description="estimated driver torque"><Real unit="N.m"/></ScalarVariable>
     <!-- 46 --><ScalarVariable name="T_ext_hat" valueReference="45" causality="output" variability="discrete" initial="calculated" description="estimated kingpin (reaction) torque"><Real unit="N.m"/></ScalarVariable>
   </ModelVariables>

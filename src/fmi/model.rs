@@ -89,9 +89,13 @@ pub trait Model: Clone + Send + 'static {
     fn set_continuous_states(&mut self, _x: &[f64]) {}
     /// State derivatives at `time` for the current states and inputs.
     fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
-    /// Nominal magnitudes of the states (for the importer's error control).
+    /// Nominal magnitudes of the states (for the importer's error control): the `nominal`
+    /// attributes the XML gives its states.
     fn nominals(&self, nominal: &mut [f64]) {
-        nominal.fill(1.0);
+        let md = Self::DESCRIPTION;
+        for (n, &vr) in nominal.iter_mut().zip(md.states) {
+            *n = md.variables[vr as usize].nominal;
+        }
     }
 
     /// Period of the model's discrete update (a sampled controller), if it has one. Samples

@@ -75,6 +75,10 @@ pub struct VariableInfo {
     pub min: f64,
     pub max: f64,
     pub unit: &'static str,
+    /// `displayUnit`, empty when the XML gives none (then the unit is displayed).
+    pub display_unit: &'static str,
+    /// `nominal`, 1 when the XML gives none (FMI 2.0 section 2.2.7).
+    pub nominal: f64,
     pub declared_type: &'static str,
     pub description: &'static str,
     pub items: &'static [EnumItem],

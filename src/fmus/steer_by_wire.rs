@@ -122,11 +122,6 @@ impl Model for SteerByWireFmu {
         self.plant().state_derivatives(&self.states(), dx);
     }
 
-    fn nominals(&self, nominal: &mut [f64]) {
-        // theta1, omega1, theta2, omega2 [rad, rad/s]; currents [A] reach tens of amperes.
-        nominal.copy_from_slice(&[1.0, 1.0, 1.0, 1.0, 10.0, 10.0]);
-    }
-
     fn solver_step(&self) -> f64 {
         self.values.real(vr::SOLVER_STEP)
     }

@@ -8,7 +8,7 @@ use crate::fmi::values::ValueStore;
 use crate::fmi::variables::ModelDescription;
 use crate::models::tyre::TyreModel;
 use crate::models::vehicle::{
-    N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state, nominals,
+    N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state,
 };
 use crate::solver::Ode;
 
@@ -201,10 +201,6 @@ impl Model for Vehicle4WsFmu {
     fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
         let x = self.states();
         self.vehicle().derivatives(time, &x, dx);
-    }
-
-    fn nominals(&self, nominal: &mut [f64]) {
-        nominal.copy_from_slice(&nominals());
     }
 
     fn solver_step(&self) -> f64 {
