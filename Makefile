@@ -12,6 +12,26 @@ LIB := target/release/libsbw4ws.so
 WIN_TARGET := x86_64-pc-windows-gnu
 WIN_DLL := target/$(WIN_TARGET)/release/sbw4ws.dll
 HAVE_WIN := $(shell rustup target list --installed 2>/dev/null | grep -q $(WIN_TARGET) && command -v x86_64-w64-mingw32-gcc >/dev/null && echo yes)
+# linux64 is linked against glibc $(GLIBC) (the manylinux2014 baseline) and darwin64 is one
+# universal x86_64 + arm64 library, both with cargo-zigbuild and zig (the pip packages
+# cargo-zigbuild and ziglang of requirements.txt, in the venv) and, for darwin64, the rustup
+# targets x86_64-apple-darwin and aarch64-apple-darwin (.ci/run adds them). Without zig the
+# packaged linux64 library is the native build (it then needs this machine's glibc).
+# The tests are looked for when the recipe runs, after the venv exists (hence `=`).
+GLIBC := 2.17
+LINUX_TARGET := x86_64-unknown-linux-gnu
+LINUX_LIB := target/$(LINUX_TARGET)/release/libsbw4ws.so
+MAC_LIB := target/universal2-apple-darwin/release/libsbw4ws.dylib
+ZIGBUILD = PATH="$(CURDIR)/$(VENV)/bin:$$PATH" cargo zigbuild --release --lib
+HAVE_ZIG = $(shell test -x $(VENV)/bin/cargo-zigbuild && $(PY) -m ziglang version >/dev/null 2>&1 && echo yes)
+HAVE_MAC = $(shell [ "$$(rustup target list --installed 2>/dev/null | grep -cx -e x86_64-apple-darwin -e aarch64-apple-darwin)" = 2 ] && echo yes)
+RUSTC_VERSION = $(shell rustc --version)
+ZIG_TOOLS = $(shell $(VENV)/bin/cargo-zigbuild --version) with zig $(shell $(PY) -m ziglang version)
+LINUX_ZIG_ARGS = --linux64 $(LINUX_LIB) --built-with "linux64=$(ZIG_TOOLS), target $(LINUX_TARGET).$(GLIBC) (glibc $(GLIBC) symbols); $(RUSTC_VERSION)" --needs "linux64=x86_64 Linux with glibc $(GLIBC) or newer (libc, libm, libpthread, libdl)"
+LINUX_NATIVE_ARGS = --linux64 $(LIB) --built-with "linux64=cargo build (native, this machine's glibc); $(RUSTC_VERSION)"
+WIN_ARGS = --win64 $(WIN_DLL) --built-with "win64=cargo build --target $(WIN_TARGET) with MinGW gcc $(shell x86_64-w64-mingw32-gcc -dumpversion 2>/dev/null); $(RUSTC_VERSION)" --needs "win64=x86_64 Windows; system DLLs only"
+MAC_ARGS = --darwin64 $(MAC_LIB) --built-with "darwin64=$(ZIG_TOOLS), target universal2-apple-darwin (x86_64 + arm64, without Apple's SDK); $(RUSTC_VERSION)" --needs "darwin64=macOS 10.12 or newer on x86_64, macOS 11 or newer on arm64"
+PACKAGE_ARGS = $(if $(HAVE_ZIG),$(LINUX_ZIG_ARGS),$(LINUX_NATIVE_ARGS)) $(if $(HAVE_WIN),$(WIN_ARGS)) $(if $(and $(HAVE_ZIG),$(HAVE_MAC)),$(MAC_ARGS))
 
 .PHONY: all run fmus test lint rust-test py-test bench clean
 
@@ -22,15 +42,12 @@ $(VENV)/.installed: requirements.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
 	touch $@
 
-fmus:
+fmus: $(VENV)/.installed
 	cargo build --release --lib --bin package --examples
-ifeq ($(HAVE_WIN),yes)
-	cargo build --release --lib --target $(WIN_TARGET)
-	./target/release/package --lib $(LIB) --win64 $(WIN_DLL) --out dist
-else
-	@echo "note: no Windows cross toolchain: packaging linux64 binaries only"
-	./target/release/package --lib $(LIB) --out dist
-endif
+	$(if $(HAVE_WIN),cargo build --release --lib --target $(WIN_TARGET),@echo "note: no Windows cross toolchain: no win64 binaries")
+	$(if $(HAVE_ZIG),$(ZIGBUILD) --target $(LINUX_TARGET).$(GLIBC),@echo "note: no cargo-zigbuild/zig in $(VENV): linux64 is the native build and needs this machine's glibc")
+	$(if $(and $(HAVE_ZIG),$(HAVE_MAC)),$(ZIGBUILD) --target universal2-apple-darwin,@echo "note: no zig or no rustup targets x86_64-apple-darwin/aarch64-apple-darwin: no darwin64 binaries")
+	./target/release/package $(PACKAGE_ARGS) --out dist
 
 run: fmus $(VENV)/.installed
 	$(PY) -m sbw4ws_sim --out out

@@ -1,51 +1,133 @@
 //! The packager: writes `dist/<modelIdentifier>.fmu` for every FMU of the registry (FMI 2.0
-//! section 2.3, the FMU archive): `modelDescription.xml`, the shared library as
-//! `binaries/linux64/<modelIdentifier>.so` (and `binaries/win64/<modelIdentifier>.dll` when a
-//! Windows build is given), and `documentation/index.html` generated from the same variable
-//! table the code uses.
+//! section 2.3, the FMU archive): `modelDescription.xml` (the source XML with
+//! `generationDateAndTime` set from the commit time), the shared libraries under
+//! `binaries/<platform>/` (`linux64` `.so`, and `win64` `.dll`, `darwin64` `.dylib` when
+//! those builds are given), `documentation/index.html` generated from the same variable table
+//! the code uses, and `documentation/build-info.txt` saying how each binary was built, what it
+//! needs and how it is tested.
 //!
 //! It then writes `dist/SbwVehicle.ssp` (SSP 1.0): `SystemStructure.ssd` from
-//! `modelDescription/SbwVehicle.ssd` and every FMU it references under `resources/`.
+//! `modelDescription/SbwVehicle.ssd` and every FMU it references under `resources/`, and
+//! `dist/packaged-with.txt`, its own arguments one per line, so a test can package again from
+//! the same inputs and compare.
 //!
 //! The archives are deterministic: entries in sorted order, fixed timestamps (1980-01-01) and
-//! permissions, so two builds from the same sources give byte-identical files.
+//! permissions, and a generation date taken from `SOURCE_DATE_EPOCH` or the last commit, never
+//! the clock, so two builds from the same sources give byte-identical files.
 //!
-//! Usage: `package [--lib target/release/libsbw4ws.so] [--win64 path.dll] [--out dist]`
+//! Usage: `package [--linux64 LIB.so] [--win64 LIB.dll] [--darwin64 LIB.dylib]
+//! [--built-with PLATFORM=TEXT] [--needs PLATFORM=TEXT] [--date YYYY-MM-DDThh:mm:ssZ] [--out dist]`
 
-use sbw4ws::fmi::variables::{ModelDescription, Start, VariableInfo};
-use sbw4ws::fmus::{REGISTRY, Registration};
+#[path = "package/build_info.rs"]
+mod build_info;
+#[path = "package/documentation.rs"]
+mod documentation;
+
+use build_info::{Binary, Platform};
+use sbw4ws::fmus::REGISTRY;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 
+const USAGE: &str = "usage: package [--linux64 LIB.so] [--win64 LIB.dll] [--darwin64 LIB.dylib] \
+[--built-with PLATFORM=TEXT] [--needs PLATFORM=TEXT] [--date YYYY-MM-DDThh:mm:ssZ] [--out DIR]
+  --lib is another name for --linux64; PLATFORM is linux64, win64 or darwin64; without --date
+  the generation date is SOURCE_DATE_EPOCH, else the last commit's time (git), else none.";
+
 struct Options {
-    lib: PathBuf,
-    win64: Option<PathBuf>,
+    binaries: Vec<Binary>,
+    date: Option<String>,
     out: PathBuf,
+    /// The arguments that define the output (all but `--out`), recorded in
+    /// `packaged-with.txt`.
+    recorded: Vec<String>,
 }
 
 fn parse_options() -> Result<Options, String> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let mut options = Options {
-        lib: root.join("target/release/libsbw4ws.so"),
-        win64: None,
-        out: root.join("dist"),
-    };
+    let mut out = root.join("dist");
+    let mut date = None;
+    let mut paths: Vec<(Platform, PathBuf)> = Vec::new();
+    let mut texts: Vec<(&str, Platform, String)> = Vec::new();
+    let mut recorded = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let mut value = || args.next().ok_or(format!("{arg} needs a value"));
+        let platform_path = |name: &str| Platform::from_option(name);
         match arg.as_str() {
-            "--lib" => options.lib = value()?.into(),
-            "--win64" => options.win64 = Some(value()?.into()),
-            "--out" => options.out = value()?.into(),
+            "--out" => {
+                out = value()?.into();
+                continue;
+            }
             "-h" | "--help" => {
-                println!("usage: package [--lib LIB.so] [--win64 LIB.dll] [--out DIR]");
+                println!("{USAGE}");
                 std::process::exit(0);
             }
-            other => return Err(format!("unknown argument {other:?} (try --help)")),
+            "--date" => {
+                let d = value()?;
+                build_info::check_date(&d)?;
+                recorded.extend([arg.clone(), d.clone()]);
+                date = Some(d);
+            }
+            "--built-with" | "--needs" => {
+                let v = value()?;
+                let (platform, text) = v
+                    .split_once('=')
+                    .ok_or(format!("{arg} needs PLATFORM=TEXT, got {v:?}"))?;
+                let platform = Platform::from_name(platform)
+                    .ok_or(format!("{arg}: unknown platform {platform:?}"))?;
+                let kind = if arg == "--built-with" { "built" } else { "needs" };
+                texts.push((kind, platform, text.to_string()));
+                recorded.extend([arg.clone(), v]);
+            }
+            other => match platform_path(other) {
+                Some(platform) => {
+                    let path = value()?;
+                    recorded.extend([arg.clone(), path.clone()]);
+                    paths.retain(|(p, _)| *p != platform);
+                    paths.push((platform, path.into()));
+                }
+                None => return Err(format!("unknown argument {other:?} (try --help)")),
+            },
         }
     }
-    Ok(options)
+    if !paths.iter().any(|(p, _)| *p == Platform::Linux64) {
+        let lib = root.join("target/release/libsbw4ws.so");
+        paths.push((Platform::Linux64, lib));
+    }
+    let mut binaries = Vec::new();
+    for (platform, path) in paths {
+        let text = |kind: &str| {
+            texts
+                .iter()
+                .rev()
+                .find(|(k, p, _)| *k == kind && *p == platform)
+                .map(|(_, _, t)| t.clone())
+        };
+        binaries.push(Binary {
+            platform,
+            data: std::fs::read(&path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?,
+            built_with: text("built").unwrap_or_else(|| "not recorded".into()),
+            needs: text("needs").unwrap_or_else(|| platform.default_needs().into()),
+        });
+    }
+    for (_, platform, _) in &texts {
+        if !binaries.iter().any(|b| b.platform == *platform) {
+            return Err(format!(
+                "--built-with/--needs for {} but no {} binary given",
+                platform.name(),
+                platform.name()
+            ));
+        }
+    }
+    binaries.sort_by_key(|b| b.platform);
+    Ok(Options {
+        binaries,
+        date,
+        out,
+        recorded,
+    })
 }
 
 fn main() {
@@ -56,36 +138,49 @@ fn main() {
 }
 
 fn run(options: &Options) -> Result<(), String> {
-    let read = |path: &Path| {
-        std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    let date = match &options.date {
+        Some(d) => Some(d.clone()),
+        None => build_info::source_date()?,
     };
-    let linux = read(&options.lib)?;
-    let windows = options.win64.as_deref().map(read).transpose()?;
+    if date.is_none() {
+        eprintln!(
+            "package: note: no SOURCE_DATE_EPOCH and no git commit: modelDescription.xml gets no generationDateAndTime"
+        );
+    }
     std::fs::create_dir_all(&options.out)
         .map_err(|e| format!("cannot create {}: {e}", options.out.display()))?;
     let mut written = Vec::new();
     for registration in REGISTRY {
         let md = registration.description;
+        let xml = build_info::with_generation_date(md.xml, date.as_deref())
+            .map_err(|e| format!("{}: {e}", md.identifier))?;
         let mut entries: Vec<(String, Vec<u8>)> = vec![
-            ("modelDescription.xml".into(), md.xml.as_bytes().to_vec()),
+            ("modelDescription.xml".into(), xml.into_bytes()),
             (
                 "documentation/index.html".into(),
-                documentation(registration).into_bytes(),
+                documentation::page(registration, &options.binaries, date.as_deref()).into_bytes(),
             ),
             (
-                format!("binaries/linux64/{}.so", md.identifier),
-                linux.clone(),
+                "documentation/build-info.txt".into(),
+                build_info::text(md.identifier, &options.binaries, date.as_deref()).into_bytes(),
             ),
         ];
-        if let Some(dll) = &windows {
-            entries.push((format!("binaries/win64/{}.dll", md.identifier), dll.clone()));
+        for binary in &options.binaries {
+            entries.push((binary.platform.entry(md.identifier), binary.data.clone()));
         }
         let path = options.out.join(format!("{}.fmu", md.identifier));
         write_archive(&path, entries)?;
         println!("wrote {}", path.display());
         written.push((md.identifier, path));
     }
-    write_system(&options.out, &written)
+    write_system(&options.out, &written)?;
+    let record = options.out.join("packaged-with.txt");
+    let mut lines = options.recorded.clone();
+    if options.date.is_none() {
+        lines.extend(date.iter().flat_map(|d| ["--date".to_string(), d.clone()]));
+    }
+    std::fs::write(&record, lines.iter().map(|l| format!("{l}\n")).collect::<String>())
+        .map_err(|e| format!("cannot write {}: {e}", record.display()))
 }
 
 /// The system structure of the whole car.
@@ -133,92 +228,4 @@ pub fn write_archive(path: &Path, mut entries: Vec<(String, Vec<u8>)>) -> Result
     }
     zip.finish().map_err(|e| failed(&e))?;
     Ok(())
-}
-
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-fn start_text(v: &VariableInfo) -> String {
-    match v.start {
-        Start::None => String::new(),
-        Start::Real(x) => format!("{x}"),
-        Start::Integer(k) => v
-            .items
-            .iter()
-            .find(|i| i.value == k)
-            .map_or(k.to_string(), |i| format!("{k} ({})", i.name)),
-        Start::Boolean(b) => b.to_string(),
-        Start::String(s) => s.to_string(),
-    }
-}
-
-fn range_text(v: &VariableInfo) -> String {
-    let bound = |x: f64| {
-        if x.is_finite() {
-            format!("{x}")
-        } else {
-            String::new()
-        }
-    };
-    match (v.min.is_finite(), v.max.is_finite()) {
-        (false, false) => String::new(),
-        _ => format!("[{}, {}]", bound(v.min), bound(v.max)),
-    }
-}
-
-fn variable_table(md: &ModelDescription) -> String {
-    let mut rows = String::new();
-    for v in md.variables {
-        let mut description = escape(v.description);
-        if !v.items.is_empty() {
-            let items: Vec<String> = v
-                .items
-                .iter()
-                .map(|i| {
-                    format!(
-                        "{} = {}: {}",
-                        i.value,
-                        escape(i.name),
-                        escape(i.description)
-                    )
-                })
-                .collect();
-            description.push_str(&format!("<br>{}", items.join("<br>")));
-        }
-        rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            escape(v.name),
-            v.value_reference,
-            v.causality,
-            v.variability,
-            escape(v.unit),
-            escape(&start_text(v)),
-            escape(&range_text(v)),
-            description
-        ));
-    }
-    format!(
-        "<table>\n<tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>range</th><th>description</th></tr>\n{rows}</table>\n"
-    )
-}
-
-fn documentation(registration: &Registration) -> String {
-    let md = registration.description;
-    let interfaces = match (md.model_exchange, md.co_simulation) {
-        (true, true) => "Model Exchange and Co-Simulation",
-        (true, false) => "Model Exchange",
-        _ => "Co-Simulation",
-    };
-    format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{id}</title>\n<style>body{{font-family:sans-serif;max-width:70em;margin:2em auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left;vertical-align:top}}pre{{background:#f4f4f4;padding:1em}}</style>\n</head>\n<body>\n<h1>{id}</h1>\n<p>{description}</p>\n<p>FMI 2.0, {interfaces}. GUID <code>{guid}</code>. Built by sbw4ws.</p>\n{fragment}\n<h2>Variables</h2>\n{table}</body>\n</html>\n",
-        id = escape(md.identifier),
-        description = escape(md.description),
-        guid = escape(md.guid),
-        fragment = registration.documentation,
-        table = variable_table(md),
-    )
 }

@@ -11,7 +11,7 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 from conftest import REPO_ROOT
-from test_packaging import variable_rows
+from test_packaging import variable_rows, without_generation_date
 
 IDENTIFIERS = sorted(p.stem for p in (REPO_ROOT / "modelDescription").glob("*.xml"))
 
@@ -36,7 +36,8 @@ def test_archive_layout(fmu: Path) -> None:
     with zipfile.ZipFile(fmu) as archive:
         names = archive.namelist()
         assert archive.testzip() is None
-        assert archive.read("modelDescription.xml") == (REPO_ROOT / "modelDescription" / f"{fmu.stem}.xml").read_bytes()
+        shipped = archive.read("modelDescription.xml").decode()
+        assert without_generation_date(shipped) == (REPO_ROOT / "modelDescription" / f"{fmu.stem}.xml").read_text()
     for entry in ["modelDescription.xml", "documentation/index.html", f"binaries/linux64/{fmu.stem}.so"]:
         assert entry in names, entry
     assert names == sorted(names)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import zipfile
 from html.parser import HTMLParser
@@ -57,22 +58,27 @@ def variable_rows(html: str) -> list[dict[str, str]]:
     return rows
 
 
-WIN64_DLL = Path("target/x86_64-pc-windows-gnu/release/sbw4ws.dll")
+def without_generation_date(xml: str) -> str:
+    """A packaged modelDescription.xml without the generationDateAndTime line the packager
+    adds: the source XML again."""
+    date = re.search(r'\n  generationDateAndTime="[^"]*"', xml)
+    assert date, "no generationDateAndTime"
+    return xml[:date.start()] + xml[date.end():]
 
 
-def windows_arguments(repo_root: Path) -> list[str]:
-    """``--win64 DLL`` when dist/ was packaged with the Windows build (as ``make fmus`` does
-    when the cross toolchain is installed), so a fresh packaging can match it."""
-    with zipfile.ZipFile(repo_root / "dist" / "SteerByWire.fmu") as archive:
-        has_win64 = any(n.startswith("binaries/win64/") for n in archive.namelist())
-    return ["--win64", str(repo_root / WIN64_DLL)] if has_win64 else []
+def recorded_arguments(repo_root: Path) -> list[str]:
+    """The packager's arguments of the last ``make fmus`` (``dist/packaged-with.txt``: the
+    binaries, how they were built, the generation date), so a fresh packaging can match it."""
+    record = repo_root / "dist" / "packaged-with.txt"
+    assert record.is_file(), f"{record} missing: run `make fmus`"
+    return record.read_text().splitlines()
 
 
 def run_packager(packager: Path, out: Path, repo_root: Path) -> list[Path]:
-    """Runs ``package --out out`` (with the Windows build if dist/ has it) and returns the
-    ``.fmu`` files it wrote."""
+    """Runs the packager with the recorded arguments and ``--out out``; returns the ``.fmu``
+    files it wrote."""
     done = subprocess.run(
-        [str(packager), "--out", str(out)] + windows_arguments(repo_root),
+        [str(packager), *recorded_arguments(repo_root), "--out", str(out)],
         cwd=repo_root,
         capture_output=True,
         text=True,
@@ -96,10 +102,10 @@ def test_archive_entries(sbw_fmu: Path) -> None:
 
 def test_archive_xml_is_the_source_xml(sbw_fmu: Path, repo_root: Path) -> None:
     """The shipped modelDescription.xml is modelDescription/SteerByWire.xml, byte for byte
-    (the single source of truth)."""
+    (the single source of truth), but for the generationDateAndTime the packager adds."""
     with zipfile.ZipFile(sbw_fmu) as archive:
-        shipped = archive.read("modelDescription.xml")
-    assert shipped == (repo_root / "modelDescription" / "SteerByWire.xml").read_bytes()
+        shipped = archive.read("modelDescription.xml").decode()
+    assert without_generation_date(shipped) == (repo_root / "modelDescription" / "SteerByWire.xml").read_text()
 
 
 def test_documentation_lists_every_variable(sbw_fmu: Path, sbw_md: ModelDescription) -> None:
@@ -129,7 +135,7 @@ def test_documentation_includes_the_model_page(sbw_fmu: Path, repo_root: Path) -
     with zipfile.ZipFile(sbw_fmu) as archive:
         html = archive.read("documentation/index.html").decode("utf-8")
     assert page in html, "docs/fmu/SteerByWire.html not in the FMU's index.html (dist/ stale?)"
-    for phrase in ("T_col = K_col (theta1 - theta2)", "u_max"):
+    for phrase in (r"T_{col} = K_{col} (\theta_1 - \theta_2)", "u_max"):
         assert phrase in html
 
 
@@ -151,15 +157,17 @@ def test_packaging_is_deterministic(
         shipped = dist_dir / a.name
         assert shipped.is_file(), f"packager writes {a.name} but dist/ has none: run `make fmus`"
         assert a.read_bytes() == shipped.read_bytes(), (
-            f"dist/{a.name} differs from a fresh packaging of target/release/libsbw4ws.so "
+            f"dist/{a.name} differs from a fresh packaging of the recorded binaries "
             "(dist/ is stale, or packaging is not reproducible): run `make fmus`"
         )
 
 
-def test_packaged_library_is_the_release_library(sbw_fmu: Path, release_library: Path) -> None:
+def test_packaged_library_is_the_recorded_build(sbw_fmu: Path, repo_root: Path) -> None:
+    arguments = recorded_arguments(repo_root)
+    library = repo_root / arguments[arguments.index("--linux64") + 1]
     with zipfile.ZipFile(sbw_fmu) as archive:
         shipped = archive.read("binaries/linux64/SteerByWire.so")
-    assert shipped == release_library.read_bytes(), "dist/ is stale: run `make fmus`"
+    assert shipped == library.read_bytes(), "dist/ is stale: run `make fmus`"
 
 
 def test_fixed_timestamps_and_permissions(sbw_fmu: Path) -> None:
