@@ -76,7 +76,11 @@ fn parse_options() -> Result<Options, String> {
                     .ok_or(format!("{arg} needs PLATFORM=TEXT, got {v:?}"))?;
                 let platform = Platform::from_name(platform)
                     .ok_or(format!("{arg}: unknown platform {platform:?}"))?;
-                let kind = if arg == "--built-with" { "built" } else { "needs" };
+                let kind = if arg == "--built-with" {
+                    "built"
+                } else {
+                    "needs"
+                };
                 texts.push((kind, platform, text.to_string()));
                 recorded.extend([arg.clone(), v]);
             }
@@ -179,8 +183,11 @@ fn run(options: &Options) -> Result<(), String> {
     if options.date.is_none() {
         lines.extend(date.iter().flat_map(|d| ["--date".to_string(), d.clone()]));
     }
-    std::fs::write(&record, lines.iter().map(|l| format!("{l}\n")).collect::<String>())
-        .map_err(|e| format!("cannot write {}: {e}", record.display()))
+    std::fs::write(
+        &record,
+        lines.iter().map(|l| format!("{l}\n")).collect::<String>(),
+    )
+    .map_err(|e| format!("cannot write {}: {e}", record.display()))
 }
 
 /// The system structure of the whole car.

@@ -63,17 +63,19 @@ impl Platform {
     pub fn tested(self) -> &'static str {
         match self {
             Platform::Linux64 => {
-                "run here: the fmpy suite and the C-ABI conformance tests load this library; its \
-                 dynamic symbol table is checked (glibc symbol versions, linked libraries, exports), \
-                 and a lane change matches a native build's to rounding"
+                "run by the sbw4ws test suite on Debian x86_64: the fmpy suite and the C-ABI \
+                 conformance tests load this library; its dynamic symbol table is checked (glibc \
+                 symbol versions, linked libraries, exports), and a lane change matches a native \
+                 build's to rounding"
             }
             Platform::Win64 => {
-                "run here under wine and compared with linux64 to rounding; its imports are checked \
-                 to be Windows system DLLs only"
+                "run by the sbw4ws test suite under wine and compared with linux64 to rounding; its \
+                 imports are checked to be Windows system DLLs only"
             }
             Platform::Darwin64 => {
-                "built here by cross-compilation and checked for both architectures (x86_64, arm64) \
-                 and the 44 exported fmi2 functions; not run here (no Mac in the test setup)"
+                "cross-compiled on Linux and checked by the sbw4ws test suite for both architectures \
+                 (x86_64, arm64) and the 44 exported fmi2 functions; not run (no Mac in the test \
+                 setup)"
             }
         }
     }
@@ -177,7 +179,9 @@ pub fn with_generation_date(xml: &str, date: Option<&str>) -> Result<String, Str
         + ROOT.len();
     let tag_end = xml[at..].find('>').map_or(xml.len(), |e| at + e);
     if xml[at..tag_end].contains("generationDateAndTime") {
-        return Err("the source XML sets generationDateAndTime itself; the packager sets it".into());
+        return Err(
+            "the source XML sets generationDateAndTime itself; the packager sets it".into(),
+        );
     }
     Ok(format!(
         "{}\n  generationDateAndTime=\"{date}\"{}",
