@@ -53,10 +53,13 @@ fmi2GetEventIndicators fmi2GetContinuousStates fmi2GetNominalsOfContinuousStates
 fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelStep
 fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus
 """.split())
-#: Windows DLLs every installation has (the Rust standard library's imports on windows-gnu).
+#: DLLs every Windows installation has (the Rust standard library imports some of these on
+#: windows-gnu); what must not appear are MinGW's runtime DLLs (libgcc_s_seh-1.dll,
+#: libwinpthread-1.dll, libstdc++-6.dll), which a user's machine lacks.
 WINDOWS_SYSTEM_DLLS = {
-    "kernel32.dll", "ntdll.dll", "msvcrt.dll", "advapi32.dll", "bcrypt.dll",
-    "bcryptprimitives.dll", "userenv.dll", "ws2_32.dll", "ucrtbase.dll", "user32.dll",
+    "kernel32.dll", "kernelbase.dll", "ntdll.dll", "msvcrt.dll", "ucrtbase.dll", "advapi32.dll",
+    "bcrypt.dll", "bcryptprimitives.dll", "userenv.dll", "ws2_32.dll", "user32.dll",
+    "shell32.dll", "ole32.dll", "oleaut32.dll", "secur32.dll", "crypt32.dll",
 }
 
 
