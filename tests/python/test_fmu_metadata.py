@@ -20,6 +20,7 @@ import math
 import os
 import re
 import subprocess
+import sys
 import zipfile
 from datetime import datetime, timezone
 from html.parser import HTMLParser
@@ -126,7 +127,7 @@ def test_generation_date_is_the_recorded_one() -> None:
 
 
 def _package(packager: Path, out: Path, environment: dict[str, str]) -> None:
-    arguments = [a for a in _recorded_arguments()]
+    arguments = _recorded_arguments()
     at = arguments.index("--date")
     del arguments[at:at + 2]
     done = subprocess.run([str(packager), *arguments, "--out", str(out)], cwd=REPO_ROOT,
@@ -254,7 +255,7 @@ def test_documentation_repeats_no_text(name: str) -> None:
 
 
 def _fmutool() -> Path:
-    tool = Path(os.sys.executable).with_name("fmutool")
+    tool = Path(sys.executable).with_name("fmutool")
     if not tool.is_file():
         pytest.fail("fmutool missing from the venv (fmu-manipulation-toolbox in requirements.txt)")
     return tool

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import shutil
 import struct
+import subprocess
 import zipfile
 from pathlib import Path
 
@@ -188,14 +189,18 @@ def _with_library(fmu: Path, library: Path, folder: Path) -> Path:
 
 
 def _lane_change(fmu: Path) -> np.ndarray:
-    """A single lane change at 60 km/h: one period of a 0.4 Hz sine on all four steer angles
-    (front 2 deg, rear in phase 0.5 deg), 5 s, outputs every 10 ms."""
+    """A single lane change at 60 km/h on dry asphalt, no wheel torque: one period of a 0.4 Hz
+    sine on all four steer angles (front 2 deg, rear in phase 0.5 deg), 5 s, outputs every
+    10 ms."""
     t = np.linspace(0.0, 5.0, 501)
     front = np.where((t >= 0.5) & (t <= 3.0), np.radians(2.0) * np.sin(2 * np.pi * 0.4 * (t - 0.5)), 0.0)
     rear = 0.25 * front
-    steer = np.array(list(zip(t, front, front, rear, rear)),
-                     dtype=[("time", float), ("delta_fl", float), ("delta_fr", float),
-                            ("delta_rl", float), ("delta_rr", float)])
+    zero, dry = np.zeros_like(t), np.full_like(t, 0.85)
+    columns = {"delta_fl": front, "delta_fr": front, "delta_rl": rear, "delta_rr": rear,
+               **{f"T_{w}": zero for w in ("fl", "fr", "rl", "rr")},
+               **{f"mu_{w}": dry for w in ("fl", "fr", "rl", "rr")}}
+    steer = np.array(list(zip(t, *columns.values())),
+                     dtype=[("time", float)] + [(name, float) for name in columns])
     return simulate_fmu(str(fmu), start_values={"vx0": 60 / 3.6}, input=steer, stop_time=5.0,
                         output_interval=0.01,
                         output=["vx", "vy", "yaw_rate", "beta", "ay", "x", "y", "roll", "Fz_fl",
@@ -269,8 +274,6 @@ def test_darwin64_is_built_where_the_tools_are() -> None:
     with_darwin = {fmu for fmu, _ in DARWIN}
     assert with_darwin in (set(), set(_fmus())), "some FMUs lack darwin64"
     if not with_darwin and shutil.which("rustup"):
-        import subprocess
-
         installed = subprocess.run(["rustup", "target", "list", "--installed"],
                                    capture_output=True, text=True).stdout.split()
         assert not {"x86_64-apple-darwin", "aarch64-apple-darwin"} <= set(installed), (
