@@ -23,6 +23,9 @@ LINUX_TARGET := x86_64-unknown-linux-gnu
 LINUX_LIB := target/$(LINUX_TARGET)/release/libsbw4ws.so
 MAC_LIB := target/universal2-apple-darwin/release/libsbw4ws.dylib
 ZIGBUILD = PATH="$(CURDIR)/$(VENV)/bin:$$PATH" cargo zigbuild --release --lib
+# The shipped binaries name no path of this machine, so any checkout builds the same bytes.
+SHIPPED_RUSTFLAGS := --remap-path-prefix=$(CURDIR)=/sbw4ws --remap-path-prefix=$(or $(CARGO_HOME),$(HOME)/.cargo)=/cargo
+MAC_RUSTFLAGS := $(SHIPPED_RUSTFLAGS) -C link-arg=-Wl,-install_name,@rpath/libsbw4ws.dylib
 HAVE_ZIG = $(shell test -x $(VENV)/bin/cargo-zigbuild && $(PY) -m ziglang version >/dev/null 2>&1 && echo yes)
 HAVE_MAC = $(shell [ "$$(rustup target list --installed 2>/dev/null | grep -cx -e x86_64-apple-darwin -e aarch64-apple-darwin)" = 2 ] && echo yes)
 RUSTC_VERSION = $(shell rustc --version)
@@ -44,9 +47,9 @@ $(VENV)/.installed: requirements.txt
 
 fmus: $(VENV)/.installed
 	cargo build --release --lib --bin package --examples
-	$(if $(HAVE_WIN),cargo build --release --lib --target $(WIN_TARGET),@echo "note: no Windows cross toolchain: no win64 binaries")
-	$(if $(HAVE_ZIG),$(ZIGBUILD) --target $(LINUX_TARGET).$(GLIBC),@echo "note: no cargo-zigbuild/zig in $(VENV): linux64 is the native build and needs this machine's glibc")
-	$(if $(and $(HAVE_ZIG),$(HAVE_MAC)),$(ZIGBUILD) --target universal2-apple-darwin,@echo "note: no zig or no rustup targets x86_64-apple-darwin/aarch64-apple-darwin: no darwin64 binaries")
+	$(if $(HAVE_WIN),RUSTFLAGS="$(SHIPPED_RUSTFLAGS)" cargo build --release --lib --target $(WIN_TARGET),@echo "note: no Windows cross toolchain: no win64 binaries")
+	$(if $(HAVE_ZIG),RUSTFLAGS="$(SHIPPED_RUSTFLAGS)" $(ZIGBUILD) --target $(LINUX_TARGET).$(GLIBC),@echo "note: no cargo-zigbuild/zig in $(VENV): linux64 is the native build and needs this machine's glibc")
+	$(if $(and $(HAVE_ZIG),$(HAVE_MAC)),RUSTFLAGS="$(MAC_RUSTFLAGS)" $(ZIGBUILD) --target universal2-apple-darwin,@echo "note: no zig or no rustup targets x86_64-apple-darwin/aarch64-apple-darwin: no darwin64 binaries")
 	./target/release/package $(PACKAGE_ARGS) --out dist
 
 run: fmus $(VENV)/.installed

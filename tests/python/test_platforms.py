@@ -18,6 +18,7 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import struct
 import subprocess
@@ -172,6 +173,16 @@ def test_build_info_says_how_linux64_was_built() -> None:
         info = _read(fmu, "documentation/build-info.txt").decode()
         assert f"binaries/linux64/{fmu.stem}.so" in info
         assert "x86_64-unknown-linux-gnu.2.17" in info and "cargo-zigbuild" in info, info
+
+
+@pytest.mark.parametrize(("fmu", "member"), LINUX + DARWIN + WINDOWS, ids=_ids(LINUX + DARWIN + WINDOWS))
+def test_binaries_name_no_path_of_the_build_machine(fmu: Path, member: str) -> None:
+    """Any checkout builds the same bytes: the Makefile remaps the checkout and the cargo
+    registry (``--remap-path-prefix``) and gives the dylib a relative install name."""
+    data = _read(fmu, member)
+    cargo_home = Path(os.environ.get("CARGO_HOME", Path.home() / ".cargo"))
+    for path in (REPO_ROOT, cargo_home):
+        assert str(path).encode() not in data, f"{member} contains the path {path}"
 
 
 # --- the old-baseline build computes what the native build computes ----------------------
