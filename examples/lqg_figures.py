@@ -13,7 +13,7 @@
 - Figures 4.9-4.10, "simulation with LQG", noisy sensors (sigma_theta = 1e-3 rad):
   ``lqg_noise_T_hum.png`` (a 1 N m hand-wheel torque step) and ``lqg_noise_T_ext.png``
   (a -10 N m kingpin torque step), LqgController.fmu + SteerByWire.fmu in Co-Simulation
-  at 1 ms (``tests/python/cosim.py``: the plant stepped first, then the controller), the
+  at 1 ms (``sbw4ws_sim/cosim.py``: the plant stepped first, then the controller), the
   driver's arm as ``K1 = 10 N m/rad`` on the hand wheel. Each shows the angle measured in
   the loop without LQG (``theta + v(n)``, the raw loop's own state), the Kalman estimate of
   the loop with LQG and the true angle, for theta1 and theta2, and the road-wheel motor
@@ -39,8 +39,8 @@ import subprocess
 import sys
 import tempfile
 import zipfile
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import matplotlib
 
@@ -52,9 +52,9 @@ from fmpy import read_model_description  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "tests" / "python"))
-from cosim import CoSim, Trace, open_stage  # noqa: E402
-from fmi_importer import Importer  # noqa: E402
+from sbw4ws_sim.cosim import CoSim, Trace, open_stage  # noqa: E402
+from sbw4ws_sim.importer import Importer  # noqa: E402
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 
 DESIGN = REPO / "target" / "release" / "examples" / "lqg_design"
 H = 1e-3
@@ -288,12 +288,10 @@ def fmt(x: float) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--figures", type=Path, default=REPO / "docs" / "figures")
-    parser.add_argument("--data", type=Path, default=REPO / "docs" / "data")
+    add_output_options(parser, "lqg_figures")
     parser.add_argument("--stop-time", type=float, default=2.0, help="noisy runs [s]")
     args = parser.parse_args(argv)
-    args.figures.mkdir(parents=True, exist_ok=True)
-    args.data.mkdir(parents=True, exist_ok=True)
+    args.figures, args.data = output_folders(args, "lqg_figures")
 
     rows: list[list[object]] = []
     for name, sets in pole_zero_sets().items():

@@ -21,6 +21,10 @@ saturate at 40 and 60 km/h, because holding the speed against the scrubbing fron
 takes more drive than the rear tyres can give beside their side force. ``--drive rear``
 runs that variant.
 
+Each figure has a second torque axis: what the steer-by-wire driver feels of it, ``T / Q``
+with Table 4.1's feel ratio ``Q``; the pinion of the Mechanical column gets ``eta T / n``
+(the values of ``modelDescription/SteerByWire.xml``, docs/steer_by_wire.md).
+
 CSV files (docs/data/): ``reaction_torque_mu.csv`` and ``reaction_torque_speed.csv`` (the
 ramps, one row per 10 ms step) and ``reaction_torque_steady.csv`` (the steady states).
 Figures (docs/figures/): ``reaction_torque_mu.png``, ``reaction_torque_speed.png``.
@@ -35,9 +39,9 @@ import csv
 import math
 import shutil
 import time
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterator, Sequence
 
 import matplotlib
 
@@ -47,6 +51,8 @@ import numpy as np  # noqa: E402
 from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi2 import FMU2Slave  # noqa: E402
 from fmpy.model_description import ModelDescription  # noqa: E402
+
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 WHEELS = ("fl", "fr", "rl", "rr")
@@ -184,6 +190,23 @@ def column(rows: list[dict[str, float]], key: str, **where: float) -> np.ndarray
     return np.array([r[key] for r in rows if all(r[k] == v for k, v in where.items())])
 
 
+def steering_ratios() -> dict[str, float]:
+    """``Q``, ``n`` and ``eta`` from SteerByWire.xml's start values."""
+    md = read_model_description(str(REPO / "modelDescription" / "SteerByWire.xml"))
+    return {v.name: float(v.start) for v in md.modelVariables if v.name in ("Q", "n", "eta")}
+
+
+def add_feel_axis(ax: plt.Axes) -> None:
+    """A right-hand axis: the torque felt at the hand wheel of the steer-by-wire, ``T / Q``."""
+    r = steering_ratios()
+    q = r["Q"]
+    right = ax.secondary_yaxis("right", functions=(lambda t: t / q, lambda t: t * q))
+    right.set_ylabel(
+        f"felt through the SBW, T / Q [N m] (Q = {q:g}; Mechanical pinion: eta T / n = T / {r['n'] / r['eta']:.1f})",
+        fontsize=8,
+    )
+
+
 def plot_mu(ramps: list[dict[str, float]], steady: list[dict[str, float]], mus: Sequence[float], kmh: float, settings: Settings, path: Path) -> None:
     fig, ax = plt.subplots(figsize=(7.5, 5.0))
     colors = plt.cm.viridis(np.linspace(0.0, 0.85, len(mus)))
@@ -197,6 +220,7 @@ def plot_mu(ramps: list[dict[str, float]], steady: list[dict[str, float]], mus: 
     ax.set_title(f"Steering reaction torque at {kmh:g} km/h (ramp {settings.rate_deg_s:g} deg/s; cf. thesis fig. 3.10)", fontsize=10)
     ax.set_xlim(0, settings.max_angle_deg)
     ax.set_ylim(bottom=0)
+    add_feel_axis(ax)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=9)
     fig.tight_layout()
@@ -226,6 +250,8 @@ def plot_speed(ramps: list[dict[str, float]], steady: list[dict[str, float]], sp
     right.set_ylabel("steady reaction torque -T_kingpin_f [N m]")
     right.set_title(f"Steady state versus speed, mu = {mu}", fontsize=10)
     right.set_ylim(bottom=0)
+    add_feel_axis(left)
+    add_feel_axis(right)
     for ax in (left, right):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=9)
@@ -241,8 +267,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     add = parser.add_argument
     add("--fmu", type=Path, default=REPO / "dist" / "Vehicle4WS.fmu")
-    add("--data", type=Path, default=REPO / "docs" / "data", help="directory for the CSVs")
-    add("--figures", type=Path, default=REPO / "docs" / "figures", help="directory for the PNGs")
+    add_output_options(parser, "reaction_torque")
     add("--rate", type=float, default=1.0, help="steer ramp rate [deg/s] (default 1)")
     add("--max-angle", type=float, default=30.0, help="end of the ramp [deg] (default 30)")
     add("--speed", type=float, default=20.0, help="speed of figure 3.10 [km/h] (default 20)")
@@ -272,8 +297,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         fmu=args.fmu, h=args.step, rate_deg_s=args.rate, max_angle_deg=args.max_angle, lead_in=1.0,
         settle=args.settle, kp=args.kp, torque_limit=2000.0, drive=WHEELS if args.drive == "all" else ("rl", "rr"),
     )  # fmt: skip
-    args.data.mkdir(parents=True, exist_ok=True)
-    args.figures.mkdir(parents=True, exist_ok=True)
+    args.figures, args.data = output_folders(args, "reaction_torque")
     started = time.perf_counter()
     car = Car(args.fmu)
     try:
