@@ -38,6 +38,7 @@ fn the_minimal_description_generates_its_module() {
         "causality: Causality::Input, variability: Variability::Continuous, initial: Initial::None",
         "min: -10.0, max: 10.0",
         "max_substeps: Some(8)",
+        "unit: \"m/s\", display_unit: \"km/h\", nominal: 10.0",
     ] {
         assert!(code.contains(expected), "{expected:?} missing");
     }
@@ -182,4 +183,21 @@ fn model_structure_rules_are_enforced() {
         "<Unknown index=\"4\" dependencies=\"5\"/>\n      <Unknown index=\"7\" dependencies=\"3 5\"/>",
         "needs derivative=",
     );
+}
+
+#[test]
+fn display_units_and_nominals_are_checked() {
+    refused(
+        "displayUnit=\"km/h\"",
+        "displayUnit=\"mph\"",
+        "displayUnit \"mph\" is not a DisplayUnit of unit \"m/s\"",
+    );
+    refused(
+        "factor=\"3.6\"",
+        "factor=\"0\"",
+        "finite non-zero factor",
+    );
+    refused("nominal=\"10\"", "nominal=\"-1\"", "must be a finite positive number");
+    let err = refused("nominal=\"100\" ", "", "state \"x\" needs a nominal value");
+    assert_eq!(err.line, 27, "{err}");
 }
