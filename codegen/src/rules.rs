@@ -91,7 +91,11 @@ pub fn check(stem: &str, md: &Description) -> Result<(), Error> {
 
 /// A `displayUnit` must be a `DisplayUnit` of the variable's unit; a `nominal` must be a
 /// finite positive number on a Real (FMI 2.0 section 2.2.7, attributes of `Real`).
-fn check_display_unit_and_nominal(md: &Description, v: &Variable, kind: Kind) -> Result<(), String> {
+fn check_display_unit_and_nominal(
+    md: &Description,
+    v: &Variable,
+    kind: Kind,
+) -> Result<(), String> {
     if let Some(display) = &v.display_unit {
         let known = md.display_units.get(&v.unit);
         if !known.is_some_and(|k| k.iter().any(|(name, _)| name == display)) {
@@ -105,8 +109,13 @@ fn check_display_unit_and_nominal(md: &Description, v: &Variable, kind: Kind) ->
         if kind != Kind::Real {
             return Err("only a Real has a nominal".into());
         }
-        if !nominal.parse::<f64>().is_ok_and(|x| x.is_finite() && x > 0.0) {
-            return Err(format!("nominal {nominal:?} must be a finite positive number"));
+        if !nominal
+            .parse::<f64>()
+            .is_ok_and(|x| x.is_finite() && x > 0.0)
+        {
+            return Err(format!(
+                "nominal {nominal:?} must be a finite positive number"
+            ));
         }
     }
     Ok(())
@@ -117,10 +126,16 @@ fn check_display_unit_factors(md: &Description) -> Result<(), Error> {
     for (unit, displays) in &md.display_units {
         for (name, factor) in displays {
             let factor = factor.as_deref().unwrap_or("1");
-            if name.is_empty() || !factor.parse::<f64>().is_ok_and(|f| f.is_finite() && f != 0.0) {
+            if name.is_empty()
+                || !factor
+                    .parse::<f64>()
+                    .is_ok_and(|f| f.is_finite() && f != 0.0)
+            {
                 return Err(Error::new(
                     0,
-                    format!("unit {unit:?}: DisplayUnit {name:?} needs a name and a finite non-zero factor, not {factor:?}"),
+                    format!(
+                        "unit {unit:?}: DisplayUnit {name:?} needs a name and a finite non-zero factor, not {factor:?}"
+                    ),
                 ));
             }
         }

@@ -192,12 +192,12 @@ fn display_units_and_nominals_are_checked() {
         "displayUnit=\"mph\"",
         "displayUnit \"mph\" is not a DisplayUnit of unit \"m/s\"",
     );
+    refused("factor=\"3.6\"", "factor=\"0\"", "finite non-zero factor");
     refused(
-        "factor=\"3.6\"",
-        "factor=\"0\"",
-        "finite non-zero factor",
+        "nominal=\"10\"",
+        "nominal=\"-1\"",
+        "must be a finite positive number",
     );
-    refused("nominal=\"10\"", "nominal=\"-1\"", "must be a finite positive number");
     let err = refused("nominal=\"100\" ", "", "state \"x\" needs a nominal value");
     assert_eq!(err.line, 27, "{err}");
 }

@@ -22,16 +22,15 @@ import re
 import subprocess
 import sys
 import zipfile
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from html.parser import HTMLParser
 from pathlib import Path
 
 import html5lib
 import pytest
+from conftest import REPO_ROOT
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Model
-
-from conftest import REPO_ROOT
 from test_packaging import variable_rows
 
 DIST = REPO_ROOT / "dist"
@@ -149,7 +148,7 @@ def test_generation_date_comes_from_source_date_epoch_or_the_commit(packager: Pa
     if commit.returncode != 0:
         pytest.skip("not a git checkout: the commit-time fallback cannot be checked here")
     _package(packager, tmp_path / "c", environment)
-    expected = datetime.fromtimestamp(int(commit.stdout), timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    expected = datetime.fromtimestamp(int(commit.stdout), UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     assert _packaged_date(tmp_path / "c" / "Driver.fmu") == expected
 
 

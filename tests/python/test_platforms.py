@@ -27,13 +27,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import REPO_ROOT
 from elftools.elf.dynamic import DynamicSection
 from elftools.elf.elffile import ELFFile
 from elftools.elf.gnuversions import GNUVerNeedSection
 from elftools.elf.sections import SymbolTableSection
 from fmpy import simulate_fmu
-
-from conftest import REPO_ROOT
 
 DIST = REPO_ROOT / "dist"
 GLIBC_BASELINE = (2, 17)
