@@ -117,15 +117,11 @@ impl Model for SteerByWireFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::model::Bound;
 
     /// The XML's start values are the model's defaults, parameter by parameter.
     #[test]
     fn start_values_are_the_model_defaults() {
-        assert_eq!(
-            plant_params(SteerByWireFmu::new().values()),
-            SbwParams::default()
-        );
+        assert_eq!(SteerByWireFmu::new().plant().params, SbwParams::default());
     }
 
     /// Every item of the XML's enumeration names the architecture it is mapped to.
