@@ -34,17 +34,19 @@ from fmpy.fmi2 import FMU2Model
 from test_packaging import variable_rows
 
 DIST = REPO_ROOT / "dist"
-FMUS = sorted(p.stem for p in (REPO_ROOT / "modelDescription").glob("*.xml"))
+#: Every FMU of the registry (the whole car's XML is generated from its parts').
+FMUS = sorted(p.stem for p in DIST.glob("*.fmu"))
 DEG = 180.0 / math.pi
 
 #: Variables that must show in km/h, and in deg/s, by FMU.
 KMH = {
     "Vehicle4WS": ["vx0", "vx"], "Driver": ["v_target", "vx", "v_ref"], "FourWsController": ["vx"],
+    "SbwVehicle": ["vehicle.vx0", "vehicle.vx", "driver.v_target"],
 }
 DEG_PER_S = {
     "Vehicle4WS": ["yaw_rate", "roll_rate", "pitch_rate"], "Driver": ["yaw_rate", "omega1"],
     "FourWsController": ["yaw_rate"], "SteerByWire": ["omega1", "omega2"],
-    "LqgController": ["omega1_hat", "omega2_hat"],
+    "LqgController": ["omega1_hat", "omega2_hat"], "SbwVehicle": ["vehicle.yaw_rate", "sbw.omega1"],
 }
 
 

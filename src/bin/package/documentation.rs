@@ -56,8 +56,19 @@ pub fn range_text(v: &VariableInfo) -> String {
     format!("{low}, {high}")
 }
 
-fn description_cell(v: &VariableInfo) -> String {
-    let mut text = escape(v.description);
+/// The description, or a link to the first variable with the same one (a composite FMU
+/// repeats its parts' descriptions: the page says each once).
+fn description_cell(v: &VariableInfo, earlier: &[VariableInfo]) -> String {
+    let first = earlier
+        .iter()
+        .find(|e| !v.description.is_empty() && e.description == v.description);
+    let mut text = match first {
+        Some(e) => format!(
+            "as <a href=\"#var-{0}\"><code>{0}</code></a>",
+            escape(e.name)
+        ),
+        None => escape(v.description),
+    };
     if v.kind == Kind::Enumeration {
         text.push_str(&format!(
             " (type <a href=\"#type-{0}\">{0}</a>)",
@@ -69,9 +80,10 @@ fn description_cell(v: &VariableInfo) -> String {
 
 fn variable_table(md: &ModelDescription) -> String {
     let mut rows = String::new();
-    for v in md.variables {
+    for (k, v) in md.variables.iter().enumerate() {
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr id=\"var-{}\"><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(v.name),
             escape(v.name),
             v.value_reference,
             v.causality,
@@ -80,7 +92,7 @@ fn variable_table(md: &ModelDescription) -> String {
             escape(v.display_unit),
             escape(&start_text(v)),
             escape(&range_text(v)),
-            description_cell(v)
+            description_cell(v, &md.variables[..k])
         ));
     }
     format!(
