@@ -33,6 +33,10 @@ pub struct Variable {
     pub kind: Option<Kind>,
     pub declared_type: String,
     pub unit: String,
+    /// `displayUnit` as written.
+    pub display_unit: Option<String>,
+    /// `nominal` as written.
+    pub nominal: Option<String>,
     pub start: Option<String>,
     pub min: Option<String>,
     pub max: Option<String>,
@@ -68,6 +72,8 @@ pub struct Description {
     pub model_exchange: bool,
     pub co_simulation: bool,
     pub units: BTreeSet<String>,
+    /// `DisplayUnit` names (with their `factor` as written) by the unit they belong to.
+    pub display_units: BTreeMap<String, Vec<(String, Option<String>)>>,
     pub enumerations: BTreeMap<String, Vec<Item>>,
     pub log_categories: Vec<String>,
     pub variables: Vec<Variable>,
@@ -109,6 +115,7 @@ pub fn parse(text: &str) -> Result<Description, Error> {
     let mut md = Description::default();
     let mut stack: Vec<String> = Vec::new();
     let mut current_type: Option<String> = None;
+    let mut current_unit = String::new();
     loop {
         let position = reader.buffer_position() as usize;
         let line = 1 + text[..position.min(text.len())].matches('\n').count();
@@ -156,7 +163,14 @@ pub fn parse(text: &str) -> Result<Description, Error> {
                 }
             }
             ("UnitDefinitions", "Unit") => {
-                md.units.insert(get("name").unwrap_or_default());
+                current_unit = get("name").unwrap_or_default();
+                md.units.insert(current_unit.clone());
+            }
+            ("Unit", "DisplayUnit") => {
+                md.display_units
+                    .entry(current_unit.clone())
+                    .or_default()
+                    .push((get("name").unwrap_or_default(), get("factor")));
             }
             ("TypeDefinitions", "SimpleType") => current_type = get("name"),
             ("SimpleType", "Enumeration") => {
@@ -189,6 +203,8 @@ pub fn parse(text: &str) -> Result<Description, Error> {
                 v.kind = Kind::from_element(kind);
                 v.declared_type = get("declaredType").unwrap_or_default();
                 v.unit = get("unit").unwrap_or_default();
+                v.display_unit = get("displayUnit");
+                v.nominal = get("nominal");
                 v.start = get("start");
                 v.min = get("min");
                 v.max = get("max");
@@ -270,6 +286,8 @@ fn variable(line: usize, attrs: &BTreeMap<String, String>) -> Result<Variable, E
         kind: None,
         declared_type: String::new(),
         unit: String::new(),
+        display_unit: None,
+        nominal: None,
         start: None,
         min: None,
         max: None,

@@ -79,11 +79,86 @@ pub fn check(stem: &str, md: &Description) -> Result<(), Error> {
         if let Some(start) = &v.start {
             check_start(md, v, kind, start).map_err(at)?;
         }
+        check_display_unit_and_nominal(md, v, kind).map_err(at)?;
     }
+    check_display_unit_factors(md)?;
     if md.co_simulation {
         check_max_substeps(md)?;
     }
-    check_model_structure(md)
+    check_model_structure(md)?;
+    check_state_nominals(md)
+}
+
+/// A `displayUnit` must be a `DisplayUnit` of the variable's unit; a `nominal` must be a
+/// finite positive number on a Real (FMI 2.0 section 2.2.7, attributes of `Real`).
+fn check_display_unit_and_nominal(
+    md: &Description,
+    v: &Variable,
+    kind: Kind,
+) -> Result<(), String> {
+    if let Some(display) = &v.display_unit {
+        let known = md.display_units.get(&v.unit);
+        if !known.is_some_and(|k| k.iter().any(|(name, _)| name == display)) {
+            return Err(format!(
+                "displayUnit {display:?} is not a DisplayUnit of unit {:?} in UnitDefinitions",
+                v.unit
+            ));
+        }
+    }
+    if let Some(nominal) = &v.nominal {
+        if kind != Kind::Real {
+            return Err("only a Real has a nominal".into());
+        }
+        if !nominal
+            .parse::<f64>()
+            .is_ok_and(|x| x.is_finite() && x > 0.0)
+        {
+            return Err(format!(
+                "nominal {nominal:?} must be a finite positive number"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Every `DisplayUnit` has a name and a finite non-zero `factor` (default 1).
+fn check_display_unit_factors(md: &Description) -> Result<(), Error> {
+    for (unit, displays) in &md.display_units {
+        for (name, factor) in displays {
+            let factor = factor.as_deref().unwrap_or("1");
+            if name.is_empty()
+                || !factor
+                    .parse::<f64>()
+                    .is_ok_and(|f| f.is_finite() && f != 0.0)
+            {
+                return Err(Error::new(
+                    0,
+                    format!(
+                        "unit {unit:?}: DisplayUnit {name:?} needs a name and a finite non-zero factor, not {factor:?}"
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Every continuous state carries an explicit `nominal`: the importer's error control
+/// scales by it, and `fmi2GetNominalsOfContinuousStates` returns it.
+fn check_state_nominals(md: &Description) -> Result<(), Error> {
+    for u in &md.derivatives {
+        let state = md.variables[u.index - 1]
+            .derivative
+            .and_then(|d| d.checked_sub(1))
+            .and_then(|i| md.variables.get(i));
+        if let Some(state) = state.filter(|s| s.nominal.is_none()) {
+            return Err(Error::new(
+                state.line,
+                format!("state {:?} needs a nominal value", state.name),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn check_max_substeps(md: &Description) -> Result<(), Error> {

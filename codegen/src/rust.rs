@@ -201,7 +201,7 @@ pub fn generate(xml_path: &str, md: &Description) -> String {
         };
         let _ = writeln!(
             w,
-            "    VariableInfo {{ name: {:?}, value_reference: {}, kind: Kind::{:?}, causality: Causality::{:?}, variability: Variability::{:?}, initial: Initial::{initial}, start: {}, min: {}, max: {}, unit: {:?}, declared_type: {:?}, description: {:?}, items: {items} }},",
+            "    VariableInfo {{ name: {:?}, value_reference: {}, kind: Kind::{:?}, causality: Causality::{:?}, variability: Variability::{:?}, initial: Initial::{initial}, start: {}, min: {}, max: {}, unit: {:?}, display_unit: {:?}, nominal: {}, declared_type: {:?}, description: {:?}, items: {items} }},",
             v.name,
             v.value_reference,
             v.kind.unwrap_or(Kind::Real),
@@ -211,6 +211,8 @@ pub fn generate(xml_path: &str, md: &Description) -> String {
             rust_f64(&min),
             rust_f64(&max),
             v.unit,
+            v.display_unit.as_deref().unwrap_or(""),
+            rust_f64(v.nominal.as_deref().unwrap_or("1")),
             v.declared_type,
             v.description,
         );

@@ -105,9 +105,13 @@ pub trait Model: Bound {
     /// State derivatives at `time` for the current states and inputs. The default serves a
     /// model without continuous states (a sampled controller); a plant implements it.
     fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
-    /// Nominal magnitudes of the states (for the importer's error control).
+    /// Nominal magnitudes of the states (for the importer's error control): the `nominal`
+    /// attributes the XML gives its states.
     fn nominals(&self, nominal: &mut [f64]) {
-        nominal.fill(1.0);
+        let md = Self::DESCRIPTION;
+        for (n, &vr) in nominal.iter_mut().zip(md.states) {
+            *n = md.variables[vr as usize].nominal;
+        }
     }
 
     /// Period of the model's discrete update (a sampled controller), if it has one. Samples

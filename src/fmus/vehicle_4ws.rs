@@ -13,7 +13,7 @@ use crate::fmi::variables::Causality;
 use crate::fmi::{Model, StateVisitor};
 use crate::models::tyre::TyreModel;
 use crate::models::vehicle::{
-    N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state, nominals,
+    N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state,
 };
 use crate::solver::Ode;
 
@@ -216,10 +216,6 @@ impl Model for Vehicle4WsFmu {
     fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
         let x = self.states();
         self.vehicle.derivatives(time, &x, dx);
-    }
-
-    fn nominals(&self, nominal: &mut [f64]) {
-        nominal.copy_from_slice(&nominals());
     }
 
     fn solver_step(&self) -> f64 {

@@ -10,7 +10,7 @@ import pytest
 from conftest import REPO_ROOT
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
-from test_packaging import variable_rows
+from test_packaging import variable_rows, without_generation_date
 
 #: The FMUs the packager wrote, one per entry of the library's registry.
 IDENTIFIERS = sorted(p.stem for p in (REPO_ROOT / "dist").glob("*.fmu"))
@@ -43,7 +43,9 @@ def test_archive_layout(fmu: Path) -> None:
         names = archive.namelist()
         assert archive.testzip() is None
         if fmu.stem not in GENERATED:
-            assert archive.read("modelDescription.xml") == (REPO_ROOT / "modelDescription" / f"{fmu.stem}.xml").read_bytes()
+            shipped = archive.read("modelDescription.xml").decode()
+            source = (REPO_ROOT / "modelDescription" / f"{fmu.stem}.xml").read_text()
+            assert without_generation_date(shipped) == source
     for entry in ["modelDescription.xml", "documentation/index.html", f"binaries/linux64/{fmu.stem}.so"]:
         assert entry in names, entry
     assert names == sorted(names)
