@@ -22,6 +22,7 @@
 
 pub mod dugoff;
 pub mod magic_formula;
+pub mod tir;
 
 pub use dugoff::Dugoff;
 pub use magic_formula::{MagicFormula, MfShape};
