@@ -22,6 +22,7 @@
 
 pub mod dugoff;
 pub mod magic_formula;
+pub mod mf61;
 pub mod tir;
 
 pub use dugoff::Dugoff;

@@ -87,9 +87,7 @@ impl MfVersion {
                 )),
             },
             None => match file.find("MODEL", "PROPERTY_FILE_FORMAT") {
-                Some(entry)
-                    if matches!(&entry.value, TirValue::Text(t) if t.eq_ignore_ascii_case("PAC2002")) =>
-                {
+                Some(entry) if matches!(&entry.value, TirValue::Text(t) if t.eq_ignore_ascii_case("PAC2002")) => {
                     Ok(Self::Mf52)
                 }
                 _ => Err(file.error(
@@ -512,7 +510,10 @@ FUTURE_KEY = 7
     fn missing_file_is_named() {
         let e = TirFile::read(Path::new("/nonexistent/none.tir")).unwrap_err();
         let m = e.to_string();
-        assert!(m.contains("/nonexistent/none.tir") && m.contains("cannot be read"), "{m}");
+        assert!(
+            m.contains("/nonexistent/none.tir") && m.contains("cannot be read"),
+            "{m}"
+        );
     }
 
     #[test]
@@ -521,7 +522,10 @@ FUTURE_KEY = 7
         let e = parse(&text).unwrap_err();
         assert_eq!(e.line, Some(24));
         let m = e.to_string();
-        assert!(m.contains("t.tir, line 24") && m.contains("PCY1 1.3"), "{m}");
+        assert!(
+            m.contains("t.tir, line 24") && m.contains("PCY1 1.3"),
+            "{m}"
+        );
         let e = parse("[A\nX = 1").unwrap_err();
         assert_eq!(e.line, Some(1), "{e}");
         let e = parse("X = 1").unwrap_err();
@@ -545,7 +549,8 @@ FUTURE_KEY = 7
             let e = MfVersion::of(&f).unwrap_err();
             assert_eq!(e.line, Some(9));
             assert!(
-                e.to_string().contains(&format!("MODEL.FITTYP: FITTYP {shown} is not supported")),
+                e.to_string()
+                    .contains(&format!("MODEL.FITTYP: FITTYP {shown} is not supported")),
                 "{e}"
             );
         }
@@ -554,7 +559,12 @@ FUTURE_KEY = 7
             assert_eq!(MfVersion::of(&f), Ok(MfVersion::Mf52));
         }
         let f = parse(&SMALL.replace("FITTYP = 61", "")).unwrap();
-        assert!(MfVersion::of(&f).unwrap_err().to_string().contains("no FITTYP"));
+        assert!(
+            MfVersion::of(&f)
+                .unwrap_err()
+                .to_string()
+                .contains("no FITTYP")
+        );
         let f = parse(&SMALL.replace("FITTYP = 61", "PROPERTY_FILE_FORMAT = 'PAC2002'")).unwrap();
         assert_eq!(MfVersion::of(&f), Ok(MfVersion::Mf52));
     }
@@ -571,7 +581,10 @@ FUTURE_KEY = 7
         let e = parse(&SMALL.replace("1.3e+000", "")).unwrap_err();
         assert!(e.to_string().contains("PCY1: has no value"), "{e}");
         let e = parse(&SMALL.replace("'mm'", "'furlong'")).unwrap_err();
-        assert!(e.to_string().contains("UNITS.LENGTH: unit 'furlong'"), "{e}");
+        assert!(
+            e.to_string().contains("UNITS.LENGTH: unit 'furlong'"),
+            "{e}"
+        );
     }
 
     #[test]
