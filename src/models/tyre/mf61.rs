@@ -23,6 +23,7 @@
 //! - A file without combined-slip coefficients (`RBX1`, `RBY1` absent) combines nothing:
 //!   `Gxα = Gyκ = 1`.
 
+use super::magic_formula::magic_formula;
 use super::tir::{MfVersion, TirError, TirFile};
 use super::{Tyre, TyreForces, TyreInput, carries_load};
 use std::f64::consts::FRAC_2_PI;
@@ -228,14 +229,8 @@ fn sign(x: f64) -> f64 {
     if x < 0.0 { -1.0 } else { 1.0 }
 }
 
-/// `D sin(C atan(B x - E (B x - atan(B x))))`, the Magic Formula.
-fn sine_formula(b: f64, c: f64, d: f64, e: f64, x: f64) -> f64 {
-    let bx = b * x;
-    d * (c * (bx - e * (bx - bx.atan())).atan()).sin()
-}
-
 /// `cos(C atan(B x - E (B x - atan(B x))))`, the cosine version (weighting functions, trail).
-fn cosine_formula(b: f64, c: f64, e: f64, x: f64) -> f64 {
+fn comagic_formula(b: f64, c: f64, e: f64, x: f64) -> f64 {
     let bx = b * x;
     (c * (bx - e * (bx - bx.atan())).atan()).cos()
 }
@@ -389,7 +384,7 @@ impl Mf61 {
         let ex = ((c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz) * (1.0 - c.pex4 * sign(kx)) * c.lex)
             .min(1.0);
         let bx = kxk / (cx * dx + EPS);
-        let fx0 = sine_formula(bx, cx, dx, ex, kx) + svx;
+        let fx0 = magic_formula(bx, cx, dx, ex, kx) + svx;
 
         let cy = c.pcy1 * c.lcy;
         let muy = (c.pdy1 + c.pdy2 * dfz) * (1.0 + c.ppy3 * dpi + c.ppy4 * dpi * dpi) * lmuy;
@@ -400,7 +395,7 @@ impl Mf61 {
         let ay = alpha_s + shy;
         let ey = ((c.pey1 + c.pey2 * dfz) * (1.0 - c.pey3 * sign(ay)) * c.ley).min(1.0);
         let by = kya / (cy * dy + EPS);
-        let fy0 = sine_formula(by, cy, dy, ey, ay) + svy;
+        let fy0 = magic_formula(by, cy, dy, ey, ay) + svy;
         Pure {
             dfz,
             fz0,
@@ -431,16 +426,16 @@ impl Mf61 {
         // Combined slip: weighting of Fx by alpha (4.E50-4.E57).
         let bxa = (c.rbx1 * (c.rbx2 * kappa).atan().cos() * c.lxal).max(0.0);
         let exa = (c.rex1 + c.rex2 * dfz).min(1.0);
-        let gxa = cosine_formula(bxa, c.rcx1, exa, alpha_s + c.rhx1)
-            / cosine_formula(bxa, c.rcx1, exa, c.rhx1);
+        let gxa = comagic_formula(bxa, c.rcx1, exa, alpha_s + c.rhx1)
+            / comagic_formula(bxa, c.rcx1, exa, c.rhx1);
         let fx = gxa * p.fx0;
 
         // Weighting of Fy by kappa and the kappa-induced side force (4.E58-4.E67).
         let byk = (c.rby1 * (c.rby2 * (alpha_s - c.rby3)).atan().cos() * c.lyka).max(0.0);
         let eyk = (c.rey1 + c.rey2 * dfz).min(1.0);
         let shyk = c.rhy1 + c.rhy2 * dfz;
-        let gyk =
-            cosine_formula(byk, c.rcy1, eyk, kappa + shyk) / cosine_formula(byk, c.rcy1, eyk, shyk);
+        let gyk = comagic_formula(byk, c.rcy1, eyk, kappa + shyk)
+            / comagic_formula(byk, c.rcy1, eyk, shyk);
         let dvyk = p.muy * fz * (c.rvy1 + c.rvy2 * dfz) * (c.rvy4 * alpha_s).atan().cos();
         let svyk = dvyk * (c.rvy5 * (c.rvy6 * kappa).atan()).sin() * c.lvyka;
         let fy = gyk * p.fy0 + svyk;
@@ -467,7 +462,7 @@ impl Mf61 {
             }
             MfVersion::Mf52 => (a * a + kk * kk).sqrt() * sign(a),
         };
-        let trail = dt * cosine_formula(bt, ct, et, equivalent(at)) * cos_a;
+        let trail = dt * comagic_formula(bt, ct, et, equivalent(at)) * cos_a;
         let mzr = dr * (br * equivalent(ar)).atan().cos();
         let s = c.r0 * (c.ssz1 + c.ssz2 * fy / p.fz0) * c.ls;
         let mz = -trail * (fy - svyk) + mzr + s * fx;

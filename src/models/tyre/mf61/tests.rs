@@ -128,7 +128,7 @@ fn tyre(text: &str) -> Mf61 {
 
 /// `text` with `key = value` (replaced, or added to the scaling coefficients).
 fn set(text: &str, key: &str, value: f64) -> String {
-    let line = text
+    let replaced = text
         .lines()
         .map(|l| match l.split_once(" = ") {
             Some((k, _)) if k == key => format!("{k} = {value}"),
@@ -136,15 +136,14 @@ fn set(text: &str, key: &str, value: f64) -> String {
         })
         .collect::<Vec<_>>()
         .join("\n");
-    let line = if line.contains(&format!("\n{key} = ")) {
-        line
+    if replaced.contains(&format!("\n{key} = ")) {
+        replaced
     } else {
-        line.replace(
+        replaced.replace(
             "[SCALING_COEFFICIENTS]\n",
             &format!("[SCALING_COEFFICIENTS]\n{key} = {value}\n"),
         )
-    };
-    line
+    }
 }
 
 fn with(text: &str, key: &str, value: f64) -> Mf61 {
@@ -216,7 +215,7 @@ fn peaks_equal_d() {
         assert!((t.lateral_peak(fz, 0.8) / dy - 1.0).abs() < 1e-14);
         assert!((t.longitudinal_peak(fz, 0.8) / dx - 1.0).abs() < 1e-14);
         let svy = t
-            .iso_forces((-(0.003 + 0.002 * d) as f64).atan(), 0.0, fz, 0.8)
+            .iso_forces((-(0.003 + 0.002 * d)).atan(), 0.0, fz, 0.8)
             .fy;
         let svx = t.iso_forces(0.0, -(0.002 + 0.001 * d), fz, 0.8).fx;
         let (mut best_y, mut best_x) = (0.0f64, 0.0f64);
@@ -479,5 +478,50 @@ fn external_reference_files_read_with_their_closed_forms() {
         let pure = t.iso_forces(0.0, 0.1, 3800.0, 1.0).fx;
         let both = t.iso_forces(0.1, 0.1, 3800.0, 1.0).fx;
         assert!(both.abs() < pure.abs());
+    }
+}
+
+#[test]
+fn paper_files_are_the_paper_tyre_in_pure_slip() {
+    use crate::models::tyre::AnyTyre;
+    use crate::models::vehicle::VehicleParams;
+    let params = VehicleParams::default();
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/tyres");
+    let axles = params.axle_tyres();
+    for (file, paper) in [("paper_front.tir", axles[0]), ("paper_rear.tir", axles[1])] {
+        let AnyTyre::MagicFormula(paper) = paper else {
+            panic!("default tyre")
+        };
+        let mf = Mf61::read(&dir.join(file)).unwrap();
+        let fz0 = paper.stiffness.fz0;
+        assert!((mf.nominal_load() / fz0 - 1.0).abs() < 1e-12);
+        for ratio in [0.5, 1.0, 1.5] {
+            let fz = ratio * fz0;
+            let ky = paper.stiffness.cornering(fz);
+            assert!(
+                (-mf.cornering_stiffness(fz) / ky - 1.0).abs() < 1e-12,
+                "{file}"
+            );
+            let kx = paper.stiffness.longitudinal(fz);
+            assert!(
+                (mf.longitudinal_stiffness(fz) / kx - 1.0).abs() < 1e-12,
+                "{file}"
+            );
+            assert!((mf.lateral_peak(fz, 0.85) / paper.peak_force(fz, 0.85) - 1.0).abs() < 1e-12);
+            // Pure side slip differs only by tan(alpha) against alpha: within 1.5 % of the
+            // peak up to 12 degrees.
+            for i in 1..=24 {
+                let alpha = i as f64 * 0.5 * std::f64::consts::PI / 180.0;
+                let input = TyreInput {
+                    alpha,
+                    kappa: 0.0,
+                    fz,
+                    mu: 0.85,
+                    vx_wheel: 20.0,
+                };
+                let d = mf.forces(&input).fy - paper.forces(&input).fy;
+                assert!(d.abs() < 0.015 * 0.85 * fz, "{file} {alpha}: {d}");
+            }
+        }
     }
 }
