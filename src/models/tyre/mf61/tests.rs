@@ -214,9 +214,7 @@ fn peaks_equal_d() {
         let dx = (1.1 - 0.08 * d) * (1.0 - 0.05 * DPI + 0.1 * DPI * DPI) * 0.8 * fz;
         assert!((t.lateral_peak(fz, 0.8) / dy - 1.0).abs() < 1e-14);
         assert!((t.longitudinal_peak(fz, 0.8) / dx - 1.0).abs() < 1e-14);
-        let svy = t
-            .iso_forces((-(0.003 + 0.002 * d)).atan(), 0.0, fz, 0.8)
-            .fy;
+        let svy = t.iso_forces((-(0.003 + 0.002 * d)).atan(), 0.0, fz, 0.8).fy;
         let svx = t.iso_forces(0.0, -(0.002 + 0.001 * d), fz, 0.8).fx;
         let (mut best_y, mut best_x) = (0.0f64, 0.0f64);
         for i in -40000..=40000 {
