@@ -235,6 +235,11 @@ fn comagic_formula(b: f64, c: f64, e: f64, x: f64) -> f64 {
     (c * (bx - e * (bx - bx.atan())).atan()).cos()
 }
 
+/// `cos(atan(x))`, without the transcendental functions.
+fn cos_atan(x: f64) -> f64 {
+    1.0 / (1.0 + x * x).sqrt()
+}
+
 /// MF 6.1's degressive friction scaling `λ'μ` (eq. 4.E8).
 fn degressive(lambda: f64) -> f64 {
     A_MU * lambda / (1.0 + (A_MU - 1.0) * lambda)
@@ -424,20 +429,24 @@ impl Mf61 {
         let lmuy = c.lmuy * mu;
 
         // Combined slip: weighting of Fx by alpha (4.E50-4.E57).
-        let bxa = (c.rbx1 * (c.rbx2 * kappa).atan().cos() * c.lxal).max(0.0);
+        let bxa = (c.rbx1 * cos_atan(c.rbx2 * kappa) * c.lxal).max(0.0);
         let exa = (c.rex1 + c.rex2 * dfz).min(1.0);
         let gxa = comagic_formula(bxa, c.rcx1, exa, alpha_s + c.rhx1)
             / comagic_formula(bxa, c.rcx1, exa, c.rhx1);
         let fx = gxa * p.fx0;
 
         // Weighting of Fy by kappa and the kappa-induced side force (4.E58-4.E67).
-        let byk = (c.rby1 * (c.rby2 * (alpha_s - c.rby3)).atan().cos() * c.lyka).max(0.0);
+        let byk = (c.rby1 * cos_atan(c.rby2 * (alpha_s - c.rby3)) * c.lyka).max(0.0);
         let eyk = (c.rey1 + c.rey2 * dfz).min(1.0);
         let shyk = c.rhy1 + c.rhy2 * dfz;
         let gyk = comagic_formula(byk, c.rcy1, eyk, kappa + shyk)
             / comagic_formula(byk, c.rcy1, eyk, shyk);
-        let dvyk = p.muy * fz * (c.rvy1 + c.rvy2 * dfz) * (c.rvy4 * alpha_s).atan().cos();
-        let svyk = dvyk * (c.rvy5 * (c.rvy6 * kappa).atan()).sin() * c.lvyka;
+        let dvyk = p.muy * fz * (c.rvy1 + c.rvy2 * dfz) * cos_atan(c.rvy4 * alpha_s);
+        let svyk = if dvyk == 0.0 {
+            0.0
+        } else {
+            dvyk * (c.rvy5 * (c.rvy6 * kappa).atan()).sin() * c.lvyka
+        };
         let fy = gyk * p.fy0 + svyk;
 
         // Aligning moment (4.E31-4.E49, 4.E71-4.E78), camber zero.
@@ -463,7 +472,11 @@ impl Mf61 {
             MfVersion::Mf52 => (a * a + kk * kk).sqrt() * sign(a),
         };
         let trail = dt * comagic_formula(bt, ct, et, equivalent(at)) * cos_a;
-        let mzr = dr * (br * equivalent(ar)).atan().cos();
+        let mzr = if dr == 0.0 {
+            0.0
+        } else {
+            dr * cos_atan(br * equivalent(ar))
+        };
         let s = c.r0 * (c.ssz1 + c.ssz2 * fy / p.fz0) * c.ls;
         let mz = -trail * (fy - svyk) + mzr + s * fx;
         IsoForces {
