@@ -19,6 +19,9 @@
 //! at the force peak plus the residual moment of `Fx` acting on the laterally deflected
 //! contact patch. The choice between the models is [`TyreModel`]; [`AnyTyre`] dispatches
 //! by `match` (no allocation, no trait object).
+//!
+//! A third model reads standard tyre property files: [`tir`] (the `.tir` reader) and
+//! [`mf61`] (the steady-state Magic Formula 6.1 / 5.2 of such a file, `docs/tyre_mf.md`).
 
 pub mod dugoff;
 pub mod magic_formula;
@@ -141,12 +144,19 @@ impl AligningMoment {
 }
 
 /// One tyre of either model, dispatched by `match`.
+///
+/// The MF 6.1 variant holds its ~100 coefficients inline (848 bytes) rather than boxed, so
+/// the enum stays `Copy` and allocation-free; a vehicle builds its tyres once per parameter
+/// change and evaluates them by reference.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AnyTyre {
     /// Magic Formula tyre.
     MagicFormula(MagicFormula),
     /// Dugoff tyre.
     Dugoff(Dugoff),
+    /// Magic Formula 6.1 / 5.2 tyre of a property file ([`mf61`]).
+    Mf61(mf61::Mf61),
 }
 
 impl Tyre for AnyTyre {
@@ -154,6 +164,7 @@ impl Tyre for AnyTyre {
         match self {
             AnyTyre::MagicFormula(t) => t.forces(input),
             AnyTyre::Dugoff(t) => t.forces(input),
+            AnyTyre::Mf61(t) => t.forces(input),
         }
     }
 }
@@ -240,5 +251,9 @@ mod tests {
         assert_eq!(AnyTyre::MagicFormula(mf).forces(&i), mf.forces(&i));
         assert_eq!(AnyTyre::Dugoff(du).forces(&i), du.forces(&i));
         assert_ne!(mf.forces(&i), du.forces(&i));
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("resources/tyres/paper_front.tir");
+        let mf61 = mf61::Mf61::read(&path).unwrap();
+        assert_eq!(AnyTyre::Mf61(mf61).forces(&i), mf61.forces(&i));
     }
 }
