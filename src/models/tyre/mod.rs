@@ -24,6 +24,7 @@
 //! [`mf61`] (the steady-state Magic Formula 6.1 / 5.2 of such a file, `docs/tyre_mf.md`).
 
 pub mod dugoff;
+pub mod files;
 pub mod magic_formula;
 pub mod mf61;
 pub mod tir;
