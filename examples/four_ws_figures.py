@@ -6,8 +6,8 @@ The manoeuvre (the same as ``tests/python/test_four_ws.py``): an FMVSS 126-style
 dwell on the front wheels — 0.7 Hz from 0.5 s, held for 500 ms at its second (negative)
 peak, then the last quarter period — of amplitude 0.06 rad (3.4 deg at the road wheels),
 at 20 m/s on mu = 0.5, speed held by a proportional controller with a feed-forward of the
-straight-line resistances on all four wheels (``vehicle_helpers.SpeedHold``). Co-Simulation
-at 1 ms through ``tests/python/cosim.py`` (the car stepped first, then the controller).
+straight-line resistances on all four wheels (``sbw4ws_sim.vehicle.SpeedHold``). Co-Simulation
+at 1 ms through ``sbw4ws_sim/cosim.py`` (the car stepped first, then the controller).
 
 Figures (docs/figures/):
 
@@ -35,8 +35,8 @@ import csv
 import sys
 import tempfile
 import zipfile
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import matplotlib
 
@@ -46,10 +46,10 @@ import numpy as np  # noqa: E402
 from fmpy import read_model_description  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "tests" / "python"))
-from cosim import CoSim, Trace, open_stage, sine_with_dwell  # noqa: E402
-from fmi_importer import Importer  # noqa: E402
-from vehicle_helpers import WHEELS, Vehicle, speed_hold, unzip_fmu  # noqa: E402
+from sbw4ws_sim.cosim import CoSim, Trace, open_stage, sine_with_dwell  # noqa: E402
+from sbw4ws_sim.importer import Importer  # noqa: E402
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
+from sbw4ws_sim.vehicle import WHEELS, Vehicle, speed_hold, unzip_fmu  # noqa: E402
 
 H = 1e-3
 MODES = {"FrontOnly": 1, "Horiuchi": 2, "HoriuchiGuard": 3}
@@ -198,12 +198,10 @@ def figures(runs: dict[str, Trace], out: Path) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--figures", type=Path, default=REPO / "docs" / "figures")
-    parser.add_argument("--data", type=Path, default=REPO / "docs" / "data")
+    add_output_options(parser, "four_ws_figures")
     parser.add_argument("--no-sweep", action="store_true", help="skip the amplitude sweep")
     args = parser.parse_args(argv)
-    args.figures.mkdir(parents=True, exist_ok=True)
-    args.data.mkdir(parents=True, exist_ok=True)
+    args.figures, args.data = output_folders(args, "four_ws_figures")
     with tempfile.TemporaryDirectory() as tmp:
         vehicle = Vehicle(unzip_fmu(REPO / "dist" / "Vehicle4WS.fmu", Path(tmp) / "Vehicle4WS"))
         target = Path(tmp) / "FourWsController"

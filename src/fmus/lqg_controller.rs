@@ -7,15 +7,9 @@
 use super::MemoryAdapter;
 use super::steer_by_wire::plant_params;
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::ModelDescription;
 use crate::fmi::{Model, StateVisitor};
 use crate::models::lqg::{LqgController, LqgParams, LqgWeights};
-
-#[allow(dead_code)]
-mod md {
-    include!(concat!(env!("OUT_DIR"), "/LqgController.rs"));
-}
-use md::vr;
+use crate::models::steer_by_wire::SbwParams;
 
 /// The LqgController FMU.
 #[derive(Clone)]
@@ -25,11 +19,16 @@ pub struct LqgControllerFmu {
     controller: Option<Box<LqgController>>,
 }
 
+binding!(LqgControllerFmu, "LqgController");
+
 impl LqgControllerFmu {
     fn params(&self) -> LqgParams {
         let v = |vr| self.values.real(vr);
         LqgParams {
-            plant: plant_params(&self.values),
+            plant: SbwParams {
+                eta: v(vr::ETA),
+                ..plant_params(&self.values)
+            },
             ts: v(vr::TS),
             sigma_theta: v(vr::SIGMA_THETA),
             seed: u64::from(self.values.integer(vr::SEED).unsigned_abs()),
@@ -39,7 +38,6 @@ impl LqgControllerFmu {
                 q_track_rate: v(vr::Q_TRACK_RATE),
                 q_integral: v(vr::Q_INTEGRAL),
                 q_feel: v(vr::Q_FEEL),
-                feel_gain: v(vr::FEEL_GAIN),
                 feel_damping: v(vr::FEEL_DAMPING),
                 r_u1: v(vr::R_U1),
                 r_u2: v(vr::R_U2),
@@ -58,21 +56,15 @@ impl LqgControllerFmu {
 }
 
 impl Model for LqgControllerFmu {
-    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
-
-    fn values(&self) -> &ValueStore {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut ValueStore {
-        &mut self.values
-    }
-
     fn new() -> Self {
         Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
             controller: None,
         }
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        self.params().validate()
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
@@ -131,7 +123,14 @@ impl Model for LqgControllerFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fmi::model::Bound;
     use crate::fmus::steer_by_wire::SteerByWireFmu;
+
+    /// The XML's start values are the model's defaults, parameter by parameter.
+    #[test]
+    fn start_values_are_the_model_defaults() {
+        assert_eq!(LqgControllerFmu::new().params(), LqgParams::default());
+    }
 
     /// `plant_params` reads the plant block through SteerByWire's value references, so
     /// LqgController.xml must give those variables the same numbers, names and starts.
