@@ -28,7 +28,15 @@ impl Ode for Car {
     }
 
     fn derivatives(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
-        let e = body::evaluate(&self.params, &self.geometry, &self.tyres, &self.inputs, x);
+        let steer = self.inputs.delta.map(f64::sin_cos);
+        let e = body::evaluate(
+            &self.params,
+            &self.geometry,
+            &self.tyres,
+            &self.inputs,
+            &steer,
+            x,
+        );
         body::derivatives(&self.params, &self.geometry, &e, x, dx);
     }
 }
@@ -60,7 +68,15 @@ fn lane_change(tyres: [AnyTyre; 2], amplitude: f64) -> Vec<[f64; 4]> {
         car.inputs.delta = [steer, steer, 0.0, 0.0];
         rk.step(&mut car, t, h, &mut x).expect("a finite step");
         if i % 10 == 9 {
-            let e = body::evaluate(&car.params, &car.geometry, &car.tyres, &car.inputs, &x);
+            let steer = car.inputs.delta.map(f64::sin_cos);
+            let e = body::evaluate(
+                &car.params,
+                &car.geometry,
+                &car.tyres,
+                &car.inputs,
+                &steer,
+                &x,
+            );
             trace.push([e.ay, x[R], x[VY], x[Y]]);
         }
     }
