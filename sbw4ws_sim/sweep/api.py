@@ -1,0 +1,139 @@
+"""``sbw4ws_sim.sweep.run``: a grid of cases, run where :class:`~.execute.Execution` says,
+with each case's row kept in ``--out`` as it comes back, resumed on a rerun."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Mapping, Sequence
+
+import pyarrow as pa
+
+from .axes import Grid
+from .cases import Case
+from .execute import Execution, Row, execute
+from .progress import Progress
+from .runners import COMPOSITE, RunnerSpec, composite_spec, five_fmu_spec
+from .store import Store, table
+
+DIST = Path(__file__).resolve().parents[2] / "dist"
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """The sweep was interrupted; the cases done so far are in ``--out``."""
+
+    def __init__(self, done: int, total: int, out: Path | None) -> None:
+        super().__init__(f"interrupted after {done} of {total} cases")
+        self.done, self.total, self.out = done, total, out
+
+
+@dataclass
+class SweepResult:
+    """The rows of the grid's cases (in grid order), and which of them this call ran."""
+
+    rows: list[Row]
+    ran: list[str] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)
+    out: Path | None = None
+    runner: str = ""
+
+    def table(self) -> pa.Table:
+        return table(self.rows)
+
+    @property
+    def failed(self) -> list[Row]:
+        return [r for r in self.rows if r["status"] == "failed"]
+
+
+def runner_spec(runner: str, dist: Path) -> RunnerSpec:
+    """``composite`` (SbwVehicle.fmu), ``five`` (the five FMUs and the Python master) or
+    ``auto``: the composite when ``dist`` has it."""
+    if runner == "auto":
+        runner = "composite" if (dist / COMPOSITE).is_file() else "five"
+    if runner == "composite":
+        return composite_spec(dist / COMPOSITE)
+    if runner == "five":
+        return five_fmu_spec(dist)
+    raise ValueError(f"unknown runner {runner!r}; choose composite, five or auto")
+
+
+def cases_of(grid: Grid | Mapping[str, object] | Sequence[Case]) -> list[Case]:
+    if isinstance(grid, Grid):
+        return grid.cases()
+    if isinstance(grid, Mapping):
+        return Grid.of(grid).cases()
+    return list(grid)
+
+
+def run(
+    grid: Grid | Mapping[str, object] | Sequence[Case],
+    out: Path | str | None = None,
+    *,
+    serial: bool = False,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    upload: bool | None = None,
+    runner: str = "auto",
+    dist: Path | str = DIST,
+    timeout: float = 300.0,
+    retries: int = 3,
+    trajectories: bool = False,
+    retry_failed: bool = False,
+    progress: bool = False,
+    on_row: Callable[[Row], None] | None = None,
+) -> SweepResult:
+    """Runs every case of ``grid`` (a :class:`Grid`, a mapping of axes as
+    :meth:`Grid.of` takes, or a list of :class:`Case`) and returns their rows.
+
+    With ``out``, each finished case is journalled there at once and the results are
+    written to ``out/results.parquet`` and ``out/results.csv`` at the end (or when
+    interrupted); cases whose key is already there are not run again (``retry_failed``
+    reruns the failed ones). ``timeout`` bounds each case's wall time [s]."""
+    spec = runner_spec(runner, Path(dist))
+    how = Execution(serial=serial, workers=workers, scheduler=scheduler, upload=upload, retries=retries)
+    keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid)))
+    store = Store(Path(out)) if out is not None else None
+    recorded = store.load() if store is not None else {}
+    if retry_failed:
+        recorded = {k: r for k, r in recorded.items() if r["status"] != "failed"}
+    todo = [(key, case) for key, case in keyed if key not in recorded]
+    order = {key: n for n, (key, _) in enumerate(keyed)}
+    bar = Progress(len(todo), skipped=len(keyed) - len(todo), enabled=progress)
+    ran: list[str] = []
+
+    def manifest(complete: bool) -> dict[str, object]:
+        rows = [recorded[k] for k, _ in keyed if k in recorded]
+        return {"cases": len(keyed), "done": len(rows), "failed": sum(r["status"] == "failed" for r in rows),
+                "complete": complete, "runner": spec.kind, "fmu_guid": spec.guid, "where": how.describe()}
+
+    def finished(row: Row) -> None:
+        trajectory = row.pop("trajectory", None)
+        if store is not None:
+            if trajectory is not None:
+                store.write_trajectory(str(row["key"]), trajectory)  # type: ignore[arg-type]
+            store.append(row)
+        recorded[str(row["key"])] = row
+        ran.append(str(row["key"]))
+        bar.update(row["status"] == "failed")
+        if on_row is not None:
+            on_row(row)
+
+    def save(complete: bool) -> None:
+        if store is None:
+            return
+        rows = sorted(recorded.values(), key=lambda r: (order.get(str(r["key"]), len(order)), str(r["key"])))
+        store.write(rows, manifest(complete))
+
+    if store is not None and todo:
+        store.write(sorted(recorded.values(), key=lambda r: str(r["key"])), manifest(False))
+    try:
+        if todo:
+            execute(todo, spec, timeout, trajectories, finished, how)
+    except KeyboardInterrupt:
+        bar.finish()
+        save(False)
+        raise SweepInterrupted(len(keyed) - len(todo) + len(ran), len(keyed), store.out if store else None) from None
+    bar.finish()
+    save(True)
+    rows = [recorded[key] for key, _ in keyed]
+    return SweepResult(rows, ran, [k for k, _ in keyed if k not in ran], store.out if store else None, spec.kind)

@@ -1,0 +1,102 @@
+"""Where the cases run: in this process (``serial``), on a Dask ``LocalCluster`` of worker
+processes that starts and stops with the sweep, or on a running Dask scheduler reached at an
+address. Each case is one Dask task of :func:`~.worker.run_case`; what comes back is its
+row. A worker process that dies has its cases rerun elsewhere by the scheduler (up to
+``retries`` times: Dask's ``allowed-failures``); a task that still cannot finish becomes a
+``failed`` row, never a missing one.
+
+The FMU reaches the workers either by path (``upload=False``: the same file is visible to
+every worker, as on this machine or on a shared file system) or as bytes, broadcast once to
+every worker (``upload=True``, the default with a scheduler address), which each worker
+writes once into its temporary folder."""
+
+from __future__ import annotations
+
+import logging
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from .cases import Case
+from .runners import RunnerSpec
+from .worker import close_runners, empty_metrics, run_case
+
+Row = dict[str, object]
+
+
+@dataclass(frozen=True)
+class Execution:
+    """``serial``: in this process; otherwise a LocalCluster of ``workers`` processes
+    (default: one per core), or the scheduler at ``scheduler`` (e.g. ``tcp://host:8786``)."""
+
+    serial: bool = False
+    workers: int | None = None
+    scheduler: str | None = None
+    upload: bool | None = None
+    retries: int = 3
+
+    def describe(self) -> str:
+        if self.serial:
+            return "in this process (--serial)"
+        if self.scheduler:
+            return f"on the Dask scheduler at {self.scheduler}"
+        return f"on a local Dask cluster of {self.workers or os.cpu_count()} worker processes"
+
+
+def lost_row(key: str, case: Case, error: BaseException) -> Row:
+    """The row of a case whose task could not finish (its workers died, or it raised)."""
+    return {"key": key, **case.inputs(), "status": "failed", "reason": f"worker error: {type(error).__name__}: {error}",
+            **empty_metrics(), "run_time_s": None, "log": ""}
+
+
+def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, timeout: float, trajectories: bool,
+               on_row: Callable[[Row], None]) -> None:
+    try:
+        for key, case in tasks:
+            on_row(run_case(spec, case, key, timeout, trajectories))
+    finally:
+        close_runners()
+
+
+def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, timeout: float, trajectories: bool,
+             on_row: Callable[[Row], None], how: Execution) -> None:
+    import dask
+    from distributed import Client, LocalCluster, as_completed
+
+    upload = how.upload if how.upload is not None else how.scheduler is not None
+    if upload and spec.kind != "composite":
+        raise ValueError("only SbwVehicle.fmu can be uploaded; the five-FMU runner needs the FMUs on a shared path")
+    with dask.config.set({"distributed.scheduler.allowed-failures": how.retries}):
+        cluster = None
+        if how.scheduler is None:
+            cluster = LocalCluster(n_workers=how.workers or os.cpu_count(), threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.ERROR)
+        try:
+            with Client(cluster if cluster is not None else how.scheduler) as client:
+                payload = client.scatter(Path(spec.path).read_bytes(), broadcast=True) if upload else None
+                futures = {
+                    client.submit(run_case, spec, case, key, timeout, trajectories, payload,
+                                  key=f"sbw4ws-case-{key}", pure=False, retries=how.retries): (key, case)
+                    for key, case in tasks
+                }
+                for future in as_completed(futures):
+                    key, case = futures[future]
+                    try:
+                        row = future.result()
+                    except Exception as error:  # a task that its retries did not save
+                        row = lost_row(key, case, error)
+                    future.release()
+                    on_row(row)
+        finally:
+            if cluster is not None:
+                cluster.close()
+
+
+def execute(tasks: list[tuple[str, Case]], spec: RunnerSpec, timeout: float, trajectories: bool,
+            on_row: Callable[[Row], None], how: Execution) -> None:
+    """Runs every task and calls ``on_row`` with each row as it comes back."""
+    if how.serial:
+        run_serial(tasks, spec, timeout, trajectories, on_row)
+    else:
+        run_dask(tasks, spec, timeout, trajectories, on_row, how)

@@ -1,0 +1,247 @@
+"""Case runners: what a worker holds to simulate case after case. A runner is built once
+per worker (thread) from a picklable :class:`RunnerSpec` and is never sent anywhere itself.
+
+- :class:`CompositeRunner` runs the whole car through ``SbwVehicle.fmu``: the FMU is
+  extracted and instantiated once; each further case starts with ``fmi2Reset`` (FMI 2.0
+  section 2.1.6), then its parameters and road friction, initialization and a fixed-step
+  loop of ``fmi2DoStep``.
+- :class:`FiveFmuRunner` runs the five FMUs wired by ``SbwVehicle.ssd`` through the
+  project's Python master (``sbw4ws_sim.master``), new instances per case.
+
+Both take the same :class:`~.cases.Case` (structured parameter names) and return the
+signals of :data:`~.metrics.RECORD`; an FMU that refuses a call raises :class:`CaseFailed`
+with the FMU's log lines.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import shutil
+import time
+from ctypes import byref, c_void_p
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.logging import addLoggerProxy
+
+from ..ssd import SystemDescription, read_ssd
+from .cases import WHEELS, Case
+from .metrics import RECORD
+
+#: Communication step of the composite and recording interval of both runners [s].
+OUTPUT_STEP = 0.01
+COMPOSITE = "SbwVehicle.fmu"
+
+
+class CaseFailed(RuntimeError):
+    """The FMU refused the case, or the case ran out of time; ``log`` has the FMU's lines."""
+
+    def __init__(self, reason: str, log: list[str]) -> None:
+        super().__init__(reason)
+        self.reason = reason
+        self.log = log
+
+
+@dataclass(frozen=True)
+class RunnerSpec:
+    """How a worker builds its runner: ``kind`` is ``composite`` (``path`` names
+    SbwVehicle.fmu) or ``five`` (``path`` names the folder of the five FMUs). ``sha256``
+    identifies the FMU's bytes, so a worker that received them by upload stores them once."""
+
+    kind: str
+    path: str
+    guid: str
+    sha256: str
+
+
+class CaseRunner(Protocol):
+    guid: str
+
+    def simulate(self, case: Case, deadline: float) -> np.ndarray:
+        """The records of :data:`RECORD` (and ``time``) every :data:`OUTPUT_STEP`; raises
+        :class:`CaseFailed` when the FMU refuses or ``time.monotonic()`` passes ``deadline``."""
+        ...
+
+    def close(self) -> None: ...
+
+
+def file_sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with path.open("rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def composite_spec(fmu: Path) -> RunnerSpec:
+    if not fmu.is_file():
+        raise FileNotFoundError(f"{fmu} is missing: run `make fmus`")
+    return RunnerSpec("composite", str(fmu.resolve()), read_model_description(str(fmu)).guid, file_sha256(fmu))
+
+
+def _system() -> SystemDescription:
+    from ..scenarios import SSD
+
+    return read_ssd(SSD)
+
+
+def five_fmu_spec(dist: Path) -> RunnerSpec:
+    guids, digests = [], []
+    for name, model in sorted(_system().components.items()):
+        path = dist / f"{model}.fmu"
+        if not path.is_file():
+            raise FileNotFoundError(f"{path} is missing: run `make fmus`")
+        guids.append(read_model_description(str(path)).guid)
+        digests.append(file_sha256(path))
+    joined = hashlib.sha256("".join(digests).encode()).hexdigest()
+    return RunnerSpec("five", str(dist.resolve()), "+".join(guids), joined)
+
+
+def _time_left(deadline: float, t: float) -> None:
+    if time.monotonic() > deadline:
+        raise TimeoutError(f"timeout: the case ran out of time at t = {t:.3f} s")
+
+
+class CompositeRunner:
+    """``SbwVehicle.fmu``, one instance reused across cases."""
+
+    def __init__(self, fmu: Path) -> None:
+        self.description = read_model_description(str(fmu))
+        self.guid = self.description.guid
+        self.variables = {v.name: (v.valueReference, v.type) for v in self.description.modelVariables}
+        missing = [n for n in (*RECORD, *(f"mu_{w}" for w in WHEELS)) if n not in self.variables]
+        if missing:
+            raise ValueError(f"{fmu} lacks the variables {', '.join(missing)} of the whole-car contract")
+        self.outputs = [self.variables[n][0] for n in RECORD]
+        self.unzipdir = extract(str(fmu))
+        self.log: list[str] = []
+        self._logger = fmi2CallbackLoggerTYPE(self._log_message)
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = self._logger
+        addLoggerProxy(byref(self._callbacks))
+        self.fmu: FMU2Slave | None = None
+        self._used = False
+
+    def _log_message(self, env: c_void_p, name: bytes, status: int, category: bytes, message: bytes) -> None:
+        self.log.append(f"[{(category or b'').decode()}] {(message or b'').decode('utf-8', 'replace')}")
+
+    def _instance(self) -> FMU2Slave:
+        """The instance, reset if it ran a case before; a new one if the reset is refused."""
+        if self.fmu is not None and self._used:
+            try:
+                self.fmu.reset()
+            except FMICallException:
+                self._free()
+        if self.fmu is None:
+            cs = self.description.coSimulation
+            self.fmu = FMU2Slave(guid=self.guid, unzipDirectory=self.unzipdir,
+                                 modelIdentifier=cs.modelIdentifier, instanceName="sweep")
+            self.fmu.instantiate(callbacks=self._callbacks)
+        self._used = True
+        return self.fmu
+
+    def _set(self, fmu: FMU2Slave, name: str, value: float) -> None:
+        if name not in self.variables:
+            raise CaseFailed(f"SbwVehicle.fmu has no variable {name!r}", [])
+        vr, kind = self.variables[name]
+        if kind == "Real":
+            fmu.setReal([vr], [float(value)])
+        elif kind == "Boolean":
+            fmu.setBoolean([vr], [bool(value)])
+        else:
+            fmu.setInteger([vr], [int(value)])
+
+    def simulate(self, case: Case, deadline: float) -> np.ndarray:
+        self.log.clear()
+        t = 0.0
+        try:
+            fmu = self._instance()
+            fmu.setupExperiment(startTime=0.0)
+            for name, value in case.parameters().items():
+                if name == "fourws.mu" and name not in self.variables:
+                    continue
+                self._set(fmu, name, value)
+            for w in WHEELS:
+                self._set(fmu, f"mu_{w}", case.friction)
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+            steps = int(round(case.stop_time / OUTPUT_STEP))
+            rows = np.empty((steps + 1, len(RECORD) + 1))
+            rows[0, 0], rows[0, 1:] = 0.0, fmu.getReal(self.outputs)
+            for k in range(1, steps + 1):
+                fmu.doStep(currentCommunicationPoint=t, communicationStepSize=OUTPUT_STEP)
+                t = round(k * OUTPUT_STEP, 12)
+                rows[k, 0], rows[k, 1:] = t, fmu.getReal(self.outputs)
+                _time_left(deadline, t)
+            fmu.terminate()
+        except FMICallException as error:
+            raise CaseFailed(f"SbwVehicle.fmu refused the case at t = {t:.6g} s: {error}", list(self.log)) from error
+        except TimeoutError as error:
+            raise CaseFailed(str(error), list(self.log)) from error
+        return _structured(rows)
+
+    def _free(self) -> None:
+        if self.fmu is not None:
+            self.fmu.freeInstance()
+            self.fmu = None
+
+    def close(self) -> None:
+        self._free()
+        shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+
+class FiveFmuRunner:
+    """The five FMUs and the Python master, new instances per case."""
+
+    def __init__(self, dist: Path, guid: str) -> None:
+        self.dist = dist
+        self.guid = guid
+        self.system = _system()
+
+    def simulate(self, case: Case, deadline: float) -> np.ndarray:
+        from ..master import Master, SimulationError
+
+        parameters: dict[str, dict[str, float | int | bool]] = {}
+        for path, value in case.parameters().items():
+            component, name = path.split(".", 1)
+            parameters.setdefault(component, {})[name] = value
+        for w in WHEELS:
+            parameters.setdefault("vehicle", {})[f"mu_{w}"] = case.friction
+        every = int(round(OUTPUT_STEP / 1e-3))
+
+        def check(master: Master) -> None:
+            _time_left(deadline, master.time)
+
+        try:
+            with Master(self.system, self.dist, parameters) as master:
+                data = master.run(case.stop_time, RECORD, every=every, events=check)
+        except (SimulationError, ValueError) as error:
+            reason, *log = str(error).splitlines()
+            raise CaseFailed(reason, log) from error
+        except TimeoutError as error:
+            raise CaseFailed(str(error), []) from error
+        return data
+
+    def close(self) -> None:
+        pass
+
+
+def _structured(rows: np.ndarray) -> np.ndarray:
+    dtype = [("time", float)] + [(name, float) for name in RECORD]
+    return np.rec.fromarrays(rows.T, dtype=dtype).view(np.ndarray)
+
+
+def build(spec: RunnerSpec, local_path: Path | None = None) -> CaseRunner:
+    """The runner of ``spec``; ``local_path`` replaces ``spec.path`` where a worker stored an
+    uploaded FMU."""
+    path = local_path or Path(spec.path)
+    if spec.kind == "composite":
+        return CompositeRunner(path)
+    if spec.kind == "five":
+        return FiveFmuRunner(path, spec.guid)
+    raise ValueError(f"unknown runner {spec.kind!r}")

@@ -1,0 +1,129 @@
+"""The results of a sweep on disk, in ``--out DIR``:
+
+- ``journal.jsonl``: one line per finished case, appended and flushed as each case comes
+  back, so nothing done is lost if the sweep is interrupted or killed (a torn last line is
+  ignored);
+- ``results.parquet`` and ``results.csv``: one row per case, written under temporary names
+  and renamed into place (an atomic replace), at the end of the sweep and when it is
+  interrupted;
+- ``sweep.json``: the manifest: how many cases the grid has, how many are done and failed,
+  and whether the sweep is complete;
+- ``trajectories/<key>.parquet``: the optional decimated records of each case.
+
+A rerun with the same ``DIR`` reads the results and the journal and runs only the cases whose
+key is not there yet."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from pathlib import Path
+from typing import Iterable
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from .axes import NAMED
+from .metrics import METRICS
+
+STRINGS = ("key", "road", "mode", "architecture", "maneuver", "status", "reason", "log")
+INTEGERS = ("seed", "cones_hit", "guard_samples")
+
+
+def columns(rows: Iterable[dict[str, object]]) -> list[str]:
+    """The column order: key, the named inputs, the parameters (sorted), status, reason,
+    the metrics, the run time, the log."""
+    params = sorted({name for row in rows for name in row if "." in name})
+    return ["key", *NAMED, *params, "status", "reason", *METRICS, "run_time_s", "log"]
+
+
+def _type(name: str) -> pa.DataType:
+    if name in STRINGS:
+        return pa.string()
+    return pa.int64() if name in INTEGERS else pa.float64()
+
+
+def table(rows: list[dict[str, object]]) -> pa.Table:
+    names = columns(rows)
+    return pa.table({n: pa.array([row.get(n) for row in rows], type=_type(n)) for n in names})
+
+
+def _atomic(path: Path, write: "callable[[Path], None]") -> None:  # type: ignore[valid-type]
+    partial = path.with_name(f".{path.name}.{os.getpid()}.partial")
+    try:
+        write(partial)
+        with partial.open("rb+") as f:
+            os.fsync(f.fileno())
+        os.replace(partial, path)
+    finally:
+        partial.unlink(missing_ok=True)
+
+
+def _csv_value(value: object) -> str:
+    if value is None:
+        return ""
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+class Store:
+    """The files of one ``--out`` folder."""
+
+    def __init__(self, out: Path) -> None:
+        self.out = out
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+            probe = out / f".write-test-{os.getpid()}"
+            probe.write_text("")
+            probe.unlink()
+        except OSError as error:
+            raise OSError(f"--out {out}: cannot write there ({error.strerror or error})") from None
+        self.journal = out / "journal.jsonl"
+        self.results = out / "results.parquet"
+        self.csv = out / "results.csv"
+        self.manifest = out / "sweep.json"
+
+    def load(self) -> dict[str, dict[str, object]]:
+        """Every row recorded so far, by key (the journal's rows after the results file's)."""
+        rows: dict[str, dict[str, object]] = {}
+        if self.results.is_file():
+            for row in pq.read_table(self.results).to_pylist():
+                rows[str(row["key"])] = row
+        if self.journal.is_file():
+            with self.journal.open() as f:
+                for line in f:
+                    try:
+                        row = json.loads(line)
+                    except json.JSONDecodeError:
+                        continue
+                    rows[row["key"]] = row
+        return rows
+
+    def append(self, row: dict[str, object]) -> None:
+        with self.journal.open("a") as f:
+            f.write(json.dumps(row, allow_nan=False) + "\n")
+            f.flush()
+            os.fsync(f.fileno())
+
+    def write(self, rows: list[dict[str, object]], manifest: dict[str, object]) -> None:
+        """Writes the results files and the manifest atomically, then drops the journal."""
+        data = table(rows)
+        _atomic(self.results, lambda p: pq.write_table(data, p))
+        names = data.column_names
+
+        def write_csv(path: Path) -> None:
+            with path.open("w", newline="") as f:
+                writer = csv.writer(f)
+                writer.writerow(names)
+                writer.writerows([_csv_value(row.get(n)) for n in names] for row in rows)
+
+        _atomic(self.csv, write_csv)
+        _atomic(self.manifest, lambda p: p.write_text(json.dumps(manifest, indent=2) + "\n"))
+        self.journal.unlink(missing_ok=True)
+
+    def write_trajectory(self, key: str, records: dict[str, np.ndarray]) -> None:
+        folder = self.out / "trajectories"
+        folder.mkdir(exist_ok=True)
+        data = pa.table({name: pa.array(values) for name, values in records.items()})
+        _atomic(folder / f"{key}.parquet", lambda p: pq.write_table(data, p))

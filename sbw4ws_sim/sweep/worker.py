@@ -1,0 +1,73 @@
+"""What runs on a worker: :func:`run_case` turns one case into one result row. Each worker
+thread builds its case runner once (extracting the FMU once) and keeps it for every further
+case of the same FMU; an uploaded FMU is written once into the worker's temporary folder.
+An FMU that refuses the case, a non-finite output or a timeout gives a ``failed`` row, never
+an exception; only a fault of the worker itself raises (and Dask retries the case)."""
+
+from __future__ import annotations
+
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .cases import Case
+from .metrics import METRICS, NonFinite, reduce
+from .runners import CaseFailed, CaseRunner, RunnerSpec, build
+
+#: Every ``TRAJECTORY_EVERY``-th record (of 10 ms) goes into an optional trajectory file.
+TRAJECTORY_EVERY = 5
+
+_LOCAL = threading.local()
+
+
+def _runner(spec: RunnerSpec, payload: bytes | None) -> CaseRunner:
+    runners: dict[RunnerSpec, CaseRunner] = getattr(_LOCAL, "runners", None) or {}
+    _LOCAL.runners = runners
+    if spec not in runners:
+        local = None
+        if payload is not None:
+            local = Path(tempfile.gettempdir()) / f"sbw4ws-sweep-{spec.sha256[:16]}" / Path(spec.path).name
+            if not local.is_file():
+                local.parent.mkdir(parents=True, exist_ok=True)
+                partial = local.with_suffix(f".part{threading.get_ident()}")
+                partial.write_bytes(payload)
+                partial.replace(local)
+        runners[spec] = build(spec, local)
+    return runners[spec]
+
+
+def close_runners() -> None:
+    """Frees this thread's runners (the serial sweep calls it when it ends)."""
+    for runner in getattr(_LOCAL, "runners", {}).values():
+        runner.close()
+    _LOCAL.runners = {}
+
+
+def empty_metrics() -> dict[str, float | int | None]:
+    return {name: None for name in METRICS}
+
+
+def run_case(spec: RunnerSpec, case: Case, key: str, timeout: float, trajectory: bool = False,
+             payload: bytes | None = None) -> dict[str, object]:
+    """The row of ``case``: its key and inputs, status, reason, metrics, run time and, for a
+    failure, the FMU's log lines; with ``trajectory`` also the records every 50 ms."""
+    runner = _runner(spec, payload)
+    started = time.monotonic()
+    row: dict[str, object] = {"key": key, **case.inputs()}
+    try:
+        data = runner.simulate(case, started + timeout)
+        status, metrics = reduce(case, data)
+        row.update(status=status, reason="", **metrics, log="")
+    except CaseFailed as failure:
+        row.update(status="failed", reason=failure.reason, **empty_metrics(), log="\n".join(failure.log))
+        data = None
+    except NonFinite as error:
+        row.update(status="failed", reason=str(error), **empty_metrics(), log="")
+        data = None
+    row["run_time_s"] = time.monotonic() - started
+    if trajectory and data is not None:
+        row["trajectory"] = {name: np.ascontiguousarray(data[name][::TRAJECTORY_EVERY]) for name in data.dtype.names}
+    return row
