@@ -51,6 +51,8 @@ def _table(results: list[Result]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    if (argv := sys.argv[1:] if argv is None else argv)[:1] == ["sweep"]:  # sbw4ws-sim sweep: sbw4ws_sim/sweep/cli.py
+        return __import__("sbw4ws_sim.sweep.cli", fromlist=["main"]).main(argv[1:])
     a = _arguments(argv)
     if a.list_roads:
         for r in ROADS.values():

@@ -36,6 +36,9 @@ from .metrics import RECORD
 #: Communication step of the composite and recording interval of both runners [s].
 OUTPUT_STEP = 0.01
 COMPOSITE = "SbwVehicle.fmu"
+#: Parameters a case sets for the five FMUs that the whole-car FMU may derive itself (the
+#: LQG's architecture follows the steering's, modelDescription/SbwVehicle.ties).
+IMPLIED = ("lqg.architecture", "fourws.mu")
 
 
 class CaseFailed(RuntimeError):
@@ -163,7 +166,7 @@ class CompositeRunner:
             fmu = self._instance()
             fmu.setupExperiment(startTime=0.0)
             for name, value in case.parameters().items():
-                if name == "fourws.mu" and name not in self.variables:
+                if name in IMPLIED and name not in self.variables:
                     continue
                 self._set(fmu, name, value)
             for w in WHEELS:

@@ -1,0 +1,116 @@
+"""``sbw4ws-sim sweep``: the command line of :func:`sbw4ws_sim.sweep.run`. Errors in what
+the user gave are one line and exit status 2; an interrupted sweep says how far it got and
+exits with 130, leaving the finished cases in ``--out`` for a rerun to resume."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .api import DIST, SweepInterrupted, run
+from .axes import CHOICES, Grid, GridError, parse_axis, parse_choices, parse_numbers, read_cases
+
+EXAMPLES = """examples:
+  sbw4ws-sim sweep --speeds 40:120:10 --roads all --modes all --out out/limits
+  sbw4ws-sim sweep --speeds 60 --axis vehicle.m=1400,1573,1800 --serial --out out/mass
+  sbw4ws-sim sweep --cases cases.toml --scheduler tcp://host:8786 --out out/cluster
+"""
+
+
+def _arguments(argv: list[str] | None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(
+        prog="sbw4ws-sim sweep", formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EXAMPLES,
+        description="Runs a grid of whole-car cases on Dask (a LocalCluster here, or a scheduler elsewhere) and "
+        "writes one row per case to OUT/results.parquet and OUT/results.csv. Values: a comma list or "
+        "start:stop:step (stop included). A rerun with the same --out runs only the missing cases.")
+    grid = p.add_argument_group("the grid (every combination; defaults: 60 km/h, dry_asphalt, HoriuchiGuard, "
+                                "SteerByWire, DoubleLaneChange)")
+    grid.add_argument("--speeds", metavar="KMH", help="speeds [km/h]")
+    grid.add_argument("--roads", metavar="NAMES", help="Table 4.3 road presets, or all (python -m sbw4ws_sim --list-roads)")
+    grid.add_argument("--mu", metavar="VALUES", help="friction on every wheel, instead of --roads")
+    grid.add_argument("--modes", metavar="NAMES", help=f"4WS modes ({', '.join(CHOICES['mode'])}) or all")
+    grid.add_argument("--architectures", metavar="NAMES", help=f"{', '.join(CHOICES['architecture'])} or all")
+    grid.add_argument("--maneuvers", metavar="NAMES", help=f"{', '.join(CHOICES['maneuver'])} or all")
+    grid.add_argument("--amplitudes", metavar="DEG", help="road-wheel amplitude of open-loop manoeuvres [deg]")
+    grid.add_argument("--seeds", metavar="INTS", help="LQG sensor-noise seeds")
+    grid.add_argument("--duration", metavar="S", type=float,
+                      help="simulated time [s] (default: a lane change runs past the course's end, others 10 s)")
+    grid.add_argument("--axis", action="append", default=[], metavar="COMPONENT.PARAM=VALUES",
+                      help="any parameter by structured name, e.g. vehicle.m=1400,1573,1800 (repeatable)")
+    grid.add_argument("--cases", type=Path, metavar="FILE", help="an explicit case list (CSV or TOML) instead of a grid")
+    run_ = p.add_argument_group("where and how")
+    run_.add_argument("--out", type=Path, required=True, help="folder of the results (resumed when it has some)")
+    run_.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, e.g. tcp://host:8786")
+    run_.add_argument("--workers", type=int, metavar="N", help="worker processes of the local cluster (default: one per core)")
+    run_.add_argument("--serial", action="store_true", help="run in this process (debugging)")
+    run_.add_argument("--shared-fmu", action="store_true",
+                      help="with --scheduler: the workers open the FMU at the same path instead of receiving it")
+    run_.add_argument("--runner", choices=("auto", "composite", "five"), default="auto",
+                      help="composite: dist/SbwVehicle.fmu; five: the five FMUs and the Python master; "
+                      "auto: the composite when it exists (default)")
+    run_.add_argument("--dist", type=Path, default=DIST, help=f"folder of the FMUs (default {DIST})")
+    run_.add_argument("--timeout", type=float, default=300.0, help="wall time per case [s] (default 300)")
+    run_.add_argument("--retries", type=int, default=3, help="reruns of a case whose worker died (default 3)")
+    run_.add_argument("--retry-failed", action="store_true", help="rerun the cases that failed before")
+    run_.add_argument("--trajectories", action="store_true", help="also write OUT/trajectories/KEY.parquet (every 50 ms)")
+    run_.add_argument("--no-figures", action="store_true", help="skip the limit map and the heat maps")
+    return p.parse_args(argv)
+
+
+def grid_of(a: argparse.Namespace) -> Grid:
+    if a.roads and a.mu:
+        raise GridError("give --roads or --mu, not both")
+    grid = Grid()
+    numbers = {"speed_kmh": a.speeds, "mu": a.mu, "amplitude_deg": a.amplitudes, "seed": a.seeds}
+    for name, text in numbers.items():
+        if text is not None:
+            values = parse_numbers(text, name)
+            grid.axes[name] = [int(v) for v in values] if name == "seed" else values
+    choices = {"road": a.roads, "mode": a.modes, "architecture": a.architectures, "maneuver": a.maneuvers}
+    for name, text in choices.items():
+        if text is not None:
+            grid.axes[name] = parse_choices(text, name)
+    if a.duration is not None:
+        grid.axes["duration"] = [a.duration]
+    for text in a.axis:
+        name, values = parse_axis(text)
+        grid.params[name] = values
+    return grid
+
+
+def main(argv: list[str] | None = None) -> int:
+    a = _arguments(argv)
+    try:
+        if a.serial and (a.scheduler or a.workers):
+            raise GridError("--serial runs in this process: it takes no --scheduler or --workers")
+        if a.workers is not None and a.workers < 1:
+            raise GridError(f"--workers {a.workers}: give at least 1")
+        if not a.timeout > 0:
+            raise GridError(f"--timeout {a.timeout}: give a positive number of seconds")
+        cases = read_cases(a.cases) if a.cases else grid_of(a).cases()
+        print(f"{len(cases)} cases -> {a.out}/", file=sys.stderr)
+        result = run(cases, a.out, serial=a.serial, workers=a.workers, scheduler=a.scheduler,
+                     upload=False if a.shared_fmu else None, runner=a.runner, dist=a.dist, timeout=a.timeout,
+                     retries=a.retries, trajectories=a.trajectories, retry_failed=a.retry_failed, progress=True)
+    except SweepInterrupted as stop:
+        print(f"interrupted: {stop.done} of {stop.total} cases done and kept in {stop.out}/; "
+              "rerun the same command to run the rest", file=sys.stderr)
+        return 130
+    except (GridError, ValueError, OSError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    if not a.no_figures:
+        from .figures import write_figures
+
+        for path in write_figures(result.rows, a.out):
+            print(f"figure {path}", file=sys.stderr)
+    statuses = [r["status"] for r in result.rows]
+    print(f"{len(result.ran)} cases run, {len(result.skipped)} already done ({result.runner} runner): "
+          f"{statuses.count('ok')} ok, {statuses.count('not_finished')} not finished, "
+          f"{statuses.count('failed')} failed; results in {a.out}/results.parquet and results.csv")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,133 @@
+"""Figures of a sweep's rows (matplotlib, Agg backend):
+
+- the limit map: for the ISO 3888-1 lane change, the highest speed of the sweep up to which
+  every swept speed passed the course (finished, no cone hit), per road and per 4WS mode;
+- heat maps of the peak sideslip and the peak yaw rate over speed x friction, one panel per
+  4WS mode (where the sweep spans at least two speeds and two friction values).
+
+One set per steering architecture and manoeuvre of the sweep."""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from pathlib import Path
+from typing import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from ..roads import ROADS  # noqa: E402
+from .cases import MODES  # noqa: E402
+
+Row = dict[str, object]
+HEAT = (("peak_sideslip_deg", "peak sideslip [deg]", "sideslip"), ("peak_yaw_rate_degps", "peak yaw rate [deg/s]", "yaw_rate"))
+
+
+def friction(row: Row) -> float:
+    return float(row["mu"]) if row.get("mu") is not None else ROADS[str(row["road"])].mu
+
+
+def road_label(row: Row) -> str:
+    return str(row["road"]) if row.get("road") is not None else f"mu {friction(row):g}"
+
+
+def passed(row: Row) -> bool:
+    return row["status"] == "ok" and row.get("cones_hit") == 0
+
+
+def limit_speed(rows: Sequence[Row]) -> float | None:
+    """The highest speed up to which every swept speed passed; None if the lowest failed."""
+    best = None
+    for row in sorted(rows, key=lambda r: float(r["speed_kmh"])):  # type: ignore[arg-type]
+        if not passed(row):
+            break
+        best = float(row["speed_kmh"])  # type: ignore[arg-type]
+    return best
+
+
+def limits(rows: Sequence[Row]) -> dict[tuple[str, str], float | None]:
+    """(road, mode) -> limit speed, for the lane-change rows of one architecture."""
+    groups: dict[tuple[str, str], list[Row]] = defaultdict(list)
+    for row in rows:
+        groups[(road_label(row), str(row["mode"]))].append(row)
+    return {k: limit_speed(v) for k, v in groups.items()}
+
+
+def _modes(rows: Sequence[Row]) -> list[str]:
+    return [m for m in MODES if any(r["mode"] == m for r in rows)]
+
+
+def limit_map(rows: Sequence[Row], path: Path, title: str) -> None:
+    table = limits(rows)
+    roads = sorted({k[0] for k in table}, key=lambda name: (friction(next(r for r in rows if road_label(r) == name)), name))
+    modes = _modes(rows)
+    lowest = min(float(r["speed_kmh"]) for r in rows)  # type: ignore[arg-type]
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.55 * len(roads) * len(modes) + 2), 6.0), layout="constrained")
+    width = 0.8 / len(modes)
+    x = np.arange(len(roads))
+    for j, mode in enumerate(modes):
+        values = [table.get((road, mode)) for road in roads]
+        heights = [v if v is not None else 0.0 for v in values]
+        bars = ax.bar(x + (j - (len(modes) - 1) / 2) * width, heights, width, label=mode)
+        for bar, v in zip(bars, values):
+            if v is None:
+                ax.text(bar.get_x() + bar.get_width() / 2, 1, f"<{lowest:g}", ha="center", va="bottom", fontsize=7,
+                        rotation=90)
+    ax.set_xticks(x, [f"{r}\n(mu {friction(next(row for row in rows if road_label(row) == r)):.2f})" for r in roads],
+                  rotation=60, ha="right", fontsize=7)
+    ax.set_ylabel("highest speed without a cone [km/h]")
+    ax.set_title(title)
+    ax.grid(axis="y", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def heat_map(rows: Sequence[Row], metric: str, label: str, path: Path, title: str) -> None:
+    speeds = sorted({float(r["speed_kmh"]) for r in rows})  # type: ignore[arg-type]
+    mus = sorted({friction(r) for r in rows})
+    modes = _modes(rows)
+    fig, axes = plt.subplots(1, len(modes), figsize=(4.2 * len(modes) + 1, 4.2), squeeze=False, sharey=True)
+    values = [float(r[metric]) for r in rows if r.get(metric) is not None]  # type: ignore[arg-type]
+    top = max(values) if values else 1.0
+    for ax, mode in zip(axes[0], modes):
+        grid = np.full((len(mus), len(speeds)), np.nan)
+        for r in rows:
+            if r["mode"] == mode and r.get(metric) is not None:
+                i, j = mus.index(friction(r)), speeds.index(float(r["speed_kmh"]))  # type: ignore[arg-type]
+                grid[i, j] = max(float(r[metric]), 0.0 if math.isnan(grid[i, j]) else grid[i, j])  # type: ignore[arg-type]
+        image = ax.imshow(grid, origin="lower", aspect="auto", vmin=0.0, vmax=top, cmap="viridis",
+                          extent=(-0.5, len(speeds) - 0.5, -0.5, len(mus) - 0.5))
+        ax.set_xticks(range(len(speeds)), [f"{s:g}" for s in speeds], fontsize=7)
+        ax.set_yticks(range(len(mus)), [f"{m:.3g}" for m in mus], fontsize=7)
+        ax.set_xlabel("speed [km/h]")
+        ax.set_title(mode)
+    axes[0][0].set_ylabel("friction mu")
+    fig.colorbar(image, ax=axes[0].tolist(), label=label)
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def write_figures(rows: Sequence[Row], out: Path) -> list[Path]:
+    """Every figure the rows allow, into ``out``; returns their paths."""
+    written: list[Path] = []
+    groups: dict[tuple[str, str], list[Row]] = defaultdict(list)
+    for row in rows:
+        groups[(str(row["architecture"]), str(row["maneuver"]))].append(row)
+    for (architecture, maneuver), group in sorted(groups.items()):
+        suffix = f"{maneuver}_{architecture}"
+        if maneuver == "DoubleLaneChange":
+            path = out / f"limit_map_{architecture}.png"
+            limit_map(group, path, f"ISO 3888-1 lane change: limit speed per road ({architecture})")
+            written.append(path)
+        if len({r["speed_kmh"] for r in group}) >= 2 and len({friction(r) for r in group}) >= 2:
+            for metric, label, name in HEAT:
+                path = out / f"heat_{name}_{suffix}.png"
+                heat_map(group, metric, label, path, f"{label}: {maneuver}, {architecture}")
+                written.append(path)
+    return written
