@@ -120,7 +120,12 @@ class CompositeRunner:
         missing = [n for n in (*RECORD, *(f"mu_{w}" for w in WHEELS)) if n not in self.variables]
         if missing:
             raise ValueError(f"{fmu} lacks the variables {', '.join(missing)} of the whole-car contract")
-        self.outputs = [self.variables[n][0] for n in RECORD]
+        self.reals = [k for k, n in enumerate(RECORD) if self.variables[n][1] == "Real"]
+        self.others = [k for k, n in enumerate(RECORD) if self.variables[n][1] != "Real"]
+        self.real_vrs = [self.variables[RECORD[k]][0] for k in self.reals]
+        self.other_vrs = [self.variables[RECORD[k]][0] for k in self.others]
+        if any(self.variables[RECORD[k]][1] != "Boolean" for k in self.others):
+            raise ValueError(f"{fmu}: the recorded outputs must be Real or Boolean")
         self.unzipdir = extract(str(fmu))
         self.log: list[str] = []
         self._logger = fmi2CallbackLoggerTYPE(self._log_message)
@@ -174,19 +179,23 @@ class CompositeRunner:
             fmu.enterInitializationMode()
             fmu.exitInitializationMode()
             steps = int(round(case.stop_time / OUTPUT_STEP))
-            rows = np.empty((steps + 1, len(RECORD) + 1))
-            rows[0, 0], rows[0, 1:] = 0.0, fmu.getReal(self.outputs)
+            rows = np.empty((steps + 1, len(RECORD)))
+            self._record(fmu, rows[0])
             for k in range(1, steps + 1):
                 fmu.doStep(currentCommunicationPoint=t, communicationStepSize=OUTPUT_STEP)
                 t = round(k * OUTPUT_STEP, 12)
-                rows[k, 0], rows[k, 1:] = t, fmu.getReal(self.outputs)
+                self._record(fmu, rows[k])
                 _time_left(deadline, t)
             fmu.terminate()
         except FMICallException as error:
             raise CaseFailed(f"SbwVehicle.fmu refused the case at t = {t:.6g} s: {error}", list(self.log)) from error
         except TimeoutError as error:
             raise CaseFailed(str(error), list(self.log)) from error
-        return _structured(rows)
+        return _structured(np.arange(steps + 1) * OUTPUT_STEP, rows)
+
+    def _record(self, fmu: FMU2Slave, row: np.ndarray) -> None:
+        row[self.reals] = fmu.getReal(self.real_vrs)
+        row[self.others] = fmu.getBoolean(self.other_vrs)
 
     def _free(self) -> None:
         if self.fmu is not None:
@@ -234,9 +243,9 @@ class FiveFmuRunner:
         pass
 
 
-def _structured(rows: np.ndarray) -> np.ndarray:
+def _structured(time: np.ndarray, rows: np.ndarray) -> np.ndarray:
     dtype = [("time", float)] + [(name, float) for name in RECORD]
-    return np.rec.fromarrays(rows.T, dtype=dtype).view(np.ndarray)
+    return np.rec.fromarrays([np.round(time, 12), *rows.T], dtype=dtype).view(np.ndarray)
 
 
 def build(spec: RunnerSpec, local_path: Path | None = None) -> CaseRunner:

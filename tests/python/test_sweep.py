@@ -51,6 +51,13 @@ def test_the_serial_sweep_steers_the_car(serial: sweep.SweepResult) -> None:
     assert yaw[(80.0, "FrontOnly")] != yaw[(80.0, "Horiuchi")]
 
 
+def test_the_five_fmu_runner_agrees_with_the_default(serial: sweep.SweepResult) -> None:
+    five = sweep.run(GRID, serial=True, runner="five")
+    for a, b in zip(five.rows, serial.rows):
+        for name in ("peak_sideslip_deg", "peak_yaw_rate_degps", "peak_ay", "x_end"):
+            assert a[name] == pytest.approx(b[name], rel=1e-9, abs=1e-12), (name, a, b)
+
+
 def test_local_cluster_of_two_workers_is_bit_identical_to_serial(serial: sweep.SweepResult, tmp_path: Path) -> None:
     distributed = sweep.run(GRID, tmp_path, workers=2)
     assert _values(distributed.rows) == _values(serial.rows)
@@ -98,11 +105,13 @@ def test_a_refused_parameter_is_a_failed_row_with_the_fmu_log(tmp_path: Path, ca
 
 
 def test_a_case_past_its_timeout_fails_and_the_rest_complete(tmp_path: Path) -> None:
-    cases = [Case(maneuver="StepSteer", duration=0.2), Case(maneuver="StepSteer", duration=30.0)]
-    result = sweep.run(cases, tmp_path, serial=True, timeout=2.0)
-    short, long = result.rows
+    probe = sweep.run([Case(maneuver="StepSteer", duration=0.5)], serial=True).rows[0]
+    timeout = 5 * float(probe["run_time_s"]) + 0.1  # type: ignore[arg-type]
+    too_long = round(0.5 / float(probe["run_time_s"]) * timeout * 4, 2)  # type: ignore[arg-type]
+    cases = [Case(maneuver="StepSteer", duration=too_long), Case(maneuver="StepSteer", duration=0.5)]
+    long, short = sweep.run(cases, tmp_path, serial=True, timeout=timeout).rows
     assert short["status"] == "ok"
-    assert long["status"] == "failed" and long["reason"].startswith("timeout")
+    assert long["status"] == "failed" and long["reason"].startswith("timeout"), long
 
 
 def test_an_interrupted_sweep_resumes_with_only_the_missing_cases(tmp_path: Path) -> None:
