@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
+import numpy as np
 import pyarrow as pa
 
 from .axes import Grid
@@ -15,6 +16,7 @@ from .execute import Execution, Row, execute
 from .progress import Progress
 from .runners import COMPOSITE, RunnerSpec, composite_spec, five_fmu_spec
 from .store import Store, table
+from .worker import CaseOptions
 
 DIST = Path(__file__).resolve().parents[2] / "dist"
 
@@ -39,6 +41,14 @@ class SweepResult:
 
     def table(self) -> pa.Table:
         return table(self.rows)
+
+    def trajectory(self, row: Row) -> dict[str, np.ndarray]:
+        """The records kept of ``row``'s case (a sweep run with ``trajectories``)."""
+        if "trajectory" in row:
+            return row["trajectory"]  # type: ignore[return-value]
+        if self.out is None:
+            raise ValueError("this sweep kept no trajectories (run it with trajectories=n)")
+        return Store(self.out).read_trajectory(str(row["key"]))
 
     @property
     def failed(self) -> list[Row]:
@@ -77,7 +87,7 @@ def run(
     dist: Path | str = DIST,
     timeout: float = 300.0,
     retries: int = 3,
-    trajectories: bool = False,
+    trajectories: int = 0,
     retry_failed: bool = False,
     progress: bool = False,
     on_row: Callable[[Row], None] | None = None,
@@ -88,7 +98,9 @@ def run(
     With ``out``, each finished case is journalled there at once and the results are
     written to ``out/results.parquet`` and ``out/results.csv`` at the end (or when
     interrupted); cases whose key is already there are not run again (``retry_failed``
-    reruns the failed ones). ``timeout`` bounds each case's wall time [s]."""
+    reruns the failed ones). ``timeout`` bounds each case's wall time [s]. ``trajectories``
+    = n keeps every n-th record (10 ms) of each case in ``out/trajectories/<key>.parquet``
+    (with ``out``) or in the rows' ``trajectory`` entry (without)."""
     spec = runner_spec(runner, Path(dist))
     how = Execution(serial=serial, workers=workers, scheduler=scheduler, upload=upload, retries=retries)
     keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid)))
@@ -107,8 +119,8 @@ def run(
                 "complete": complete, "runner": spec.kind, "fmu_guid": spec.guid, "where": how.describe()}
 
     def finished(row: Row) -> None:
-        trajectory = row.pop("trajectory", None)
         if store is not None:
+            trajectory = row.pop("trajectory", None)
             if trajectory is not None:
                 store.write_trajectory(str(row["key"]), trajectory)  # type: ignore[arg-type]
             store.append(row)
@@ -128,7 +140,7 @@ def run(
         store.write(sorted(recorded.values(), key=lambda r: str(r["key"])), manifest(False))
     try:
         if todo:
-            execute(todo, spec, timeout, trajectories, finished, how)
+            execute(todo, spec, CaseOptions(timeout, int(trajectories)), finished, how)
     except KeyboardInterrupt:
         bar.finish()
         save(False)

@@ -92,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{len(cases)} cases -> {a.out}/", file=sys.stderr)
         result = run(cases, a.out, serial=a.serial, workers=a.workers, scheduler=a.scheduler,
                      upload=False if a.shared_fmu else None, runner=a.runner, dist=a.dist, timeout=a.timeout,
-                     retries=a.retries, trajectories=a.trajectories, retry_failed=a.retry_failed, progress=True)
+                     retries=a.retries, trajectories=5 if a.trajectories else 0, retry_failed=a.retry_failed, progress=True)
     except SweepInterrupted as stop:
         print(f"interrupted: {stop.done} of {stop.total} cases done and kept in {stop.out}/; "
               "rerun the same command to run the rest", file=sys.stderr)

@@ -20,7 +20,7 @@ from typing import Callable
 
 from .cases import Case
 from .runners import RunnerSpec
-from .worker import close_runners, empty_metrics, run_case
+from .worker import CaseOptions, close_runners, empty_metrics, run_case
 
 Row = dict[str, object]
 
@@ -50,16 +50,16 @@ def lost_row(key: str, case: Case, error: BaseException) -> Row:
             **empty_metrics(), "run_time_s": None, "log": ""}
 
 
-def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, timeout: float, trajectories: bool,
+def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
                on_row: Callable[[Row], None]) -> None:
     try:
         for key, case in tasks:
-            on_row(run_case(spec, case, key, timeout, trajectories))
+            on_row(run_case(spec, case, key, options))
     finally:
         close_runners()
 
 
-def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, timeout: float, trajectories: bool,
+def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
              on_row: Callable[[Row], None], how: Execution) -> None:
     import dask
     from distributed import Client, LocalCluster, as_completed
@@ -71,12 +71,12 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, timeout: float, tr
         cluster = None
         if how.scheduler is None:
             cluster = LocalCluster(n_workers=how.workers or os.cpu_count(), threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
+                                   dashboard_address=":0", silence_logs=logging.ERROR)
         try:
             with Client(cluster if cluster is not None else how.scheduler) as client:
                 payload = client.scatter(Path(spec.path).read_bytes(), broadcast=True) if upload else None
                 futures = {
-                    client.submit(run_case, spec, case, key, timeout, trajectories, payload,
+                    client.submit(run_case, spec, case, key, options, payload,
                                   key=f"sbw4ws-case-{key}", pure=False, retries=how.retries): (key, case)
                     for key, case in tasks
                 }
@@ -93,10 +93,10 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, timeout: float, tr
                 cluster.close()
 
 
-def execute(tasks: list[tuple[str, Case]], spec: RunnerSpec, timeout: float, trajectories: bool,
+def execute(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
             on_row: Callable[[Row], None], how: Execution) -> None:
     """Runs every task and calls ``on_row`` with each row as it comes back."""
     if how.serial:
-        run_serial(tasks, spec, timeout, trajectories, on_row)
+        run_serial(tasks, spec, options, on_row)
     else:
-        run_dask(tasks, spec, timeout, trajectories, on_row, how)
+        run_dask(tasks, spec, options, on_row, how)

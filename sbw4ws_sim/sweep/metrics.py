@@ -16,7 +16,7 @@ from .cases import COURSE_LENGTH, COURSE_X0, Case
 RECORD = (
     "vehicle.x", "vehicle.y", "vehicle.vx", "vehicle.beta", "vehicle.yaw_rate", "vehicle.ay",
     "vehicle.T_kingpin_f", "driver.cone_hit", "driver.lateral_error", "driver.T_hum",
-    "sbw.delta_f", "lqg.u1", "lqg.u2",
+    "sbw.theta1", "sbw.theta2", "sbw.delta_f", "sbw.T_m1", "lqg.u1", "lqg.u2",
     "fourws.guard_fl", "fourws.guard_fr", "fourws.guard_rl", "fourws.guard_rr",
 )
 #: Manoeuvres whose driver follows a path (the path error means something).

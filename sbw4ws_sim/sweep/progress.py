@@ -1,5 +1,6 @@
 """The sweep's progress line on stderr: cases done of the total, how many failed, and an
-estimate of the time left (from the mean time per case so far). On a terminal the line is
+estimate of the time left (from the rate since the first case came back, so that a
+cluster's start does not count as the cases' time). On a terminal the line is
 redrawn in place; otherwise a line is printed every tenth of the sweep."""
 
 from __future__ import annotations
@@ -25,12 +26,15 @@ class Progress:
         self.tty = self.stream.isatty()
         self.started = time.monotonic()
         self._next_line = 0.0
+        self._first: float | None = None
 
     def line(self) -> str:
-        elapsed = time.monotonic() - self.started
+        now = time.monotonic()
+        elapsed = now - self.started
         fraction = self.done / self.total if self.total else 1.0
-        left = elapsed / self.done * (self.total - self.done) if self.done else float("nan")
-        eta = _clock(left) if self.done else "?"
+        eta = "?"
+        if self._first is not None and self.done >= 2:
+            eta = _clock((now - self._first) / (self.done - 1) * (self.total - self.done))
         bar = "#" * int(30 * fraction)
         return (f"[{bar:<30}] {self.done}/{self.total} cases, {self.failed} failed, "
                 f"{_clock(elapsed)} elapsed, {eta} left")
@@ -38,6 +42,8 @@ class Progress:
     def update(self, failed: bool) -> None:
         self.done += 1
         self.failed += int(failed)
+        if self._first is None:
+            self._first = time.monotonic()
         if not self.enabled:
             return
         if self.tty:

@@ -122,8 +122,15 @@ class Store:
         _atomic(self.manifest, lambda p: p.write_text(json.dumps(manifest, indent=2) + "\n"))
         self.journal.unlink(missing_ok=True)
 
+    def trajectory_path(self, key: str) -> Path:
+        return self.out / "trajectories" / f"{key}.parquet"
+
     def write_trajectory(self, key: str, records: dict[str, np.ndarray]) -> None:
-        folder = self.out / "trajectories"
-        folder.mkdir(exist_ok=True)
+        path = self.trajectory_path(key)
+        path.parent.mkdir(exist_ok=True)
         data = pa.table({name: pa.array(values) for name, values in records.items()})
-        _atomic(folder / f"{key}.parquet", lambda p: pq.write_table(data, p))
+        _atomic(path, lambda p: pq.write_table(data, p))
+
+    def read_trajectory(self, key: str) -> dict[str, np.ndarray]:
+        data = pq.read_table(self.trajectory_path(key))
+        return {name: data.column(name).to_numpy() for name in data.column_names}

@@ -9,6 +9,7 @@ from __future__ import annotations
 import tempfile
 import threading
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,8 +18,14 @@ from .cases import Case
 from .metrics import METRICS, NonFinite, reduce
 from .runners import CaseFailed, CaseRunner, RunnerSpec, build
 
-#: Every ``TRAJECTORY_EVERY``-th record (of 10 ms) goes into an optional trajectory file.
-TRAJECTORY_EVERY = 5
+@dataclass(frozen=True)
+class CaseOptions:
+    """``timeout``: the wall time of one case [s]; ``trajectory_every``: keep every n-th
+    record (of 10 ms) as the case's trajectory, 0 for none."""
+
+    timeout: float = 300.0
+    trajectory_every: int = 0
+
 
 _LOCAL = threading.local()
 
@@ -50,15 +57,15 @@ def empty_metrics() -> dict[str, float | int | None]:
     return {name: None for name in METRICS}
 
 
-def run_case(spec: RunnerSpec, case: Case, key: str, timeout: float, trajectory: bool = False,
+def run_case(spec: RunnerSpec, case: Case, key: str, options: CaseOptions,
              payload: bytes | None = None) -> dict[str, object]:
     """The row of ``case``: its key and inputs, status, reason, metrics, run time and, for a
-    failure, the FMU's log lines; with ``trajectory`` also the records every 50 ms."""
+    failure, the FMU's log lines; with ``options.trajectory_every`` also the records."""
     runner = _runner(spec, payload)
     started = time.monotonic()
     row: dict[str, object] = {"key": key, **case.inputs()}
     try:
-        data = runner.simulate(case, started + timeout)
+        data = runner.simulate(case, started + options.timeout)
         status, metrics = reduce(case, data)
         row.update(status=status, reason="", **metrics, log="")
     except CaseFailed as failure:
@@ -68,6 +75,7 @@ def run_case(spec: RunnerSpec, case: Case, key: str, timeout: float, trajectory:
         row.update(status="failed", reason=str(error), **empty_metrics(), log="")
         data = None
     row["run_time_s"] = time.monotonic() - started
-    if trajectory and data is not None:
-        row["trajectory"] = {name: np.ascontiguousarray(data[name][::TRAJECTORY_EVERY]) for name in data.dtype.names}
+    if options.trajectory_every and data is not None:
+        every = options.trajectory_every
+        row["trajectory"] = {name: np.ascontiguousarray(data[name][::every]) for name in data.dtype.names}
     return row
