@@ -1,8 +1,9 @@
-"""ISO 3888-1 double lane change on a road of Table 4.3 at increasing speeds, for the three
-steering systems: which stay in the lane. Writes docs/data/lane_change_<road>.csv and prints
-the table.
+"""ISO 3888-1 double lane change on roads of Table 4.3 at increasing speeds, for the three
+steering systems, as a sweep (sbw4ws_sim.sweep, on a local Dask cluster): which stay in the
+lane. Writes docs/data/lane_change_<road>.csv per road and prints the table of
+docs/results.md ("At the limit"). The sweep's own results (resumable) stay in --out.
 
-    .venv/bin/python examples/lane_change_limits.py [--road wet_asphalt] [--speeds 50 60 70 80]
+    .venv/bin/python examples/lane_change_limits.py [--roads wet_asphalt] [--speeds 50:80:10] [--serial]
 """
 
 from __future__ import annotations
@@ -15,39 +16,62 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from sbw4ws_sim.roads import ROADS, road  # noqa: E402
-from sbw4ws_sim.scenarios import MODES, Scenario, run  # noqa: E402
+from sbw4ws_sim import sweep  # noqa: E402
+from sbw4ws_sim.roads import ROADS  # noqa: E402
+from sbw4ws_sim.sweep.cases import MODES  # noqa: E402
+from sbw4ws_sim.sweep.figures import passed  # noqa: E402
+
+Row = dict[str, object]
+COLUMNS = ("speed_kmh", "mode", "status", "cones_hit", "path_error_m", "peak_sideslip_deg", "peak_yaw_rate_degps",
+           "peak_ay")
 
 
-def sweep(road_name: str, speeds: list[float]) -> list[dict[str, float | str]]:
-    """One row per (speed, mode) with the run's summary."""
-    rows: list[dict[str, float | str]] = []
-    for speed in speeds:
-        for mode in MODES:
-            summary = run(Scenario(speed_kmh=speed, road=road_name, mode=mode, duration=9.0)).summary()
-            rows.append({"speed [km/h]": speed, "mode": mode, **summary})
-            print(f"{speed:6.0f} km/h  {mode:<14} cones hit {summary['cones hit']:.0f}  "
-                  f"path error {summary['path error [m]']:.2f} m  peak sideslip {summary['peak sideslip [deg]']:.2f} deg",
-                  flush=True)
-    return rows
+def verdict(row: Row) -> str:
+    if row["status"] != "ok":
+        return str(row["status"]).replace("_", " ")
+    text = "in the lane" if passed(row) else "cone hit"
+    return f"{text} ({float(row['path_error_m']):.2f} m)"  # type: ignore[arg-type]
 
 
-def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--road", choices=ROADS, default="wet_asphalt")
-    p.add_argument("--speeds", type=float, nargs="+", default=[50, 60, 70, 80])
-    p.add_argument("--out", type=Path, default=REPO / "docs" / "data")
-    a = p.parse_args()
-    print(f"ISO 3888-1 lane change on {a.road} (mu {road(a.road).mu:.3f})")
-    rows = sweep(a.road, a.speeds)
-    a.out.mkdir(parents=True, exist_ok=True)
-    path = a.out / f"lane_change_{a.road}.csv"
+def table(rows: list[Row]) -> str:
+    """The markdown table: one line per speed, one column per mode."""
+    by = {(r["speed_kmh"], r["mode"]): r for r in rows}
+    speeds = sorted({float(r["speed_kmh"]) for r in rows})  # type: ignore[arg-type]
+    lines = ["| speed | " + " | ".join(MODES) + " |", "|---|" + "---|" * len(MODES)]
+    for v in speeds:
+        lines.append(f"| {v:g} km/h | " + " | ".join(verdict(by[(v, m)]) for m in MODES) + " |")
+    return "\n".join(lines)
+
+
+def write_csv(path: Path, rows: list[Row]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    print(f"wrote {path}")
+        writer = csv.writer(f)
+        writer.writerow(COLUMNS)
+        for r in sorted(rows, key=lambda r: (r["speed_kmh"], list(MODES).index(str(r["mode"])))):
+            writer.writerow(["" if r[c] is None else f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in COLUMNS])
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--roads", default="wet_asphalt", help="road presets, comma list or all (default wet_asphalt)")
+    p.add_argument("--speeds", default="50:80:10", help="km/h, list or start:stop:step (default 50:80:10)")
+    p.add_argument("--out", type=Path, default=REPO / "out" / "lane_change_limits", help="the sweep's results folder")
+    p.add_argument("--data", type=Path, default=REPO / "docs" / "data", help="folder of the per-road CSV")
+    p.add_argument("--serial", action="store_true", help="run in this process instead of a local cluster")
+    a = p.parse_args(argv)
+    try:
+        result = sweep.run({"speed_kmh": a.speeds, "road": a.roads, "mode": "all"}, a.out, serial=a.serial, progress=True)
+    except ValueError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    for name in dict.fromkeys(str(r["road"]) for r in result.rows):
+        rows = [r for r in result.rows if r["road"] == name]
+        write_csv(a.data / f"lane_change_{name}.csv", rows)
+        print(f"\nISO 3888-1 lane change on {name} (mu {ROADS[name].mu:.3f}), {result.runner} runner:\n{table(rows)}")
+    print(f"\nwrote {a.data}/lane_change_<road>.csv; the sweep's results are in {a.out}/")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -24,10 +24,13 @@ are grouped by topic ("case" 1 = roads, 2 = speeds, 3 = LQG in the summary CSV).
   the same LQR on the raw measurements), sensor noise ``sigma_theta`` = 1e-3 rad on both
   angles.
 
+The runs are one sweep (sbw4ws_sim.sweep, on a local Dask cluster, or ``--serial``), whose
+results and 10 ms trajectories stay in ``--out`` (a rerun with the same ``--out`` reuses them).
 Writes docs/figures/thesis_{roads,speeds,lqg}.png, docs/data/thesis_{roads,speeds,lqg}.csv (time
-series every 50 ms) and docs/data/thesis_summary.csv (one row per run). About 30 s.
+series every 50 ms) and docs/data/thesis_summary.csv (one row per run), and prints the tables
+of docs/results.md section 6.
 
-Usage: ``python examples/thesis_cases.py [--duration 10] [--figures DIR] [--data DIR]``
+Usage: ``python examples/thesis_cases.py [--duration 10] [--figures DIR] [--data DIR] [--serial]``
 """
 
 from __future__ import annotations
@@ -48,35 +51,37 @@ import numpy as np  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from sbw4ws_sim.scenarios import WHEELS, Scenario, run  # noqa: E402
+from sbw4ws_sim import sweep  # noqa: E402
+from sbw4ws_sim.sweep import Case  # noqa: E402
 
 COLUMNS = ["time", "vehicle.x", "vehicle.y", "vehicle.vx", "vehicle.yaw_rate", "vehicle.beta",
            "vehicle.ay", "vehicle.T_kingpin_f", "driver.T_hum", "sbw.theta1", "sbw.theta2",
            "sbw.delta_f", "sbw.T_m1", "lqg.u1", "lqg.u2"]
 
 
-def _mu(mu: float) -> tuple[tuple[str, str, float], ...]:
-    return tuple(("vehicle", f"mu_{w}", mu) for w in WHEELS) + (("fourws", "mu", mu),)
+def _case(speed_kmh: float, mu: float, steer_deg: float, duration: float,
+          kalman: bool = True, sigma: float = 1e-3) -> Case:
+    return Case(maneuver="StepSteer", speed_kmh=speed_kmh, road=None, mu=mu, architecture="SteerByWire",
+                mode="FrontOnly", amplitude_deg=steer_deg, duration=duration,
+                params=(("lqg.use_kalman", float(kalman)), ("lqg.sigma_theta", sigma)))
 
 
-def _scenario(speed_kmh: float, mu: float, steer_deg: float, duration: float,
-              kalman: bool = True, sigma: float = 1e-3) -> Scenario:
-    return Scenario(maneuver="StepSteer", speed_kmh=speed_kmh, architecture="SteerByWire",
-                    mode="FrontOnly", amplitude_deg=steer_deg, duration=duration,
-                    overrides=_mu(mu) + (("lqg", "use_kalman", kalman), ("lqg", "sigma_theta", sigma)))
+def _records(trajectory: dict[str, np.ndarray]) -> np.ndarray:
+    """A sweep case's trajectory as the structured array the plots index by name."""
+    return np.rec.fromarrays([trajectory[n] for n in trajectory], names=list(trajectory)).view(np.ndarray)
 
 
 def _late(d: np.ndarray, name: str) -> float:
     return float(np.mean(d[name][d["time"] >= d["time"][-1] - 1.0]))
 
 
-def _summary(case: str, label: str, s: Scenario, d: np.ndarray) -> dict[str, object]:
+def _summary(case: str, label: str, s: Case, d: np.ndarray) -> dict[str, object]:
     settled = d["time"] >= 3.0
     return {
         "case": case, "run": label, "speed_kmh": s.speed_kmh,
-        "mu": dict((n, v) for c, n, v in s.overrides if c == "vehicle")["mu_fl"],
+        "mu": s.mu,
         "steer_deg": s.amplitude_deg,
-        "use_kalman": dict((n, v) for c, n, v in s.overrides if c == "lqg")["use_kalman"],
+        "use_kalman": bool(dict(s.params)["lqg.use_kalman"]),
         "delta_f_end_deg": math.degrees(_late(d, "sbw.delta_f")),
         "yaw_rate_end_degps": math.degrees(_late(d, "vehicle.yaw_rate")),
         "ay_end": _late(d, "vehicle.ay"),
@@ -154,6 +159,28 @@ def _plot_lqg(path: Path, title: str, runs: list[tuple[str, np.ndarray]]) -> Non
     plt.close(fig)
 
 
+def _markdown(summary: list[dict[str, object]]) -> str:
+    """The tables of docs/results.md section 6 (steady values: means over the last second)."""
+    head = "| -T_kingpin_f [N m] | T_hum [N m] | yaw rate [deg/s] | ay [m/s²] | radius [m] |"
+    keys = ("T_reaction_end", "T_hum_end", "yaw_rate_end_degps", "ay_end", "radius_end_m")
+    formats = (".1f", ".1f", ".3g", ".2f", ".1f")
+    lines: list[str] = []
+    for case, first in (("1", "mu"), ("2", "speed"), ("3", "run")):
+        rows = [r for r in summary if r["case"] == case]
+        if not rows:
+            continue
+        extra = " peak β [deg] |" if case == "1" else " std u1 / u2 after 3 s [V] |" if case == "3" else ""
+        lines += ["", f"| {first} {head}{extra}", "|---" * (6 + bool(extra)) + "|"]
+        for r in rows:
+            cells = [str(r["run"])] + [format(float(r[k]), f) for k, f in zip(keys, formats)]  # type: ignore[arg-type]
+            if case == "1":
+                cells.append(f"{float(r['peak_beta_deg']):.3g}")  # type: ignore[arg-type]
+            if case == "3":
+                cells.append(f"{float(r['u1_std_settled']):.3g} / {float(r['u2_std_settled']):.3g}")  # type: ignore[arg-type]
+            lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                 epilog="Cases: 1 = roads of mu 0.2-0.8 at 20 km/h; 2 = 20/40/60 km/h on "
@@ -165,40 +192,47 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--figures", type=Path, default=REPO / "docs" / "figures", help="folder for the PNG files")
     p.add_argument("--data", type=Path, default=REPO / "docs" / "data", help="folder for the CSV files")
     p.add_argument("--cases", default="123", help="which cases to run, e.g. 13 (default 123)")
+    p.add_argument("--out", type=Path, default=REPO / "out" / "thesis_cases", help="the sweep's results folder")
+    p.add_argument("--serial", action="store_true", help="run in this process instead of a local cluster")
     a = p.parse_args(argv)
     started = time.time()
-    summary: list[dict[str, object]] = []
-
-    def go(case: str, label: str, s: Scenario) -> tuple[str, np.ndarray]:
-        print(f"case {case}: {label}", file=sys.stderr)
-        d = run(s).data
-        bad = [n for n in d.dtype.names if not np.all(np.isfinite(d[n].astype(float)))]
-        if bad:
-            raise SystemExit(f"case {case} {label}: non-finite {bad}")
-        summary.append(_summary(case, label, s, d))
-        return label, d
-
+    groups: dict[str, list[tuple[str, Case]]] = {}
     if "1" in a.cases:
-        runs = [go("1", f"mu {mu:g}", _scenario(20.0, mu, a.case1_steer, a.duration, sigma=a.sigma))
-                for mu in (0.2, 0.4, 0.6, 0.8)]
-        _write_series(a.data / "thesis_roads.csv", runs)
+        groups["1"] = [(f"mu {mu:g}", _case(20.0, mu, a.case1_steer, a.duration, sigma=a.sigma))
+                       for mu in (0.2, 0.4, 0.6, 0.8)]
+    if "2" in a.cases:
+        groups["2"] = [(f"{v:g} km/h", _case(v, 0.8, a.case2_steer, a.duration, sigma=a.sigma))
+                       for v in (20.0, 40.0, 60.0)]
+    if "3" in a.cases:
+        groups["3"] = [(label, _case(40.0, 0.8, a.case2_steer, a.duration, kalman=k, sigma=a.sigma))
+                       for label, k in (("with LQG (Kalman)", True), ("without LQG (raw measurements)", False))]
+    cases = list(dict.fromkeys(c for group in groups.values() for _, c in group))  # 40 km/h with LQG is in 2 and 3
+    result = sweep.run(cases, a.out, serial=a.serial, trajectories=1, progress=True)
+    failed = [r for r in result.rows if r["status"] != "ok"]
+    if failed:
+        raise SystemExit(f"{len(failed)} runs did not complete, e.g. {failed[0]['reason']}")
+    data = {c: _records(result.trajectory(row)) for c, row in zip(cases, result.rows)}
+    summary: list[dict[str, object]] = []
+    runs: dict[str, list[tuple[str, np.ndarray]]] = {}
+    for case, group in groups.items():
+        runs[case] = [(label, data[c]) for label, c in group]
+        summary.extend(_summary(case, label, c, data[c]) for label, c in group)
+
+    if "1" in runs:
+        _write_series(a.data / "thesis_roads.csv", runs["1"])
         _plot_torque_and_loci(a.figures / "thesis_roads.png",
                               f"Roads: {a.case1_steer:g} deg road-wheel step steer at 20 km/h on roads of "
-                              "different friction (SteerByWire + LQG, FrontOnly)", runs)
-    if "2" in a.cases:
-        runs = [go("2", f"{v:g} km/h", _scenario(v, 0.8, a.case2_steer, a.duration, sigma=a.sigma))
-                for v in (20.0, 40.0, 60.0)]
-        _write_series(a.data / "thesis_speeds.csv", runs)
+                              "different friction (SteerByWire + LQG, FrontOnly)", runs["1"])
+    if "2" in runs:
+        _write_series(a.data / "thesis_speeds.csv", runs["2"])
         _plot_torque_and_loci(a.figures / "thesis_speeds.png",
                               f"Speeds: {a.case2_steer:g} deg road-wheel step steer on mu 0.8 at different "
-                              "speeds (SteerByWire + LQG, FrontOnly)", runs)
-    if "3" in a.cases:
-        runs = [go("3", label, _scenario(40.0, 0.8, a.case2_steer, a.duration, kalman=k, sigma=a.sigma))
-                for label, k in (("with LQG (Kalman)", True), ("without LQG (raw measurements)", False))]
-        _write_series(a.data / "thesis_lqg.csv", runs)
+                              "speeds (SteerByWire + LQG, FrontOnly)", runs["2"])
+    if "3" in runs:
+        _write_series(a.data / "thesis_lqg.csv", runs["3"])
         _plot_lqg(a.figures / "thesis_lqg.png",
                   f"LQG: {a.case2_steer:g} deg step steer at 40 km/h on mu 0.8, sensor noise "
-                  f"sigma_theta = {a.sigma:g} rad, with and without the Kalman filter", runs)
+                  f"sigma_theta = {a.sigma:g} rad, with and without the Kalman filter", runs["3"])
 
     if summary:
         path = a.data / "thesis_summary.csv"
@@ -207,11 +241,7 @@ def main(argv: list[str] | None = None) -> int:
             w.writeheader()
             for row in summary:
                 w.writerow({k: (f"{v:.5g}" if isinstance(v, float) else v) for k, v in row.items()})
-        keys = ["case", "run", "delta_f_end_deg", "yaw_rate_end_degps", "ay_end", "radius_end_m",
-                "peak_beta_deg", "T_reaction_end", "T_hum_end", "T_hum_std_settled", "delta_f_std_settled_deg"]
-        print(" | ".join(keys))
-        for row in summary:
-            print(" | ".join(f"{row[k]:.4g}" if isinstance(row[k], float) else str(row[k]) for k in keys))
+        print(_markdown(summary))
     print(f"done in {time.time() - started:.1f} s", file=sys.stderr)
     return 0
 

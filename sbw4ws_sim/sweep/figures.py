@@ -63,26 +63,24 @@ def _modes(rows: Sequence[Row]) -> list[str]:
 
 def limit_map(rows: Sequence[Row], path: Path, title: str) -> None:
     table = limits(rows)
-    roads = sorted({k[0] for k in table}, key=lambda name: (friction(next(r for r in rows if road_label(r) == name)), name))
+    mu_of = {road_label(r): friction(r) for r in rows}
+    roads = sorted(mu_of, key=lambda name: (mu_of[name], name))
     modes = _modes(rows)
     lowest = min(float(r["speed_kmh"]) for r in rows)  # type: ignore[arg-type]
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.55 * len(roads) * len(modes) + 2), 6.0), layout="constrained")
-    width = 0.8 / len(modes)
-    x = np.arange(len(roads))
+    fig, ax = plt.subplots(figsize=(8.0, 0.14 * len(roads) * len(modes) + 1.6), layout="constrained")
+    height = 0.8 / len(modes)
+    y = np.arange(len(roads))
     for j, mode in enumerate(modes):
         values = [table.get((road, mode)) for road in roads]
-        heights = [v if v is not None else 0.0 for v in values]
-        bars = ax.bar(x + (j - (len(modes) - 1) / 2) * width, heights, width, label=mode)
+        bars = ax.barh(y + (j - (len(modes) - 1) / 2) * height, [v or 0.0 for v in values], height, label=mode)
         for bar, v in zip(bars, values):
             if v is None:
-                ax.text(bar.get_x() + bar.get_width() / 2, 1, f"<{lowest:g}", ha="center", va="bottom", fontsize=7,
-                        rotation=90)
-    ax.set_xticks(x, [f"{r}\n(mu {friction(next(row for row in rows if road_label(row) == r)):.2f})" for r in roads],
-                  rotation=60, ha="right", fontsize=7)
-    ax.set_ylabel("highest speed without a cone [km/h]")
-    ax.set_title(title)
-    ax.grid(axis="y", alpha=0.3)
-    ax.legend(fontsize=8)
+                ax.text(0.5, bar.get_y() + bar.get_height() / 2, f"below {lowest:g}", va="center", fontsize=6)
+    ax.set_yticks(y, [f"{r} (mu {mu_of[r]:.3g})" for r in roads], fontsize=7)
+    ax.set_xlabel("highest speed through the course without a cone [km/h]")
+    ax.set_title(title, fontsize=10)
+    ax.grid(axis="x", alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
