@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -26,6 +28,7 @@ from sbw4ws_sim.sweep import Case, Grid, GridError, read_cases  # noqa: E402
 from sbw4ws_sim.sweep.axes import parse_choices, parse_numbers  # noqa: E402
 from sbw4ws_sim.sweep.cli import main as sweep_main  # noqa: E402
 from sbw4ws_sim.sweep.figures import limit_speed  # noqa: E402
+from sbw4ws_sim.sweep.runners import file_sha256  # noqa: E402
 
 #: A grid of 6 short step steers: 2 speeds x 3 modes.
 GRID = {"speed_kmh": [50, 80], "mode": "all", "maneuver": "StepSteer", "amplitude_deg": [2.0],
@@ -66,6 +69,25 @@ def test_local_cluster_of_two_workers_is_bit_identical_to_serial(serial: sweep.S
     assert _values(from_file) == _values(serial.rows)
     manifest = json.loads((tmp_path / "sweep.json").read_text())
     assert manifest["complete"] and manifest["cases"] == 6 and manifest["done"] == 6
+
+
+def test_a_scheduler_address_with_the_fmu_uploaded_gives_the_same_rows(serial: sweep.SweepResult,
+                                                                       tmp_path: Path) -> None:
+    """--scheduler ADDRESS: a scheduler and a worker process started apart from the sweep
+    (here a LocalCluster on the loopback); the FMU reaches the worker as bytes, not by path."""
+    from distributed import LocalCluster
+
+    fmu = REPO_ROOT / "dist" / "SbwVehicle.fmu"
+    if serial.runner != "composite":
+        pytest.fail(f"{fmu} is missing: run `make fmus`", pytrace=False)
+    received = Path(tempfile.gettempdir()) / f"sbw4ws-sweep-{file_sha256(fmu)[:16]}" / fmu.name
+    shutil.rmtree(received.parent, ignore_errors=True)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=":0") as cluster:
+        remote = sweep.run(GRID, tmp_path, scheduler=cluster.scheduler_address)
+    assert _values(remote.rows) == _values(serial.rows)
+    assert received.read_bytes() == fmu.read_bytes()
+    assert json.loads((tmp_path / "sweep.json").read_text())["where"].startswith("on the Dask scheduler at tcp://127.0.0.1")
 
 
 def _worker_processes() -> list[psutil.Process]:
