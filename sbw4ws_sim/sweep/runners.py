@@ -26,7 +26,8 @@ from typing import Protocol
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.fmi2 import (FMU2Slave, fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real,
+                       fmi2ValueReference)
 from fmpy.logging import addLoggerProxy
 
 from ..ssd import SystemDescription, read_ssd
@@ -122,8 +123,15 @@ class CompositeRunner:
             raise ValueError(f"{fmu} lacks the variables {', '.join(missing)} of the whole-car contract")
         self.reals = [k for k, n in enumerate(RECORD) if self.variables[n][1] == "Real"]
         self.others = [k for k, n in enumerate(RECORD) if self.variables[n][1] != "Real"]
-        self.real_vrs = [self.variables[RECORD[k]][0] for k in self.reals]
-        self.other_vrs = [self.variables[RECORD[k]][0] for k in self.others]
+        real_vrs = [self.variables[RECORD[k]][0] for k in self.reals]
+        other_vrs = [self.variables[RECORD[k]][0] for k in self.others]
+        # One pair of ctypes buffers for every step: no arrays built per call.
+        self._real_vrs = (fmi2ValueReference * len(real_vrs))(*real_vrs)
+        self._other_vrs = (fmi2ValueReference * len(other_vrs))(*other_vrs)
+        self._real_values = (fmi2Real * len(real_vrs))()
+        self._other_values = (fmi2Boolean * len(other_vrs))()
+        self._real_view = np.ctypeslib.as_array(self._real_values)
+        self._other_view = np.ctypeslib.as_array(self._other_values)
         if any(self.variables[RECORD[k]][1] != "Boolean" for k in self.others):
             raise ValueError(f"{fmu}: the recorded outputs must be Real or Boolean")
         self.unzipdir = extract(str(fmu))
@@ -194,8 +202,10 @@ class CompositeRunner:
         return _structured(np.arange(steps + 1) * OUTPUT_STEP, rows)
 
     def _record(self, fmu: FMU2Slave, row: np.ndarray) -> None:
-        row[self.reals] = fmu.getReal(self.real_vrs)
-        row[self.others] = fmu.getBoolean(self.other_vrs)
+        fmu.fmi2GetReal(fmu.component, self._real_vrs, len(self._real_vrs), self._real_values)
+        fmu.fmi2GetBoolean(fmu.component, self._other_vrs, len(self._other_vrs), self._other_values)
+        row[self.reals] = self._real_view
+        row[self.others] = self._other_view
 
     def _free(self) -> None:
         if self.fmu is not None:
