@@ -97,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"interrupted: {stop.done} of {stop.total} cases done and kept in {stop.out}/; "
               "rerun the same command to run the rest", file=sys.stderr)
         return 130
-    except (GridError, ValueError, OSError) as error:
+    except (GridError, ValueError, OSError, RuntimeError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
     if not a.no_figures:

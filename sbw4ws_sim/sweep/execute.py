@@ -46,8 +46,28 @@ class Execution:
 
 def lost_row(key: str, case: Case, error: BaseException) -> Row:
     """The row of a case whose task could not finish (its workers died, or it raised)."""
-    return {"key": key, **case.inputs(), "status": "failed", "reason": f"worker error: {type(error).__name__}: {error}",
+    return {"key": key, **case.inputs(), "status": "failed", "reason": f"worker error: {type(error).__name__}: {str(error).splitlines()[0] if str(error) else ''}",
             **empty_metrics(), "run_time_s": None, "log": ""}
+
+
+def _importable() -> str:
+    import sbw4ws_sim.sweep.worker  # noqa: F401
+
+    return "ok"
+
+
+def check_environment(client: "Client", address: str) -> None:  # type: ignore[name-defined]  # noqa: F821
+    """The scheduler and every worker can import this package (the scheduler unpickles the
+    tasks, the workers run them): a clear error now rather than a failed row per case."""
+    problems = []
+    for where, call in (("the scheduler", client.run_on_scheduler), ("the workers", client.run)):
+        try:
+            call(_importable)
+        except Exception as error:  # whatever the remote side raised
+            problems.append(f"{where}: {type(error).__name__}: {error}")
+    if problems:
+        raise RuntimeError(f"the Dask cluster at {address} cannot import sbw4ws_sim ({'; '.join(problems)}); "
+                           "install this package and requirements.txt on the scheduler and every worker")
 
 
 def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
@@ -74,6 +94,8 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptio
                                    dashboard_address=":0", silence_logs=logging.ERROR)
         try:
             with Client(cluster if cluster is not None else how.scheduler) as client:
+                if cluster is None:
+                    check_environment(client, how.scheduler)  # type: ignore[arg-type]
                 payload = client.scatter(Path(spec.path).read_bytes(), broadcast=True) if upload else None
                 futures = {
                     client.submit(run_case, spec, case, key, options, payload,

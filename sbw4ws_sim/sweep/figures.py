@@ -67,7 +67,7 @@ def limit_map(rows: Sequence[Row], path: Path, title: str) -> None:
     roads = sorted(mu_of, key=lambda name: (mu_of[name], name))
     modes = _modes(rows)
     lowest = min(float(r["speed_kmh"]) for r in rows)  # type: ignore[arg-type]
-    fig, ax = plt.subplots(figsize=(8.0, 0.14 * len(roads) * len(modes) + 1.6), layout="constrained")
+    fig, ax = plt.subplots(figsize=(8.0, max(3.0, 0.14 * len(roads) * len(modes) + 1.6)), layout="constrained")
     height = 0.8 / len(modes)
     y = np.arange(len(roads))
     for j, mode in enumerate(modes):
