@@ -3,9 +3,9 @@ with each case's row kept in ``--out`` as it comes back, resumed on a rerun."""
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pyarrow as pa

@@ -9,9 +9,9 @@ import difflib
 import itertools
 import math
 import tomllib
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from pathlib import Path
-from typing import Iterable, Mapping, Sequence
 
 from ..roads import ROADS
 from .cases import ARCHITECTURES, MANEUVERS, MODES, Case
@@ -97,7 +97,7 @@ class Grid:
     params: dict[str, list[float]] = field(default_factory=dict)
 
     @classmethod
-    def of(cls, spec: Mapping[str, object]) -> "Grid":
+    def of(cls, spec: Mapping[str, object]) -> Grid:
         """A grid from a mapping such as ``{"speed_kmh": "40:80:10", "mode": "all",
         "vehicle.m": [1400, 1800]}``: strings are parsed as on the command line."""
         grid = cls()

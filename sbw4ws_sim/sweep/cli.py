@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 from .api import DIST, SweepInterrupted, run
-from .axes import CHOICES, Grid, GridError, parse_axis, parse_choices, parse_numbers, read_cases
+from .axes import CHOICES, Grid, GridError, parse_axis, read_cases
 
 EXAMPLES = """examples:
   sbw4ws-sim sweep --speeds 40:120:10 --roads all --modes all --out out/limits
@@ -61,22 +61,13 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
 def grid_of(a: argparse.Namespace) -> Grid:
     if a.roads and a.mu:
         raise GridError("give --roads or --mu, not both")
-    grid = Grid()
-    numbers = {"speed_kmh": a.speeds, "mu": a.mu, "amplitude_deg": a.amplitudes, "seed": a.seeds}
-    for name, text in numbers.items():
-        if text is not None:
-            values = parse_numbers(text, name)
-            grid.axes[name] = [int(v) for v in values] if name == "seed" else values
-    choices = {"road": a.roads, "mode": a.modes, "architecture": a.architectures, "maneuver": a.maneuvers}
-    for name, text in choices.items():
-        if text is not None:
-            grid.axes[name] = parse_choices(text, name)
-    if a.duration is not None:
-        grid.axes["duration"] = [a.duration]
+    given = {"speed_kmh": a.speeds, "road": a.roads, "mu": a.mu, "mode": a.modes, "architecture": a.architectures,
+             "maneuver": a.maneuvers, "amplitude_deg": a.amplitudes, "seed": a.seeds, "duration": a.duration}
+    spec: dict[str, object] = {name: value for name, value in given.items() if value is not None}
     for text in a.axis:
         name, values = parse_axis(text)
-        grid.params[name] = values
-    return grid
+        spec[name] = values
+    return Grid.of(spec)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -14,9 +14,9 @@ from __future__ import annotations
 
 import logging
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 from .cases import Case
 from .runners import RunnerSpec
@@ -56,7 +56,7 @@ def _importable() -> str:
     return "ok"
 
 
-def check_environment(client: "Client", address: str) -> None:  # type: ignore[name-defined]  # noqa: F821
+def check_environment(client: Client, address: str) -> None:  # type: ignore[name-defined]  # noqa: F821
     """The scheduler and every worker can import this package (the scheduler unpickles the
     tasks, the workers run them): a clear error now rather than a failed row per case."""
     problems = []

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
+from typing import Any
 
 import matplotlib
 
@@ -23,7 +24,7 @@ import numpy as np  # noqa: E402
 from ..roads import ROADS  # noqa: E402
 from .cases import MODES  # noqa: E402
 
-Row = dict[str, object]
+Row = dict[str, Any]
 HEAT = (("peak_sideslip_deg", "peak sideslip [deg]", "sideslip"), ("peak_yaw_rate_degps", "peak yaw rate [deg/s]", "yaw_rate"))
 
 
@@ -42,10 +43,10 @@ def passed(row: Row) -> bool:
 def limit_speed(rows: Sequence[Row]) -> float | None:
     """The highest speed up to which every swept speed passed; None if the lowest failed."""
     best = None
-    for row in sorted(rows, key=lambda r: float(r["speed_kmh"])):  # type: ignore[arg-type]
+    for row in sorted(rows, key=lambda r: float(r["speed_kmh"])):
         if not passed(row):
             break
-        best = float(row["speed_kmh"])  # type: ignore[arg-type]
+        best = float(row["speed_kmh"])
     return best
 
 
@@ -66,7 +67,7 @@ def limit_map(rows: Sequence[Row], path: Path, title: str) -> None:
     mu_of = {road_label(r): friction(r) for r in rows}
     roads = sorted(mu_of, key=lambda name: (mu_of[name], name))
     modes = _modes(rows)
-    lowest = min(float(r["speed_kmh"]) for r in rows)  # type: ignore[arg-type]
+    lowest = min(float(r["speed_kmh"]) for r in rows)
     fig, ax = plt.subplots(figsize=(8.0, max(3.0, 0.14 * len(roads) * len(modes) + 1.6)), layout="constrained")
     height = 0.8 / len(modes)
     y = np.arange(len(roads))
@@ -86,18 +87,18 @@ def limit_map(rows: Sequence[Row], path: Path, title: str) -> None:
 
 
 def heat_map(rows: Sequence[Row], metric: str, label: str, path: Path, title: str) -> None:
-    speeds = sorted({float(r["speed_kmh"]) for r in rows})  # type: ignore[arg-type]
+    speeds = sorted({float(r["speed_kmh"]) for r in rows})
     mus = sorted({friction(r) for r in rows})
     modes = _modes(rows)
     fig, axes = plt.subplots(1, len(modes), figsize=(4.2 * len(modes) + 1, 4.2), squeeze=False, sharey=True)
-    values = [float(r[metric]) for r in rows if r.get(metric) is not None]  # type: ignore[arg-type]
+    values = [float(r[metric]) for r in rows if r.get(metric) is not None]
     top = max(values) if values else 1.0
     for ax, mode in zip(axes[0], modes):
         grid = np.full((len(mus), len(speeds)), np.nan)
         for r in rows:
             if r["mode"] == mode and r.get(metric) is not None:
-                i, j = mus.index(friction(r)), speeds.index(float(r["speed_kmh"]))  # type: ignore[arg-type]
-                grid[i, j] = max(float(r[metric]), 0.0 if math.isnan(grid[i, j]) else grid[i, j])  # type: ignore[arg-type]
+                i, j = mus.index(friction(r)), speeds.index(float(r["speed_kmh"]))
+                grid[i, j] = max(float(r[metric]), 0.0 if math.isnan(grid[i, j]) else grid[i, j])
         image = ax.imshow(grid, origin="lower", aspect="auto", vmin=0.0, vmax=top, cmap="viridis",
                           extent=(-0.5, len(speeds) - 0.5, -0.5, len(mus) - 0.5))
         ax.set_xticks(range(len(speeds)), [f"{s:g}" for s in speeds], fontsize=7)

@@ -59,7 +59,7 @@ def course_end(case: Case) -> float:
 def reduce(case: Case, data: np.ndarray) -> tuple[str, dict[str, float | int | None]]:
     """The status (``ok``, or ``not_finished`` for a lane change that stopped before the
     course's end) and the metrics of a run's records."""
-    for name in data.dtype.names:
+    for name in data.dtype.names or ():
         bad = ~np.isfinite(data[name])
         if np.any(bad):
             raise NonFinite(f"{name} is not finite at t = {data['time'][bad][0]:.6g} s")

@@ -26,8 +26,7 @@ from typing import Protocol
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (FMU2Slave, fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real,
-                       fmi2ValueReference)
+from fmpy.fmi2 import FMU2Slave, fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2ValueReference
 from fmpy.logging import addLoggerProxy
 
 from ..ssd import SystemDescription, read_ssd
@@ -96,7 +95,7 @@ def _system() -> SystemDescription:
 
 def five_fmu_spec(dist: Path) -> RunnerSpec:
     guids, digests = [], []
-    for name, model in sorted(_system().components.items()):
+    for _, model in sorted(_system().components.items()):
         path = dist / f"{model}.fmu"
         if not path.is_file():
             raise FileNotFoundError(f"{path} is missing: run `make fmus`")

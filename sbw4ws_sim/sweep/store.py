@@ -18,8 +18,8 @@ from __future__ import annotations
 import csv
 import json
 import os
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 import pyarrow as pa
@@ -50,7 +50,7 @@ def table(rows: list[dict[str, object]]) -> pa.Table:
     return pa.table({n: pa.array([row.get(n) for row in rows], type=_type(n)) for n in names})
 
 
-def _atomic(path: Path, write: "callable[[Path], None]") -> None:  # type: ignore[valid-type]
+def _atomic(path: Path, write: Callable[[Path], object]) -> None:
     partial = path.with_name(f".{path.name}.{os.getpid()}.partial")
     try:
         write(partial)

@@ -18,6 +18,7 @@ from .cases import Case
 from .metrics import METRICS, NonFinite, reduce
 from .runners import CaseFailed, CaseRunner, RunnerSpec, build
 
+
 @dataclass(frozen=True)
 class CaseOptions:
     """``timeout``: the wall time of one case [s]; ``trajectory_every``: keep every n-th
@@ -77,5 +78,5 @@ def run_case(spec: RunnerSpec, case: Case, key: str, options: CaseOptions,
     row["run_time_s"] = time.monotonic() - started
     if options.trajectory_every and data is not None:
         every = options.trajectory_every
-        row["trajectory"] = {name: np.ascontiguousarray(data[name][::every]) for name in data.dtype.names}
+        row["trajectory"] = {name: np.ascontiguousarray(data[name][::every]) for name in data.dtype.names or ()}
     return row
