@@ -30,8 +30,8 @@ sys.path.insert(0, str(REPO))
 
 from sbw4ws_sim import sweep  # noqa: E402
 
-GRID = {"maneuver": "SineWithDwell", "speed_kmh": [72.0, 90.0], "mu": [0.5], "mode": "all", "duration": [6.0],
-        "driver.amplitude": [0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.10]}
+AMPLITUDES = (0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.10)
+GRID = {"maneuver": "SineWithDwell", "mu": [0.5], "mode": "all", "duration": [6.0]}
 PEAKS = (("peak_sideslip_deg", "sideslip"), ("peak_yaw_rate_degps", "yaw rate"), ("peak_ay", "ay"))
 COLUMNS = ("speed_kmh", "driver.amplitude", "mode", "status", "peak_sideslip_deg", "peak_yaw_rate_degps", "peak_ay",
            "yaw_ratio_1s", "yaw_ratio_1_75s", "guard_samples")
@@ -90,9 +90,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", type=Path, default=REPO / "out" / "guard_sweep", help="the sweep's results folder")
     p.add_argument("--data", type=Path, default=REPO / "docs" / "data")
     p.add_argument("--figures", type=Path, default=REPO / "docs" / "figures")
+    p.add_argument("--speeds", default="72,90", help="km/h (default 72,90)")
+    p.add_argument("--amplitudes", default=",".join(f"{x:g}" for x in AMPLITUDES),
+                   help="road-wheel amplitudes [rad] (default 0.03-0.10)")
     p.add_argument("--serial", action="store_true", help="run in this process instead of a local cluster")
     a = p.parse_args(argv)
-    result = sweep.run(GRID, a.out, serial=a.serial, progress=True)
+    try:
+        grid = {**GRID, "speed_kmh": a.speeds, "driver.amplitude": a.amplitudes}
+        result = sweep.run(grid, a.out, serial=a.serial, progress=True)
+    except ValueError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     if result.failed:
         raise SystemExit(f"{len(result.failed)} cases failed, e.g. {result.failed[0]['reason']}")
     a.data.mkdir(parents=True, exist_ok=True)
