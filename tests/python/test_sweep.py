@@ -123,6 +123,17 @@ def test_a_refused_parameter_is_a_failed_row_with_the_fmu_log(tmp_path: Path, ca
     assert "1 failed" in capsys.readouterr().out
     csv_text = (tmp_path / "results.csv").read_text()
     assert "m = -5 refused" in csv_text
+    again = sweep.run([Case(maneuver="StepSteer", duration=0.3, params=(("vehicle.m", m),)) for m in (-5, 1573)],
+                      tmp_path, serial=True, retry_failed=True)
+    assert [r["vehicle.m"] for r in again.rows if r["key"] in again.ran] == [-5.0]
+
+
+def test_trajectories_are_kept_every_50_ms(tmp_path: Path) -> None:
+    result = sweep.run([Case(maneuver="StepSteer", duration=0.5)], tmp_path, serial=True, trajectories=5)
+    records = result.trajectory(result.rows[0])
+    assert list(records["time"]) == pytest.approx([0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5])
+    assert (tmp_path / "trajectories" / f"{result.rows[0]['key']}.parquet").is_file()
+    assert set(records) >= {"vehicle.beta", "vehicle.yaw_rate", "driver.cone_hit"}
 
 
 def test_a_case_past_its_timeout_fails_and_the_rest_complete(tmp_path: Path) -> None:
