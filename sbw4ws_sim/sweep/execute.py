@@ -91,7 +91,8 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptio
         cluster = None
         if how.scheduler is None:
             cluster = LocalCluster(n_workers=how.workers or os.cpu_count(), threads_per_worker=1, processes=True,
-                                   dashboard_address=":0", silence_logs=logging.ERROR)
+                                   dashboard_address=":0", silence_logs=logging.ERROR,
+                                   preload=["sbw4ws_sim.sweep.quiet_worker"])
         try:
             with Client(cluster if cluster is not None else how.scheduler) as client:
                 if cluster is None:

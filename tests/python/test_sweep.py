@@ -147,29 +147,33 @@ def test_a_case_past_its_timeout_fails_and_the_rest_complete(tmp_path: Path) -> 
 
 
 def test_an_interrupted_sweep_resumes_with_only_the_missing_cases(tmp_path: Path) -> None:
-    command = [sys.executable, "-m", "sbw4ws_sim", "sweep", "--serial", "--maneuvers", "StepSteer", "--duration", "0.6",
-               "--speeds", "40:90:10", "--out", str(tmp_path), "--no-figures"]
+    """Ctrl-C in a terminal: SIGINT to the whole process group, the sweep and its local
+    cluster's worker processes alike."""
+    speeds = range(40, 135, 5)
+    command = [sys.executable, "-m", "sbw4ws_sim", "sweep", "--workers", "2", "--maneuvers", "StepSteer", "--duration",
+               "5", "--speeds", "40:130:5", "--out", str(tmp_path), "--no-figures"]
     env = {**os.environ, "PYTHONPATH": str(REPO_ROOT)}
-    process = subprocess.Popen(command, cwd=REPO_ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(command, cwd=REPO_ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               start_new_session=True)
     journal = tmp_path / "journal.jsonl"
     deadline = time.monotonic() + 120
     while not (journal.is_file() and len(journal.read_text().splitlines()) >= 2):
         assert process.poll() is None and time.monotonic() < deadline, process.communicate()
         time.sleep(0.05)
-    process.send_signal(signal.SIGINT)
+    os.killpg(process.pid, signal.SIGINT)
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     manifest = json.loads((tmp_path / "sweep.json").read_text())
-    assert not manifest["complete"] and manifest["cases"] == 6
+    assert not manifest["complete"] and manifest["cases"] == len(speeds)
     before = pq.read_table(tmp_path / "results.parquet").to_pylist()
-    assert 2 <= len(before) < 6
+    assert 2 <= len(before) < len(speeds)
 
-    cases = [Case(speed_kmh=v, maneuver="StepSteer", duration=0.6) for v in (40, 50, 60, 70, 80, 90)]
+    cases = [Case(speed_kmh=v, maneuver="StepSteer", duration=5) for v in speeds]
     resumed = sweep.run(cases, tmp_path, serial=True)
     done = {r["key"] for r in before}
     assert set(resumed.ran) == {r["key"] for r in resumed.rows} - done
-    assert len(resumed.rows) == 6 and json.loads((tmp_path / "sweep.json").read_text())["complete"]
+    assert len(resumed.rows) == len(speeds) and json.loads((tmp_path / "sweep.json").read_text())["complete"]
     assert _values([r for r in resumed.rows if r["key"] in done]) == _values(before)
     again = sweep.run(cases, tmp_path, serial=True)
     assert again.ran == []
