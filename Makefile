@@ -51,6 +51,7 @@ bench: fmus $(VENV)/.installed
 	cargo bench --bench fmi_calls
 	$(PY) examples/benchmark.py
 	$(PY) examples/benchmark_system.py
+	$(PY) examples/benchmark_sweep.py
 
 clean:
 	cargo clean
