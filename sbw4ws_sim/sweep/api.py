@@ -14,7 +14,7 @@ from .axes import Grid
 from .cases import Case
 from .execute import Execution, Row, execute
 from .progress import Progress
-from .runners import COMPOSITE, RunnerSpec, composite_spec, five_fmu_spec
+from .runners import COMPOSITE, RunnerSpec, check_parameters, composite_spec, five_fmu_spec
 from .store import Store, table
 from .worker import CaseOptions
 
@@ -104,6 +104,7 @@ def run(
     spec = runner_spec(runner, Path(dist))
     how = Execution(serial=serial, workers=workers, scheduler=scheduler, upload=upload, retries=retries)
     keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid)))
+    check_parameters(spec, {name for _, case in keyed for name, _ in case.params})
     store = Store(Path(out)) if out is not None else None
     recorded = store.load() if store is not None else {}
     if retry_failed:

@@ -15,10 +15,12 @@ with the FMU's log lines.
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import shutil
 import time
 from ctypes import byref, c_void_p
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -103,6 +105,27 @@ def five_fmu_spec(dist: Path) -> RunnerSpec:
         digests.append(file_sha256(path))
     joined = hashlib.sha256("".join(digests).encode()).hexdigest()
     return RunnerSpec("five", str(dist.resolve()), "+".join(guids), joined)
+
+
+def variable_names(spec: RunnerSpec) -> set[str]:
+    """The structured names a case may set: the composite's variables, or each of the five
+    FMUs' variables under its component's name."""
+    if spec.kind == "composite":
+        return {v.name for v in read_model_description(spec.path).modelVariables}
+    names = set()
+    for component, model in _system().components.items():
+        md = read_model_description(str(Path(spec.path) / f"{model}.fmu"))
+        names.update(f"{component}.{v.name}" for v in md.modelVariables)
+    return names
+
+
+def check_parameters(spec: RunnerSpec, names: Iterable[str]) -> None:
+    """A ValueError naming the first parameter the FMU does not have (with the nearest name)."""
+    known = variable_names(spec)
+    for name in sorted(set(names) - known):
+        near = difflib.get_close_matches(name, known, n=1)
+        hint = f"; did you mean {near[0]}?" if near else ""
+        raise ValueError(f"unknown parameter {name!r}: the {spec.kind} FMU has no such variable{hint}")
 
 
 def _time_left(deadline: float, t: float) -> None:

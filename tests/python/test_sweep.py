@@ -225,6 +225,11 @@ def test_user_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert "did you mean Horiuchi" in capsys.readouterr().err
     assert sweep_main(["--axis", "m=1400", "--out", str(tmp_path)]) == 2
     assert "component.parameter" in capsys.readouterr().err
+    assert sweep_main(["--axis", "vehicle.mass=1400", "--out", str(tmp_path)]) == 2
+    assert "unknown parameter 'vehicle.mass'" in capsys.readouterr().err
+    assert sweep_main(["--speeds", "0", "--out", str(tmp_path)]) == 2
+    assert "speed 0.0 km/h: must be a positive number" in capsys.readouterr().err
+    assert not (tmp_path / "results.csv").exists()
 
 
 def test_the_limit_speed_is_below_the_first_failure() -> None:
