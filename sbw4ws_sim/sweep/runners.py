@@ -19,8 +19,8 @@ import difflib
 import hashlib
 import shutil
 import time
-from ctypes import byref, c_void_p
 from collections.abc import Iterable
+from ctypes import byref, c_void_p
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -112,7 +112,7 @@ def variable_names(spec: RunnerSpec) -> set[str]:
     FMUs' variables under its component's name."""
     if spec.kind == "composite":
         return {v.name for v in read_model_description(spec.path).modelVariables}
-    names = set()
+    names: set[str] = set()
     for component, model in _system().components.items():
         md = read_model_description(str(Path(spec.path) / f"{model}.fmu"))
         names.update(f"{component}.{v.name}" for v in md.modelVariables)
