@@ -9,19 +9,13 @@
 //! and the outputs after a step one more.
 
 use crate::fmi::values::ValueStore;
-use crate::fmi::variables::{Causality, ModelDescription};
+use crate::fmi::variables::Causality;
 use crate::fmi::{Model, StateVisitor};
 use crate::models::tyre::TyreModel;
 use crate::models::vehicle::{
     N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state, nominals,
 };
 use crate::solver::Ode;
-
-#[allow(dead_code)]
-mod md {
-    include!(concat!(env!("OUT_DIR"), "/Vehicle4WS.rs"));
-}
-use md::vr;
 
 /// Value references of a per-wheel quantity, wheel order fl, fr, rl, rr.
 type Wheels = [u32; 4];
@@ -37,15 +31,22 @@ const KAPPA: Wheels = [vr::KAPPA_FL, vr::KAPPA_FR, vr::KAPPA_RL, vr::KAPPA_RR];
 const MZ: Wheels = [vr::MZ_FL, vr::MZ_FR, vr::MZ_RL, vr::MZ_RR];
 const GRIP: Wheels = [vr::GRIP_FL, vr::GRIP_FR, vr::GRIP_RL, vr::GRIP_RR];
 
-/// Enumeration value of `tire_model` for Dugoff (1 is the Magic Formula).
-const TIRE_MODEL_DUGOFF: i32 = 2;
-
 /// The Vehicle4WS FMU.
 #[derive(Clone)]
 pub struct Vehicle4WsFmu {
     values: ValueStore,
     /// The model at the stored parameters and inputs.
     vehicle: Vehicle,
+}
+
+binding!(Vehicle4WsFmu, "Vehicle4WS");
+
+/// The tyre model for the XML's enumeration value.
+fn tyre_model(value: i32) -> TyreModel {
+    match value {
+        items::tire_model::DUGOFF => TyreModel::Dugoff,
+        _ => TyreModel::MagicFormula,
+    }
 }
 
 impl Vehicle4WsFmu {
@@ -60,11 +61,7 @@ impl Vehicle4WsFmu {
             c_alpha_r: v(vr::C_ALPHA_R),
             c_s: v(vr::C_S),
             a_s: v(vr::A_S),
-            tire_model: if self.values.integer(vr::TIRE_MODEL) == TIRE_MODEL_DUGOFF {
-                TyreModel::Dugoff
-            } else {
-                TyreModel::MagicFormula
-            },
+            tire_model: tyre_model(self.values.integer(vr::TIRE_MODEL)),
             vx0: v(vr::VX0),
             track_f: v(vr::TRACK_F),
             track_r: v(vr::TRACK_R),
@@ -167,16 +164,6 @@ impl Vehicle4WsFmu {
 }
 
 impl Model for Vehicle4WsFmu {
-    const DESCRIPTION: &'static ModelDescription = &md::DESCRIPTION;
-
-    fn values(&self) -> &ValueStore {
-        &self.values
-    }
-
-    fn values_mut(&mut self) -> &mut ValueStore {
-        &mut self.values
-    }
-
     fn new() -> Self {
         let mut fmu = Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
@@ -218,16 +205,12 @@ impl Model for Vehicle4WsFmu {
         self.write_wheels(GRIP, out.grip);
     }
 
-    fn exit_initialization(&mut self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), String> {
         self.params().validate()
     }
 
-    fn continuous_states(&self, x: &mut [f64]) {
-        self.values.gather(&md::STATE_VRS, x);
-    }
-
-    fn set_continuous_states(&mut self, x: &[f64]) {
-        self.values.scatter(&md::STATE_VRS, x);
+    fn exit_initialization(&mut self) -> Result<(), String> {
+        self.params().validate()
     }
 
     fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
@@ -246,5 +229,25 @@ impl Model for Vehicle4WsFmu {
     fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
         self.values.visit(visitor);
         self.rebuild();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The XML's start values are the model's defaults, parameter by parameter.
+    #[test]
+    fn start_values_are_the_model_defaults() {
+        assert_eq!(Vehicle4WsFmu::new().params(), VehicleParams::default());
+    }
+
+    #[test]
+    fn tyre_models_map_by_name() {
+        assert_eq!(tyre_model(items::tire_model::DUGOFF), TyreModel::Dugoff);
+        assert_eq!(
+            tyre_model(items::tire_model::MAGIC_FORMULA),
+            TyreModel::MagicFormula
+        );
     }
 }

@@ -162,13 +162,16 @@ fn repo() -> PathBuf {
 pub fn fmu(identifier: &'static str) -> &'static Fmu {
     static LOADED: OnceLock<Mutex<Vec<(&'static str, &'static Fmu)>>> = OnceLock::new();
     let cache = LOADED.get_or_init(|| Mutex::new(Vec::new()));
-    let mut cache = cache.lock().unwrap();
+    let mut cache = cache
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     if let Some((_, f)) = cache.iter().find(|(id, _)| *id == identifier) {
         return f;
     }
     let archive = repo().join("dist").join(format!("{identifier}.fmu"));
     let file = std::fs::File::open(&archive)
         .unwrap_or_else(|e| panic!("{}: {e}; run `make fmus` first", archive.display()));
+    refuse_stale(&archive);
     let mut zip = zip::ZipArchive::new(file).expect("a zip archive");
     let mut read = |name: &str| {
         let mut entry = zip
@@ -196,6 +199,48 @@ pub fn fmu(identifier: &'static str) -> &'static Fmu {
     }));
     cache.push((identifier, fmu));
     fmu
+}
+
+/// What the packaged FMUs are built from.
+const SOURCES: [&str; 6] = [
+    "src",
+    "modelDescription",
+    "docs/fmu",
+    "build.rs",
+    "Cargo.toml",
+    "Cargo.lock",
+];
+
+/// The newest file under `path` and its modification time.
+fn newest(path: &std::path::Path) -> Option<(std::time::SystemTime, PathBuf)> {
+    let meta = std::fs::metadata(path).ok()?;
+    if meta.is_file() {
+        return Some((meta.modified().ok()?, path.to_path_buf()));
+    }
+    std::fs::read_dir(path)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .filter_map(|e| newest(&e.path()))
+        .max()
+}
+
+/// Panics when `archive` is older than a source it is built from: these tests load the
+/// packaged binary, so after a code change they would otherwise test the old one.
+fn refuse_stale(archive: &std::path::Path) {
+    let packaged = std::fs::metadata(archive)
+        .and_then(|m| m.modified())
+        .unwrap();
+    let source = SOURCES.iter().filter_map(|s| newest(&repo().join(s))).max();
+    if let Some((changed, path)) = source
+        && changed > packaged
+    {
+        panic!(
+            "{} is older than {}: the tests would load a stale binary; run `make fmus` \
+             (or `make test`, which repackages first)",
+            archive.display(),
+            path.strip_prefix(repo()).unwrap_or(&path).display()
+        );
+    }
 }
 
 /// The value of the first `name="..."` attribute in `xml`.
@@ -304,6 +349,44 @@ impl Instance {
     pub fn setup(&self) -> c_int {
         // SAFETY: a live instance.
         unsafe { (self.fmu.api.fmi2SetupExperiment)(self.c, 0, 0.0, 0.0, 0, 0.0) }
+    }
+
+    /// `fmi2SetupExperiment` at t = 0 with a defined stop time.
+    pub fn setup_until(&self, stop: f64) -> c_int {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.api.fmi2SetupExperiment)(self.c, 0, 0.0, 0.0, 1, stop) }
+    }
+
+    /// Enters and leaves initialization mode.
+    pub fn initialize(&self) {
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!((self.fmu.api.fmi2EnterInitializationMode)(self.c), OK);
+            assert_eq!(
+                (self.fmu.api.fmi2ExitInitializationMode)(self.c),
+                OK,
+                "{:?}",
+                self.messages()
+            );
+        }
+    }
+
+    /// `fmi2LastSuccessfulTime`.
+    pub fn last_successful_time(&self) -> f64 {
+        let mut t = f64::NAN;
+        // SAFETY: a valid out pointer.
+        let status = unsafe { (self.fmu.api.fmi2GetRealStatus)(self.c, 2, &mut t) };
+        assert_eq!(status, OK);
+        t
+    }
+
+    /// The status and value of `fmi2GetReal` of one variable.
+    pub fn try_real(&self, name: &str) -> (c_int, f64) {
+        let r = vr(self.fmu, name);
+        let mut v = f64::NAN;
+        // SAFETY: one-element arrays.
+        let status = unsafe { (self.fmu.api.fmi2GetReal)(self.c, &r, 1, &mut v) };
+        (status, v)
     }
 
     pub fn set_real(&self, name: &str, value: f64) -> c_int {
