@@ -101,10 +101,10 @@ class Store:
         return rows
 
     def append(self, row: dict[str, object]) -> None:
+        """One line, written through to the operating system (it survives the sweep's process
+        being killed; an fsync per case would cost more than many cases' simulation)."""
         with self.journal.open("a") as f:
             f.write(json.dumps(row, allow_nan=False) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
 
     def write(self, rows: list[dict[str, object]], manifest: dict[str, object]) -> None:
         """Writes the results files and the manifest atomically, then drops the journal."""
