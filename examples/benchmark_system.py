@@ -1,76 +1,60 @@
-"""Real-time factor of the whole car (five FMUs, 1 ms macro steps) for a 10 s ISO 3888-1
-lane change at 60 km/h: as one FMU (dist/SbwVehicle.fmu under fmpy's simulate_fmu, outputs
-every 10 ms; the best of three runs), from the .fmu file (unzipping and schema validation
-included) and from its unzipped folder with the description read once; under the project's
-master (sbw4ws_sim); and under fmpy's simulate_ssp on dist/SbwVehicle.ssp. Wall-clock and
-process CPU time side by side: on a loaded machine the CPU time is the fairer figure.
+"""Real-time factor of the whole car for a 10 s ISO 3888-1 lane change at 60 km/h, 1 ms
+macro steps, measured side by side in one run: the five FMUs under the project's master
+(sbw4ws_sim, one fmi2SetReal / fmi2DoStep / fmi2GetReal per component and step),
+SbwVehicle.fmu under sbw4ws_sim and under fmpy's simulate_fmu, and the five FMUs under
+fmpy's simulate_ssp (the SSP's bound parameter set). Each figure is the best of
+``--repeat`` runs, from the call to the result (unpacking the FMUs included).
 
-    .venv/bin/python examples/benchmark_system.py [--seconds 10]
+    .venv/bin/python examples/benchmark_system.py [--seconds 10] [--repeat 3]
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from types import SimpleNamespace
-from typing import Callable
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from fmpy import simulate_fmu
+from fmpy.ssp.simulation import simulate_ssp
+from fmpy.ssp.ssd import read_ssd
 
-from fmpy import extract, read_model_description, simulate_fmu  # noqa: E402
-from fmpy.ssp.simulation import simulate_ssp  # noqa: E402
-
-from sbw4ws_sim.scenarios import Scenario, run  # noqa: E402
+from sbw4ws_sim import Scenario, run, setup
+from sbw4ws_sim.paths import dist_dir
 
 
-FMU = REPO / "dist" / "SbwVehicle.fmu"
+def measures(seconds: float, dist: Path) -> dict[str, Callable[[], object]]:
+    scenario = Scenario(duration=seconds)
+    ssp = str(dist / "SbwVehicle.ssp")
+    bound = read_ssd(ssp).system.parameterBindings[0].parameterValues[0]
+    starts = {f"driver.{n}": v for n, v in scenario.parameters()["driver"].items()}
+    return {
+        "sbw4ws_sim, five FMUs": lambda: run(scenario, setup(dist, "fmus")),
+        "sbw4ws_sim, SbwVehicle.fmu": lambda: run(scenario, setup(dist, "composite")),
+        "simulate_fmu, SbwVehicle.fmu": lambda: simulate_fmu(str(dist / "SbwVehicle.fmu"), start_values=starts,
+                                                             stop_time=seconds, output_interval=0.01),
+        "simulate_ssp, five FMUs": lambda: simulate_ssp(ssp, stop_time=seconds, step_size=1e-3, parameter_set=bound),
+    }  # fmt: skip
 
 
-def timed(action: Callable[[], object], repeat: int = 1) -> tuple[float, float]:
-    """The best wall-clock and process CPU times [s] of `repeat` runs of `action`."""
-    walls, cpus = [], []
-    for _ in range(repeat):
-        wall, cpu = time.perf_counter(), time.process_time()
-        action()
-        walls.append(time.perf_counter() - wall)
-        cpus.append(time.process_time() - cpu)
-    return min(walls), min(cpus)
-
-
-def time_one_fmu(seconds: float) -> tuple[float, float]:
-    return timed(lambda: simulate_fmu(str(FMU), stop_time=seconds, output_interval=0.01), repeat=3)
-
-
-def time_one_fmu_unzipped(seconds: float) -> tuple[float, float]:
-    folder = extract(str(FMU))
-    md = read_model_description(str(FMU))
-    return timed(lambda: simulate_fmu(folder, model_description=md, stop_time=seconds, output_interval=0.01), repeat=3)
-
-
-def time_master(seconds: float) -> tuple[float, float]:
-    return timed(lambda: run(Scenario(duration=seconds)))
-
-
-def time_simulate_ssp(seconds: float) -> tuple[float, float]:
-    parameters = [SimpleNamespace(name=f"{c}.{n}", value=v) for c, values in Scenario().parameters().items() for n, v in values.items()]
-    return timed(lambda: simulate_ssp(str(REPO / "dist" / "SbwVehicle.ssp"), stop_time=seconds, step_size=1e-3,
-                                      parameter_set=SimpleNamespace(parameters=parameters)))
-
-
-def main() -> None:
+def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--seconds", type=float, default=10.0, help="simulated time [s]")
-    a = parser.parse_args()
-    print(f"whole car, {a.seconds:g} s lane change at 60 km/h, 1 ms macro steps")
-    print(f"{'driver':<26}{'wall [s]':>10}{'real-time x':>13}{'cpu [s]':>10}{'real-time x':>13}")
-    for name, measure in [("SbwVehicle.fmu", time_one_fmu), ("SbwVehicle.fmu, unzipped", time_one_fmu_unzipped),
-                          ("sbw4ws_sim (five FMUs)", time_master), ("simulate_ssp (five FMUs)", time_simulate_ssp)]:
-        wall, cpu = measure(a.seconds)
-        print(f"{name:<26}{wall:>10.3f}{a.seconds / wall:>13.1f}{cpu:>10.3f}{a.seconds / cpu:>13.1f}")
+    parser.add_argument("--seconds", type=float, default=10.0, help="simulated time [s] (default 10)")
+    parser.add_argument("--repeat", type=int, default=3, help="runs of each, the best counts (default 3)")
+    parser.add_argument("--dist", type=Path, default=None, help="folder of the FMUs (default: $SBW4WS_DIST or dist/)")
+    a = parser.parse_args(argv)
+    print(f"whole car, {a.seconds:g} s lane change at 60 km/h, 1 ms macro steps, best of {a.repeat}")
+    print(f"{'runner':<30}{'wall [s]':>10}{'real-time x':>14}")
+    for name, measure in measures(a.seconds, dist_dir(a.dist)).items():
+        walls = []
+        for _ in range(a.repeat):
+            start = time.perf_counter()
+            measure()
+            walls.append(time.perf_counter() - start)
+        wall = min(walls)
+        print(f"{name:<30}{wall:>10.3f}{a.seconds / wall:>14.1f}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())
