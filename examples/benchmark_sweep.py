@@ -33,7 +33,7 @@ from fmpy import extract, simulate_fmu  # noqa: E402
 from sbw4ws_sim import sweep  # noqa: E402
 from sbw4ws_sim.sweep.cases import WHEELS, Case  # noqa: E402
 from sbw4ws_sim.sweep.metrics import RECORD  # noqa: E402
-from sbw4ws_sim.sweep.runners import COMPOSITE, IMPLIED, OUTPUT_STEP, CompositeRunner  # noqa: E402
+from sbw4ws_sim.sweep.runners import COMPOSITE, OUTPUT_STEP, CompositeRunner  # noqa: E402
 
 GRID = {"speed_kmh": "30:120:10", "mu": "0.3:1.2:0.1", "mode": "HoriuchiGuard"}
 
@@ -43,7 +43,7 @@ def bare_loop(cases: list[Case], fmu: Path) -> float:
     unzipdir = extract(str(fmu))
     start = time.perf_counter()
     for case in cases:
-        values = {k: v for k, v in case.parameters().items() if k not in IMPLIED}
+        values = dict(case.parameters())
         values.update({f"mu_{w}": case.friction for w in WHEELS})
         simulate_fmu(unzipdir, start_values=values, stop_time=case.stop_time, output_interval=OUTPUT_STEP,
                      output=list(RECORD))

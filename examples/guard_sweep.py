@@ -7,10 +7,11 @@ driver holding the speed. This is the amplitude sweep of examples/four_ws_figure
 the loop: the driver's arm, the steer-by-wire with LQG and the 4WS controller between the
 command and the road wheels.
 
-Writes docs/data/guard_sweep.csv (one row per case) and docs/figures/guard_sweep.png (the
-guard's change of the peaks against Horiuchi) and prints the table.
+Writes guard_sweep.csv (one row per case) and guard_sweep.png (the guard's change of the
+peaks against Horiuchi) to out/guard_sweep/ (``--docs``: docs/data and docs/figures) and
+prints the table.
 
-    .venv/bin/python examples/guard_sweep.py [--serial] [--out out/guard_sweep]
+    .venv/bin/python examples/guard_sweep.py [--serial] [--docs]
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from sbw4ws_sim import sweep  # noqa: E402
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 
 AMPLITUDES = (0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.10)
 GRID = {"maneuver": "SineWithDwell", "mu": [0.5], "mode": "all", "duration": [6.0]}
@@ -87,14 +89,14 @@ def figure(changes: list[tuple[float, float, dict[str, float]]], path: Path) -> 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--out", type=Path, default=REPO / "out" / "guard_sweep", help="the sweep's results folder")
-    p.add_argument("--data", type=Path, default=REPO / "docs" / "data")
-    p.add_argument("--figures", type=Path, default=REPO / "docs" / "figures")
+    p.add_argument("--out", type=Path, default=REPO / "out" / "guard_sweep" / "sweep", help="the sweep's results folder")
+    add_output_options(p, "guard_sweep")
     p.add_argument("--speeds", default="72,90", help="km/h (default 72,90)")
     p.add_argument("--amplitudes", default=",".join(f"{x:g}" for x in AMPLITUDES),
                    help="road-wheel amplitudes [rad] (default 0.03-0.10)")
     p.add_argument("--serial", action="store_true", help="run in this process instead of a local cluster")
     a = p.parse_args(argv)
+    figures, data = output_folders(a, "guard_sweep")
     try:
         grid = {**GRID, "speed_kmh": a.speeds, "driver.amplitude": a.amplitudes}
         result = sweep.run(grid, a.out, serial=a.serial, progress=True)
@@ -103,14 +105,13 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if result.failed:
         raise SystemExit(f"{len(result.failed)} cases failed, e.g. {result.failed[0]['reason']}")
-    a.data.mkdir(parents=True, exist_ok=True)
-    with (a.data / "guard_sweep.csv").open("w", newline="") as f:
+    with (data / "guard_sweep.csv").open("w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(COLUMNS)
         for r in result.rows:
             writer.writerow(["" if r[c] is None else f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in COLUMNS])
     text, changes = table(result.rows)
-    figure(changes, a.figures / "guard_sweep.png")
+    figure(changes, figures / "guard_sweep.png")
     print(f"HoriuchiGuard against Horiuchi, whole car ({result.runner} runner):\n{text}")
     return 0
 

@@ -1,9 +1,10 @@
 """ISO 3888-1 double lane change on roads of Table 4.3 at increasing speeds, for the three
 steering systems, as a sweep (sbw4ws_sim.sweep, on a local Dask cluster): which stay in the
-lane. Writes docs/data/lane_change_<road>.csv per road and prints the table of
-docs/results.md ("At the limit"). The sweep's own results (resumable) stay in --out.
+lane. Writes lane_change_<road>.csv per road and the limit map to out/lane_change_limits/
+(``--docs``: docs/data and docs/figures) and prints the table of docs/results.md ("At the
+limit"). The sweep's own results (resumable) stay in --out.
 
-    .venv/bin/python examples/lane_change_limits.py [--roads wet_asphalt] [--speeds 50:80:10] [--serial]
+    .venv/bin/python examples/lane_change_limits.py [--roads wet_asphalt] [--speeds 50:80:10] [--docs] [--serial]
 """
 
 from __future__ import annotations
@@ -17,9 +18,10 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from sbw4ws_sim import sweep  # noqa: E402
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 from sbw4ws_sim.roads import ROADS  # noqa: E402
 from sbw4ws_sim.sweep.cases import MODES  # noqa: E402
-from sbw4ws_sim.sweep.figures import passed  # noqa: E402
+from sbw4ws_sim.sweep.figures import passed, write_figures  # noqa: E402
 
 Row = dict[str, object]
 COLUMNS = ("speed_kmh", "mode", "status", "cones_hit", "path_error_m", "peak_sideslip_deg", "peak_yaw_rate_degps",
@@ -56,10 +58,11 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--roads", default="wet_asphalt", help="road presets, comma list or all (default wet_asphalt)")
     p.add_argument("--speeds", default="50:80:10", help="km/h, list or start:stop:step (default 50:80:10)")
-    p.add_argument("--out", type=Path, default=REPO / "out" / "lane_change_limits", help="the sweep's results folder")
-    p.add_argument("--data", type=Path, default=REPO / "docs" / "data", help="folder of the per-road CSV")
+    p.add_argument("--out", type=Path, default=REPO / "out" / "lane_change_limits" / "sweep", help="the sweep's results folder")
+    add_output_options(p, "lane_change_limits")
     p.add_argument("--serial", action="store_true", help="run in this process instead of a local cluster")
     a = p.parse_args(argv)
+    figures, data = output_folders(a, "lane_change_limits")
     try:
         result = sweep.run({"speed_kmh": a.speeds, "road": a.roads, "mode": "all"}, a.out, serial=a.serial, progress=True)
     except ValueError as error:
@@ -67,9 +70,11 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     for name in dict.fromkeys(str(r["road"]) for r in result.rows):
         rows = [r for r in result.rows if r["road"] == name]
-        write_csv(a.data / f"lane_change_{name}.csv", rows)
+        write_csv(data / f"lane_change_{name}.csv", rows)
         print(f"\nISO 3888-1 lane change on {name} (mu {ROADS[name].mu:.3f}), {result.runner} runner:\n{table(rows)}")
-    print(f"\nwrote {a.data}/lane_change_<road>.csv; the sweep's results are in {a.out}/")
+    for path in write_figures(result.rows, figures):
+        print(f"figure {path}")
+    print(f"\nwrote {data}/lane_change_<road>.csv; the sweep's results are in {a.out}/")
     return 0
 
 

@@ -26,11 +26,11 @@ are grouped by topic ("case" 1 = roads, 2 = speeds, 3 = LQG in the summary CSV).
 
 The runs are one sweep (sbw4ws_sim.sweep, on a local Dask cluster, or ``--serial``), whose
 results and 10 ms trajectories stay in ``--out`` (a rerun with the same ``--out`` reuses them).
-Writes docs/figures/thesis_{roads,speeds,lqg}.png, docs/data/thesis_{roads,speeds,lqg}.csv (time
-series every 50 ms) and docs/data/thesis_summary.csv (one row per run), and prints the tables
-of docs/results.md section 6.
+Writes thesis_{roads,speeds,lqg}.png, thesis_{roads,speeds,lqg}.csv (time series every 50 ms)
+and thesis_summary.csv (one row per run) to out/thesis_cases/ (``--docs``: docs/figures and
+docs/data), and prints the tables of docs/results.md section 6.
 
-Usage: ``python examples/thesis_cases.py [--duration 10] [--figures DIR] [--data DIR] [--serial]``
+Usage: ``python examples/thesis_cases.py [--duration 10] [--docs] [--serial]``
 """
 
 from __future__ import annotations
@@ -52,6 +52,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from sbw4ws_sim import sweep  # noqa: E402
+from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 from sbw4ws_sim.sweep import Case  # noqa: E402
 
 COLUMNS = ["time", "vehicle.x", "vehicle.y", "vehicle.vx", "vehicle.yaw_rate", "vehicle.beta",
@@ -189,12 +190,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--case1-steer", type=float, default=10.0, help="road-wheel step of case 1 [deg] (default 10)")
     p.add_argument("--case2-steer", type=float, default=3.0, help="road-wheel step of cases 2 and 3 [deg] (default 3)")
     p.add_argument("--sigma", type=float, default=1e-3, help="sensor noise sigma_theta [rad] (default 1e-3)")
-    p.add_argument("--figures", type=Path, default=REPO / "docs" / "figures", help="folder for the PNG files")
-    p.add_argument("--data", type=Path, default=REPO / "docs" / "data", help="folder for the CSV files")
+    add_output_options(p, "thesis_cases")
     p.add_argument("--cases", default="123", help="which cases to run, e.g. 13 (default 123)")
-    p.add_argument("--out", type=Path, default=REPO / "out" / "thesis_cases", help="the sweep's results folder")
+    p.add_argument("--out", type=Path, default=REPO / "out" / "thesis_cases" / "sweep", help="the sweep's results folder")
     p.add_argument("--serial", action="store_true", help="run in this process instead of a local cluster")
     a = p.parse_args(argv)
+    a.figures, a.data = output_folders(a, "thesis_cases")
     started = time.time()
     groups: dict[str, list[tuple[str, Case]]] = {}
     if "1" in a.cases:

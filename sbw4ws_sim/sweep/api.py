@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
+from ..paths import dist_dir
 from .axes import Grid
 from .cases import Case
 from .execute import Execution, Row, execute
@@ -18,7 +19,6 @@ from .runners import COMPOSITE, RunnerSpec, check_parameters, composite_spec, fi
 from .store import Store, table
 from .worker import CaseOptions
 
-DIST = Path(__file__).resolve().parents[2] / "dist"
 
 
 class SweepInterrupted(KeyboardInterrupt):
@@ -84,7 +84,7 @@ def run(
     scheduler: str | None = None,
     upload: bool | None = None,
     runner: str = "auto",
-    dist: Path | str = DIST,
+    dist: Path | str | None = None,
     timeout: float = 300.0,
     retries: int = 3,
     trajectories: int = 0,
@@ -98,10 +98,11 @@ def run(
     With ``out``, each finished case is journalled there at once and the results are
     written to ``out/results.parquet`` and ``out/results.csv`` at the end (or when
     interrupted); cases whose key is already there are not run again (``retry_failed``
-    reruns the failed ones). ``timeout`` bounds each case's wall time [s]. ``trajectories``
+    reruns the failed ones). ``dist`` is the folder of the FMUs (default: ``SBW4WS_DIST``,
+    then the checkout's ``dist/``, :func:`sbw4ws_sim.paths.dist_dir`). ``timeout`` bounds each case's wall time [s]. ``trajectories``
     = n keeps every n-th record (10 ms) of each case in ``out/trajectories/<key>.parquet``
     (with ``out``) or in the rows' ``trajectory`` entry (without)."""
-    spec = runner_spec(runner, Path(dist))
+    spec = runner_spec(runner, dist_dir(Path(dist) if dist is not None else None))
     how = Execution(serial=serial, workers=workers, scheduler=scheduler, upload=upload, retries=retries)
     keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid)))
     check_parameters(spec, {name for _, case in keyed for name, _ in case.params})

@@ -105,18 +105,17 @@ class Case:
 
     def parameters(self) -> dict[str, Value]:
         """The case's structured FMU parameters (the friction is given separately, as the
-        road's inputs). An explicit ``params`` entry wins over the named inputs."""
+        road's inputs). An explicit ``params`` entry wins over the named inputs; what the
+        car's ties derive (the LQG's architecture, the 4WS controller's friction estimate,
+        modelDescription/SbwVehicle.ties) is left to them."""
         speed = self.speed_kmh / 3.6
-        architecture = ARCHITECTURES[self.architecture]
         values: dict[str, Value] = {
             "driver.maneuver": MANEUVERS[self.maneuver],
             "driver.v_target": speed,
             "driver.preview_time": PREVIEW_TIME,
             "vehicle.vx0": speed,
-            "sbw.architecture": architecture,
-            "lqg.architecture": architecture,
+            "sbw.architecture": ARCHITECTURES[self.architecture],
             "fourws.mode": MODES[self.mode],
-            "fourws.mu": self.friction,
         }
         if self.amplitude_deg is not None:
             values["driver.amplitude"] = math.radians(self.amplitude_deg)

@@ -8,7 +8,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .api import DIST, SweepInterrupted, run
+from .api import SweepInterrupted, run
 from .axes import CHOICES, Grid, GridError, parse_axis, read_cases
 
 EXAMPLES = """examples:
@@ -49,7 +49,7 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
     run_.add_argument("--runner", choices=("auto", "composite", "five"), default="auto",
                       help="composite: dist/SbwVehicle.fmu; five: the five FMUs and the Python master; "
                       "auto: the composite when it exists (default)")
-    run_.add_argument("--dist", type=Path, default=DIST, help=f"folder of the FMUs (default {DIST})")
+    run_.add_argument("--dist", type=Path, help="folder of the FMUs (default: $SBW4WS_DIST, else the checkout's dist/)")
     run_.add_argument("--timeout", type=float, default=300.0, help="wall time per case [s] (default 300)")
     run_.add_argument("--retries", type=int, default=3, help="reruns of a case whose worker died (default 3)")
     run_.add_argument("--retry-failed", action="store_true", help="rerun the cases that failed before")

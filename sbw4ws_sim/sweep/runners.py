@@ -31,6 +31,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2ValueReference
 from fmpy.logging import addLoggerProxy
 
+from ..paths import SSP_NAME
 from ..ssd import SystemDescription, read_ssd
 from .cases import WHEELS, Case
 from .metrics import RECORD
@@ -38,9 +39,6 @@ from .metrics import RECORD
 #: Communication step of the composite and recording interval of both runners [s].
 OUTPUT_STEP = 0.01
 COMPOSITE = "SbwVehicle.fmu"
-#: Parameters a case sets for the five FMUs that the whole-car FMU may derive itself (the
-#: LQG's architecture follows the steering's, modelDescription/SbwVehicle.ties).
-IMPLIED = ("lqg.architecture", "fourws.mu")
 
 
 class CaseFailed(RuntimeError):
@@ -89,15 +87,13 @@ def composite_spec(fmu: Path) -> RunnerSpec:
     return RunnerSpec("composite", str(fmu.resolve()), read_model_description(str(fmu)).guid, file_sha256(fmu))
 
 
-def _system() -> SystemDescription:
-    from ..scenarios import SSD
-
-    return read_ssd(SSD)
+def _system(dist: Path) -> SystemDescription:
+    return read_ssd(dist / SSP_NAME)
 
 
 def five_fmu_spec(dist: Path) -> RunnerSpec:
     guids, digests = [], []
-    for _, model in sorted(_system().components.items()):
+    for _, model in sorted(_system(dist).components.items()):
         path = dist / f"{model}.fmu"
         if not path.is_file():
             raise FileNotFoundError(f"{path} is missing: run `make fmus`")
@@ -113,7 +109,7 @@ def variable_names(spec: RunnerSpec) -> set[str]:
     if spec.kind == "composite":
         return {v.name for v in read_model_description(spec.path).modelVariables}
     names: set[str] = set()
-    for component, model in _system().components.items():
+    for component, model in _system(Path(spec.path)).components.items():
         md = read_model_description(str(Path(spec.path) / f"{model}.fmu"))
         names.update(f"{component}.{v.name}" for v in md.modelVariables)
     return names
@@ -201,8 +197,6 @@ class CompositeRunner:
             fmu = self._instance()
             fmu.setupExperiment(startTime=0.0)
             for name, value in case.parameters().items():
-                if name in IMPLIED and name not in self.variables:
-                    continue
                 self._set(fmu, name, value)
             for w in WHEELS:
                 self._set(fmu, f"mu_{w}", case.friction)
@@ -240,31 +234,41 @@ class CompositeRunner:
 
 
 class FiveFmuRunner:
-    """The five FMUs and the Python master, new instances per case."""
+    """The five FMUs under the Python master, new instances per case; the car's ties of
+    ``SbwVehicle.ties`` resolved as :func:`sbw4ws_sim.runner.run` resolves them."""
 
     def __init__(self, dist: Path, guid: str) -> None:
-        self.dist = dist
+        from ..runner import car_ties, integer_parameters, models_of
+
         self.guid = guid
-        self.system = _system()
+        self.system = _system(dist)
+        self.models = models_of(self.system, dist)
+        self.ties = car_ties(dist)
+        self.integers = integer_parameters(self.models)
+        self.defaults = {f"{n}.{p}": v for n, m in self.models.items() for p, v in m.starts().items()}
 
     def simulate(self, case: Case, deadline: float) -> np.ndarray:
-        from ..master import Master, SimulationError
+        from ..errors import InputError, SimulationError
+        from ..master import Master
+        from ..ties import apply_ties
 
-        parameters: dict[str, dict[str, float | int | bool]] = {}
+        explicit: dict[str, dict[str, float | int | bool]] = {}
         for path, value in case.parameters().items():
             component, name = path.split(".", 1)
-            parameters.setdefault(component, {})[name] = value
+            explicit.setdefault(component, {})[name] = value
         for w in WHEELS:
-            parameters.setdefault("vehicle", {})[f"mu_{w}"] = case.friction
+            explicit.setdefault("vehicle", {})[f"mu_{w}"] = case.friction
         every = int(round(OUTPUT_STEP / 1e-3))
 
         def check(master: Master) -> None:
             _time_left(deadline, master.time)
 
         try:
-            with Master(self.system, self.dist, parameters) as master:
+            resolved, _ = apply_ties(self.ties, explicit, self.defaults, self.integers)
+            paths = {n: m.path for n, m in self.models.items()}
+            with Master(self.system, paths, resolved, 1e-3, self.models) as master:
                 data = master.run(case.stop_time, RECORD, every=every, events=check)
-        except (SimulationError, ValueError) as error:
+        except (SimulationError, InputError) as error:
             reason, *log = str(error).splitlines()
             raise CaseFailed(reason, log) from error
         except TimeoutError as error:

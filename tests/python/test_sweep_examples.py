@@ -20,7 +20,7 @@ def run_example(name: str, *args: str) -> str:
 
 def test_lane_change_limits_prints_the_table_and_writes_the_csv(tmp_path: Path) -> None:
     out = run_example("lane_change_limits", "--roads", "wet_asphalt", "--speeds", "50,90",
-                      "--data", str(tmp_path / "data"), "--out", str(tmp_path / "sweep"))
+                      "--data", str(tmp_path / "data"), "--figures", str(tmp_path / "data"), "--out", str(tmp_path / "sweep"))
     assert "| speed | FrontOnly | Horiuchi | HoriuchiGuard |" in out
     assert "| 50 km/h | in the lane" in out and "| 90 km/h | cone hit" in out
     with (tmp_path / "data" / "lane_change_wet_asphalt.csv").open() as f:
@@ -28,6 +28,7 @@ def test_lane_change_limits_prints_the_table_and_writes_the_csv(tmp_path: Path) 
     assert [(r["speed_kmh"], r["mode"]) for r in rows] == [
         ("50", m) for m in ("FrontOnly", "Horiuchi", "HoriuchiGuard")] + [("90", m) for m in ("FrontOnly", "Horiuchi", "HoriuchiGuard")]
     assert (tmp_path / "sweep" / "results.parquet").is_file()
+    assert (tmp_path / "data" / "limit_map_SteerByWire.png").is_file()
 
 
 def test_thesis_cases_print_the_lqg_table(tmp_path: Path) -> None:
