@@ -164,7 +164,7 @@ def _markdown(summary: list[dict[str, object]]) -> str:
     """The tables of docs/results.md section 6 (steady values: means over the last second)."""
     head = "| -T_kingpin_f [N m] | T_hum [N m] | yaw rate [deg/s] | ay [m/s²] | radius [m] |"
     keys = ("T_reaction_end", "T_hum_end", "yaw_rate_end_degps", "ay_end", "radius_end_m")
-    formats = (".1f", ".1f", ".3g", ".2f", ".1f")
+    formats = (".1f", ".2f", ".3g", ".2f", ".1f")
     lines: list[str] = []
     for case, first in (("1", "mu"), ("2", "speed"), ("3", "run")):
         rows = [r for r in summary if r["case"] == case]
@@ -173,7 +173,8 @@ def _markdown(summary: list[dict[str, object]]) -> str:
         extra = " peak β [deg] |" if case == "1" else " std u1 / u2 after 3 s [V] |" if case == "3" else ""
         lines += ["", f"| {first} {head}{extra}", "|---" * (6 + bool(extra)) + "|"]
         for r in rows:
-            cells = [str(r["run"])] + [format(float(r[k]), f) for k, f in zip(keys, formats)]  # type: ignore[arg-type]
+            first_cell = f"{r['mu']:g}" if case == "1" else str(r["run"])
+            cells = [first_cell] + [format(float(r[k]), f) for k, f in zip(keys, formats)]  # type: ignore[arg-type]
             if case == "1":
                 cells.append(f"{float(r['peak_beta_deg']):.3g}")  # type: ignore[arg-type]
             if case == "3":

@@ -20,7 +20,6 @@ from .store import Store, table
 from .worker import CaseOptions
 
 
-
 class SweepInterrupted(KeyboardInterrupt):
     """The sweep was interrupted; the cases done so far are in ``--out``."""
 

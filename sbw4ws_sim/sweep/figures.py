@@ -3,7 +3,8 @@
 - the limit map: for the ISO 3888-1 lane change, the highest speed of the sweep up to which
   every swept speed passed the course (finished, no cone hit), per road and per 4WS mode;
 - heat maps of the peak sideslip and the peak yaw rate over speed x friction, one panel per
-  4WS mode (where the sweep spans at least two speeds and two friction values).
+  4WS mode (where the sweep spans at least two speeds and two friction values; where two
+  roads share a friction value, the larger peak).
 
 One set per steering architecture and manoeuvre of the sweep."""
 
