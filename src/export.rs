@@ -522,18 +522,30 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 }
 
 /// # Safety
-/// The instance contract of this module.
+/// The instance contract of this module; `v_unknown` and `dv_unknown` point to `n_unknown`
+/// elements (readable, writable), `v_known` and `dv_known` to `n_known` readable ones.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: Fmi2Component,
-    _v_unknown: *const Fmi2ValueReference,
-    _n_unknown: usize,
-    _v_known: *const Fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const f64,
-    _dv_unknown: *mut f64,
+    v_unknown: *const Fmi2ValueReference,
+    n_unknown: usize,
+    v_known: *const Fmi2ValueReference,
+    n_known: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
 ) -> Status {
-    let call = |i: &mut dyn Component| i.get_directional_derivative();
+    let call = |i: &mut dyn Component| {
+        // SAFETY: the importer's four arrays of the counts it gives (FMI 2.0 2.1.9).
+        let (unknowns, knowns, seed, out) = unsafe {
+            (
+                slice(v_unknown, n_unknown),
+                slice(v_known, n_known),
+                slice(dv_known, n_known),
+                slice_mut(dv_unknown, n_unknown),
+            )
+        };
+        i.get_directional_derivative(unknowns, knowns, seed, out)
+    };
     // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
     unsafe { with(c, call) }
 }

@@ -903,7 +903,7 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
     };
     // SAFETY: every pointer is NULL or points to a buffer at least as long as the count.
     unsafe {
-        match rng.below(28) {
+        match rng.below(29) {
             0 => i.setup(),
             26 => {
                 let stop = [0.05, 1.0, 0.0, f64::NAN, -1.0, 1e300][rng.below(6)];
@@ -982,6 +982,27 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
             24 => {
                 let (mut a, mut b) = (0, 0);
                 (api.fmi2CompletedIntegratorStep)(i.c, 1, &mut a, &mut b)
+            }
+            28 => {
+                let m = rng.below(5);
+                let knowns: Vec<u32> = (0..m).map(|_| rng.below(45) as u32).collect();
+                let seed: Vec<f64> = (0..m).map(|_| rng.real()).collect();
+                let status = (api.fmi2GetDirectionalDerivative)(
+                    i.c,
+                    vp,
+                    n,
+                    knowns.as_ptr(),
+                    m,
+                    seed.as_ptr(),
+                    out.as_mut_ptr(),
+                );
+                if status == OK {
+                    assert!(
+                        out[..n].iter().all(|v| v.is_finite()),
+                        "{out:?} under fmi2OK"
+                    );
+                }
+                status
             }
             _ => (api.fmi2GetNominalsOfContinuousStates)(i.c, out.as_mut_ptr(), rng.below(8)),
         }

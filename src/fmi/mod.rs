@@ -4,7 +4,7 @@
 //! Version-neutral (any FMI edge uses them): the [`model::Model`] trait, the value store
 //! ([`values`]), the generated variable tables ([`variables`]), FMU-state snapshots and
 //! their serialization ([`snapshot`]), the checks shared by setters and restored states
-//! ([`checks`]), the Co-Simulation loop ([`stepping`]) and a model stepped inside a
+//! ([`checks`]), the arguments of a directional derivative ([`derivatives`]), the Co-Simulation loop ([`stepping`]) and a model stepped inside a
 //! composite FMU ([`submodel`]).
 //!
 //! FMI 2.0 ([`fmi2`]): the C types, the state machine, logging through the importer's
@@ -12,6 +12,7 @@
 //! are re-exported here under their old paths (`fmi::types`, `fmi::state`, ...).
 
 pub mod checks;
+pub mod derivatives;
 pub mod fmi2;
 pub mod model;
 pub mod snapshot;

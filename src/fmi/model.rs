@@ -11,6 +11,7 @@
 //! method's type; a value to set is finite and inside the XML's `[min, max]`; the variable may
 //! be set in the current state; slices of states have length `DESCRIPTION.states.len()`.
 
+use super::derivatives::{Seed, Sensitivities};
 use super::values::ValueStore;
 use super::variables::ModelDescription;
 
@@ -105,6 +106,20 @@ pub trait Model: Bound {
     /// State derivatives at `time` for the current states and inputs. The default serves a
     /// model without continuous states (a sampled controller); a plant implements it.
     fn derivatives(&mut self, _time: f64, _dx: &mut [f64]) {}
+    /// The directional derivative at `time`, the current states and inputs: for every
+    /// unknown (a state derivative or an output) of `out`, its derivative along `seed`
+    /// (over states and continuous inputs; see `fmi::derivatives`), exactly, without
+    /// allocating. The FMI layer has checked the value references and seeds. By default
+    /// refused: the model does not provide directional derivatives.
+    fn directional_derivative(
+        &mut self,
+        _time: f64,
+        _seed: &Seed,
+        _out: &mut Sensitivities,
+    ) -> Result<(), String> {
+        Err("not provided (providesDirectionalDerivative=\"false\")".into())
+    }
+
     /// Nominal magnitudes of the states (for the importer's error control).
     fn nominals(&self, nominal: &mut [f64]) {
         nominal.fill(1.0);
@@ -150,6 +165,13 @@ pub trait AnyModel {
     fn continuous_states(&self, x: &mut [f64]);
     fn set_continuous_states(&mut self, x: &[f64]);
     fn derivatives(&mut self, time: f64, dx: &mut [f64]);
+    fn nominals(&self, nominal: &mut [f64]);
+    fn directional_derivative(
+        &mut self,
+        time: f64,
+        seed: &Seed,
+        out: &mut Sensitivities,
+    ) -> Result<(), String>;
     fn solver_step(&self) -> f64;
 }
 
@@ -189,6 +211,17 @@ impl<M: Model> AnyModel for M {
     }
     fn derivatives(&mut self, time: f64, dx: &mut [f64]) {
         Model::derivatives(self, time, dx);
+    }
+    fn nominals(&self, nominal: &mut [f64]) {
+        Model::nominals(self, nominal);
+    }
+    fn directional_derivative(
+        &mut self,
+        time: f64,
+        seed: &Seed,
+        out: &mut Sensitivities,
+    ) -> Result<(), String> {
+        Model::directional_derivative(self, time, seed, out)
     }
     fn solver_step(&self) -> f64 {
         Model::solver_step(self)

@@ -3,7 +3,9 @@
 //! omega2, i1, i2`, and the outputs `delta_f, T_m1, T_m2` and the derivatives are written back.
 
 use crate::fmi::Model;
+use crate::fmi::derivatives::{Seed, Sensitivities};
 use crate::fmi::values::ValueStore;
+use crate::models::dual::{Dual, Scalar};
 use crate::models::steer_by_wire::{Architecture, N_STATES, SbwInputs, SbwParams, SteerByWire};
 
 /// The SteerByWire FMU.
@@ -75,7 +77,24 @@ impl SteerByWireFmu {
         self.values.gather(&md::STATE_VRS, &mut x);
         x
     }
+
+    /// The outputs `delta_f, T_m1, T_m2` and the derivatives for states `x` and inputs
+    /// `inp`, over any scalar: what `update` writes back.
+    fn outputs_and_derivatives<S: Scalar>(
+        plant: &SteerByWire,
+        x: &[S; N_STATES],
+        inp: &SbwInputs<S>,
+        dx: &mut [S; N_STATES],
+    ) -> [S; 3] {
+        let (t_m1, t_m2) = plant.motor_torques(x);
+        plant.derivatives_at(x, inp, dx);
+        [plant.road_wheel_angle(x), t_m1, t_m2]
+    }
 }
+
+/// Value references of the outputs that are not states, in the order of
+/// `outputs_and_derivatives`.
+const OUTPUT_VRS: [u32; 3] = [vr::DELTA_F, vr::T_M1, vr::T_M2];
 
 impl Model for SteerByWireFmu {
     fn new() -> Self {
@@ -86,15 +105,35 @@ impl Model for SteerByWireFmu {
 
     fn update(&mut self, _time: f64) {
         let plant = self.plant();
-        let x = self.states();
-        let (t_m1, t_m2) = plant.motor_torques(&x);
         let mut dx = [0.0; N_STATES];
-        plant.state_derivatives(&x, &mut dx);
-        self.values
-            .set_real(vr::DELTA_F, plant.road_wheel_angle(&x));
-        self.values.set_real(vr::T_M1, t_m1);
-        self.values.set_real(vr::T_M2, t_m2);
+        let outputs = Self::outputs_and_derivatives(&plant, &self.states(), &plant.inputs, &mut dx);
+        self.values.scatter(&OUTPUT_VRS, &outputs);
         self.values.scatter(&md::DERIVATIVE_VRS, &dx);
+    }
+
+    fn directional_derivative(
+        &mut self,
+        _time: f64,
+        seed: &Seed,
+        out: &mut Sensitivities,
+    ) -> Result<(), String> {
+        let plant = self.plant();
+        let dual = |value: f64, vr: u32| Dual::new(value, seed.of(vr));
+        let x0 = self.states();
+        let x: [Dual; N_STATES] = std::array::from_fn(|k| dual(x0[k], md::STATE_VRS[k]));
+        let u = plant.inputs;
+        let inp = SbwInputs {
+            t_hum: dual(u.t_hum, vr::T_HUM),
+            u1: dual(u.u1, vr::U1),
+            u2: dual(u.u2, vr::U2),
+            t_ext: dual(u.t_ext, vr::T_EXT),
+        };
+        let mut dx = [Dual::default(); N_STATES];
+        let outputs = Self::outputs_and_derivatives(&plant, &x, &inp, &mut dx);
+        out.put_all(&md::STATE_VRS, x.map(|v| v.du));
+        out.put_all(&OUTPUT_VRS, outputs.map(|v| v.du));
+        out.put_all(&md::DERIVATIVE_VRS, dx.map(|v| v.du));
+        Ok(())
     }
 
     fn validate(&self) -> Result<(), String> {
@@ -122,15 +161,11 @@ impl Model for SteerByWireFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::model::Bound;
 
     /// The XML's start values are the model's defaults, parameter by parameter.
     #[test]
     fn start_values_are_the_model_defaults() {
-        assert_eq!(
-            plant_params(SteerByWireFmu::new().values()),
-            SbwParams::default()
-        );
+        assert_eq!(SteerByWireFmu::new().plant().params, SbwParams::default());
     }
 
     /// Every item of the XML's enumeration names the architecture it is mapped to.

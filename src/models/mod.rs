@@ -2,6 +2,7 @@
 
 pub mod checks;
 pub mod driver;
+pub mod dual;
 pub mod four_ws;
 pub mod lqg;
 pub mod memory;

@@ -37,7 +37,7 @@
 //! The model is linear apart from the voltage clip; [`SteerByWire::linear_system`] gives its
 //! matrices for analysis and controller design.
 
-use crate::models::numeric::ClampSafe;
+use crate::models::dual::Scalar;
 use crate::solver::Ode;
 use nalgebra::{SMatrix, SVector};
 
@@ -140,17 +140,17 @@ impl SbwParams {
     }
 }
 
-/// Inputs.
+/// Inputs, over the scalar of the evaluation (`f64`, or a dual number for derivatives).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SbwInputs {
+pub struct SbwInputs<S = f64> {
     /// Driver torque on the hand wheel [N m].
-    pub t_hum: f64,
+    pub t_hum: S,
     /// Feedback motor voltage [V].
-    pub u1: f64,
+    pub u1: S,
     /// Road-wheel motor voltage [V].
-    pub u2: f64,
+    pub u2: S,
     /// Kingpin torque from the vehicle, positive to the left [N m].
-    pub t_ext: f64,
+    pub t_ext: S,
 }
 
 /// State indices.
@@ -176,54 +176,71 @@ pub struct SteerByWire {
 impl SteerByWire {
     /// The motor voltages after the supply limit.
     pub fn applied_voltages(&self) -> (f64, f64) {
-        let clip = |u: f64| u.clamp_safe(-self.params.u_max, self.params.u_max);
-        (clip(self.inputs.u1), clip(self.inputs.u2))
+        self.applied_voltages_of(&self.inputs)
+    }
+
+    fn applied_voltages_of<S: Scalar>(&self, inp: &SbwInputs<S>) -> (S, S) {
+        let u_max = self.params.u_max;
+        (
+            inp.u1.clamp_safe(-u_max, u_max),
+            inp.u2.clamp_safe(-u_max, u_max),
+        )
     }
 
     /// Motor torques `(T_m1, T_m2)`; zero in the mechanical architecture.
-    pub fn motor_torques(&self, x: &[f64]) -> (f64, f64) {
+    pub fn motor_torques<S: Scalar>(&self, x: &[S]) -> (S, S) {
         match self.params.architecture {
-            Architecture::Mechanical => (0.0, 0.0),
-            Architecture::SteerByWire => (self.params.kt1 * x[I1], self.params.kt2 * x[I2]),
+            Architecture::Mechanical => (S::default(), S::default()),
+            Architecture::SteerByWire => (x[I1] * self.params.kt1, x[I2] * self.params.kt2),
         }
     }
 
     /// The kingpin torque as it acts on the pinion, `eta T_ext / n` [N m].
     pub fn road_torque_at_pinion(&self) -> f64 {
-        self.params.eta * self.inputs.t_ext / self.params.n
+        self.road_torque_of(&self.inputs)
+    }
+
+    fn road_torque_of<S: Scalar>(&self, inp: &SbwInputs<S>) -> S {
+        inp.t_ext * self.params.eta / self.params.n
     }
 
     /// Front road-wheel angle `theta2 / n`.
-    pub fn road_wheel_angle(&self, x: &[f64]) -> f64 {
+    pub fn road_wheel_angle<S: Scalar>(&self, x: &[S]) -> S {
         x[THETA2] / self.params.n
     }
 
-    /// Writes `dx/dt` for state `x`.
+    /// Writes `dx/dt` for state `x` and the inputs held.
     pub fn state_derivatives(&self, x: &[f64], dx: &mut [f64]) {
+        self.derivatives_at(x, &self.inputs, dx);
+    }
+
+    /// Writes `dx/dt` for state `x` and inputs `inp`, over any scalar: the one
+    /// implementation of the equations of the module's documentation.
+    pub fn derivatives_at<S: Scalar>(&self, x: &[S], inp: &SbwInputs<S>, dx: &mut [S]) {
         let p = &self.params;
-        let inp = &self.inputs;
+        let zero = S::default();
         let (t_m1, t_m2) = self.motor_torques(x);
         let t_col = match p.architecture {
             Architecture::Mechanical => {
-                p.k_col * (x[THETA1] - x[THETA2]) + p.b_col * (x[OMEGA1] - x[OMEGA2])
+                (x[THETA1] - x[THETA2]) * p.k_col + (x[OMEGA1] - x[OMEGA2]) * p.b_col
             }
-            Architecture::SteerByWire => 0.0,
+            Architecture::SteerByWire => zero,
         };
         let (u1, u2) = match p.architecture {
-            Architecture::Mechanical => (0.0, 0.0),
-            Architecture::SteerByWire => self.applied_voltages(),
+            Architecture::Mechanical => (zero, zero),
+            Architecture::SteerByWire => self.applied_voltages_of(inp),
         };
         let (e1, e2) = match p.architecture {
-            Architecture::Mechanical => (0.0, 0.0),
-            Architecture::SteerByWire => (p.ke1 * x[OMEGA1], p.ke2 * x[OMEGA2]),
+            Architecture::Mechanical => (zero, zero),
+            Architecture::SteerByWire => (x[OMEGA1] * p.ke1, x[OMEGA2] * p.ke2),
         };
         dx[THETA1] = x[OMEGA1];
-        dx[OMEGA1] = (inp.t_hum + t_m1 - p.b1 * x[OMEGA1] - p.k1 * x[THETA1] - t_col) / p.j1;
+        dx[OMEGA1] = (inp.t_hum + t_m1 - x[OMEGA1] * p.b1 - x[THETA1] * p.k1 - t_col) / p.j1;
         dx[THETA2] = x[OMEGA2];
-        let t_road = self.road_torque_at_pinion();
-        dx[OMEGA2] = (t_col + t_m2 - p.b2 * x[OMEGA2] - p.k2 * x[THETA2] + t_road) / p.j2;
-        dx[I1] = (u1 - p.r1 * x[I1] - e1) / p.l1;
-        dx[I2] = (u2 - p.r2 * x[I2] - e2) / p.l2;
+        let t_road = self.road_torque_of(inp);
+        dx[OMEGA2] = (t_col + t_m2 - x[OMEGA2] * p.b2 - x[THETA2] * p.k2 + t_road) / p.j2;
+        dx[I1] = (u1 - x[I1] * p.r1 - e1) / p.l1;
+        dx[I2] = (u2 - x[I2] * p.r2 - e2) / p.l2;
     }
 
     /// `(A, B)` of `dx/dt = A x + B [T_hum, u1, u2, T_ext]` without the voltage clip.

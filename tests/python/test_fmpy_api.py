@@ -609,10 +609,20 @@ def test_unsupported_cs_functions_refused(importer: Importer, call: Callable[[In
     assert_bit_identical(inst.run(3, H, OUTPUTS), clean_run(importer, 5)[2:], "after unsupported call")
 
 
-def test_directional_derivative_not_provided(importer: Importer) -> None:
-    inst = importer.open("ModelExchange")
-    refused(lambda: inst.fmu.getDirectionalDerivative([inst.vr["der(omega1)"]], [inst.vr["theta1"]], [1.0]))
-    assert "DirectionalDerivative" in inst.errors()[-1]
+def test_directional_derivatives_through_fmpy(importer: Importer) -> None:
+    """fmpy's getDirectionalDerivative gets the exact entries of A and B; a parameter as a
+    known is refused with a log line, and the instance goes on."""
+    inst = importer.open()
+    inst.set(**DRIVE)
+    inst.run(2, H, OUTPUTS)
+    vr = inst.vr
+    (j1,) = inst.fmu.getReal([vr["J1"]])
+    (kt1,) = inst.fmu.getReal([vr["Kt1"]])
+    d = inst.fmu.getDirectionalDerivative([vr["der(omega1)"]], [vr["T_hum"], vr["i1"]], [1.0, 2.0])
+    assert d == pytest.approx([1.0 / j1 + 2.0 * kt1 / j1], rel=1e-14)
+    refused(lambda: inst.fmu.getDirectionalDerivative([vr["der(omega1)"]], [vr["J1"]], [1.0]))
+    assert "fmi2GetDirectionalDerivative" in inst.errors()[-1] and "J1" in inst.errors()[-1]
+    assert_bit_identical(inst.run(3, H, OUTPUTS), clean_run(importer, 5)[2:], "after directional derivatives")
 
 
 def test_instances_step_in_parallel_threads(importer: Importer) -> None:

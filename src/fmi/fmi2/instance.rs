@@ -11,6 +11,7 @@ use super::logger::Logger;
 use super::state::{ModelState, States, allowed, settable_in};
 use super::types::{Fmi2Boolean, Interface, Status};
 use crate::fmi::checks;
+use crate::fmi::derivatives::{self, Seed, Sensitivities};
 use crate::fmi::model::Model;
 use crate::fmi::snapshot::{self, Clock, Snapshot, SnapshotStore};
 use crate::fmi::stepping::Simulation;
@@ -199,7 +200,14 @@ pub trait Common {
     fn serialized_fmu_state_size(&mut self, token: usize, size: Option<&mut usize>) -> Status;
     fn serialize_fmu_state(&mut self, token: usize, bytes: Option<&mut [u8]>) -> Status;
     fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, token: Option<&mut usize>) -> Status;
-    fn get_directional_derivative(&mut self) -> Status;
+    /// `vUnknown_ref`, `vKnown_ref`, `dvKnown`, `dvUnknown` with the counts they came with.
+    fn get_directional_derivative(
+        &mut self,
+        unknowns: Option<&[u32]>,
+        knowns: Option<&[u32]>,
+        seed: Option<&[f64]>,
+        out: Option<&mut [f64]>,
+    ) -> Status;
     /// Number of live FMU-state snapshots (for tests and diagnostics).
     fn snapshot_count(&self) -> usize;
     /// Logs a message in the instance's name.
@@ -519,11 +527,48 @@ impl<M: Model> Common for Instance<M> {
         })
     }
 
-    fn get_directional_derivative(&mut self) -> Status {
+    fn get_directional_derivative(
+        &mut self,
+        unknowns: Option<&[u32]>,
+        knowns: Option<&[u32]>,
+        seed: Option<&[f64]>,
+        out: Option<&mut [f64]>,
+    ) -> Status {
         self.run(
             "fmi2GetDirectionalDerivative",
             allowed::DIRECTIONAL_DERIVATIVE,
-            |_| Err("not provided (providesDirectionalDerivative=\"false\")".into()),
+            |s| {
+                let unknowns = unknowns.ok_or("vUnknown_ref is NULL")?;
+                let knowns = knowns.ok_or("vKnown_ref is NULL")?;
+                let seed = seed.ok_or("dvKnown is NULL")?;
+                let out = out.ok_or("dvUnknown is NULL")?;
+                derivatives::check_arguments(M::DESCRIPTION, unknowns, knowns, seed)?;
+                s.sim.refresh();
+                out.fill(f64::NAN);
+                let mut sensitivities = Sensitivities::new(unknowns, out);
+                s.sim.model.directional_derivative(
+                    s.sim.clock.time,
+                    &Seed::new(knowns, seed),
+                    &mut sensitivities,
+                )?;
+                if let Some((&vr, value)) = unknowns
+                    .iter()
+                    .zip(out.iter())
+                    .find(|(_, v)| !v.is_finite())
+                {
+                    s.log.warning(
+                        Status::Discard,
+                        &format!(
+                            "fmi2GetDirectionalDerivative: the derivative of {} is {value} at \
+                             t = {}",
+                            M::DESCRIPTION.variables[vr as usize].name,
+                            s.sim.clock.time
+                        ),
+                    );
+                    return Ok(Status::Discard);
+                }
+                Ok(Status::Ok)
+            },
         )
     }
 

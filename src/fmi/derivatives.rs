@@ -1,0 +1,146 @@
+//! The arguments of a directional derivative (FMI 2.0 section 2.1.9,
+//! `fmi2GetDirectionalDerivative`): `dv_unknown = (d unknowns / d knowns) dv_known` at the
+//! current states and inputs, version-neutral.
+//!
+//! Which variables may be knowns and unknowns is decided here, once: the unknowns are the
+//! state derivatives and the outputs (the `Derivatives` and `Outputs` of the
+//! ModelStructure), the knowns the continuous states and the continuous Real inputs. A
+//! parameter is never a known: the standard admits parameters only in Initialization Mode
+//! and only for the InitialUnknowns, which this crate does not differentiate; such a call
+//! is refused with a message naming the parameter.
+
+use super::variables::{Causality, Kind, ModelDescription, Variability};
+
+/// The seed `dv_known`: the direction in which the knowns move.
+#[derive(Debug, Clone, Copy)]
+pub struct Seed<'a> {
+    knowns: &'a [u32],
+    values: &'a [f64],
+}
+
+impl<'a> Seed<'a> {
+    /// Knowns and their seeds, of equal length (checked by [`check_arguments`]).
+    pub fn new(knowns: &'a [u32], values: &'a [f64]) -> Self {
+        Self { knowns, values }
+    }
+
+    /// The seed of the variable `vr`: zero if it is not a known, the sum if it is listed
+    /// more than once (the derivative is linear in the seed).
+    pub fn of(&self, vr: u32) -> f64 {
+        self.knowns
+            .iter()
+            .zip(self.values)
+            .filter(|(k, _)| **k == vr)
+            .fold(0.0, |sum, (_, v)| sum + v)
+    }
+}
+
+/// The result `dv_unknown`, written by value reference.
+#[derive(Debug)]
+pub struct Sensitivities<'a> {
+    unknowns: &'a [u32],
+    values: &'a mut [f64],
+}
+
+impl<'a> Sensitivities<'a> {
+    /// Unknowns and the array for their derivatives, of equal length.
+    pub fn new(unknowns: &'a [u32], values: &'a mut [f64]) -> Self {
+        Self { unknowns, values }
+    }
+
+    /// Records the derivative of the variable `vr` wherever the importer asked for it.
+    pub fn put(&mut self, vr: u32, derivative: f64) {
+        for (u, out) in self.unknowns.iter().zip(self.values.iter_mut()) {
+            if *u == vr {
+                *out = derivative;
+            }
+        }
+    }
+
+    /// Records the derivatives of the variables `vrs`, in order.
+    pub fn put_all(&mut self, vrs: &[u32], derivatives: impl IntoIterator<Item = f64>) {
+        for (&vr, d) in vrs.iter().zip(derivatives) {
+            self.put(vr, d);
+        }
+    }
+}
+
+/// Whether `vr` may be an unknown: a state derivative or an output.
+pub fn is_unknown(md: &ModelDescription, vr: u32) -> bool {
+    md.derivatives.contains(&vr)
+        || md
+            .variable(vr)
+            .is_some_and(|v| v.kind == Kind::Real && v.causality == Causality::Output)
+}
+
+/// Whether `vr` may be a known: a continuous state or a continuous Real input.
+pub fn is_known(md: &ModelDescription, vr: u32) -> bool {
+    md.states.contains(&vr)
+        || md.variable(vr).is_some_and(|v| {
+            v.kind == Kind::Real
+                && v.causality == Causality::Input
+                && v.variability == Variability::Continuous
+        })
+}
+
+/// The checks of every directional-derivative call before the model is asked: each value
+/// reference exists and has its role, each seed is finite. The message names the first
+/// offender.
+pub fn check_arguments(
+    md: &ModelDescription,
+    unknowns: &[u32],
+    knowns: &[u32],
+    seed: &[f64],
+) -> Result<(), String> {
+    let name = |vr: u32| md.variable(vr).map(|v| v.name);
+    for &vr in unknowns {
+        match name(vr) {
+            None => return Err(format!("unknown value reference {vr} in vUnknown_ref")),
+            Some(n) if !is_unknown(md, vr) => {
+                return Err(format!(
+                    "{n} (value reference {vr}) is not a derivative or an output"
+                ));
+            }
+            Some(_) => {}
+        }
+    }
+    for (&vr, &dv) in knowns.iter().zip(seed) {
+        match name(vr) {
+            None => return Err(format!("unknown value reference {vr} in vKnown_ref")),
+            Some(n) if !is_known(md, vr) => {
+                return Err(format!(
+                    "{n} (value reference {vr}) is not a state or a continuous input \
+                     (parameters are not knowns of this FMU)"
+                ));
+            }
+            Some(n) if !dv.is_finite() => {
+                return Err(format!("dvKnown of {n} = {dv} is not finite"));
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_seed_listed_twice_adds_and_a_missing_one_is_zero() {
+        let seed = Seed::new(&[3, 5, 3], &[1.0, 2.0, 0.5]);
+        assert_eq!(seed.of(3), 1.5);
+        assert_eq!(seed.of(5), 2.0);
+        assert_eq!(seed.of(4), 0.0);
+    }
+
+    #[test]
+    fn sensitivities_land_where_asked() {
+        let mut out = [0.0; 3];
+        let mut s = Sensitivities::new(&[7, 2, 7], &mut out);
+        s.put(7, 4.0);
+        s.put(9, 1.0);
+        s.put_all(&[2, 8], [5.0, 6.0]);
+        assert_eq!(out, [4.0, 5.0, 4.0]);
+    }
+}

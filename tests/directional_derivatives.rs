@@ -1,0 +1,557 @@
+//! `fmi2GetDirectionalDerivative` (FMI 2.0 section 2.1.9) of every FMU whose XML says
+//! `providesDirectionalDerivative="true"`:
+//!
+//! - against central finite differences of the model's own outputs and derivatives at many
+//!   seeded random operating points (step `1e-6` of each known's nominal; relative
+//!   tolerance [`RTOL`] of the row's largest scaled entry);
+//! - agreeing with the ModelStructure: an undeclared (unknown, known) pair has a
+//!   derivative of exactly zero at every point;
+//! - for SteerByWire (linear apart from the voltage clip), equal to the analytic `A, B, C`
+//!   through the packaged FMU's C ABI in Model Exchange and Co-Simulation, to 1e-12;
+//! - refusing bad value references, parameters as knowns, NULL arrays and calls in the
+//!   wrong state with a log line, the instance going on unchanged.
+
+mod common;
+
+use common::*;
+use sbw4ws::fmi::derivatives::{Seed, Sensitivities, is_known, is_unknown};
+use sbw4ws::fmi::model::AnyModel;
+use sbw4ws::fmi::variables::{Causality, Kind, ModelDescription};
+use sbw4ws::fmus::{REGISTRY, Registration};
+
+/// Agreement of the exact and the finite-difference Jacobian (scaled by the knowns'
+/// nominals), relative to the largest entry of the row.
+const RTOL: f64 = 1e-6;
+/// Random operating points per FMU.
+const POINTS: usize = 60;
+
+/// xorshift64*, seeded: the same points on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    /// Uniform in `[-1, 1)`.
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+fn provides(md: &ModelDescription) -> bool {
+    md.xml.contains("providesDirectionalDerivative=\"true\"")
+}
+
+fn providers() -> impl Iterator<Item = &'static Registration> {
+    REGISTRY.iter().filter(|r| provides(r.description))
+}
+
+/// The knowns (states, then continuous inputs) and unknowns (derivatives, outputs) of `md`.
+fn roles(md: &ModelDescription) -> (Vec<u32>, Vec<u32>) {
+    let vrs = || md.variables.iter().map(|v| v.value_reference);
+    let mut knowns: Vec<u32> = md.states.to_vec();
+    knowns.extend(vrs().filter(|&vr| is_known(md, vr) && !md.states.contains(&vr)));
+    let mut unknowns: Vec<u32> = md.derivatives.to_vec();
+    unknowns.extend(vrs().filter(|&vr| is_unknown(md, vr) && !md.derivatives.contains(&vr)));
+    (knowns, unknowns)
+}
+
+/// The nominal magnitude of each known: the model's state nominals, 1 for an input.
+fn nominals(m: &dyn AnyModel, knowns: &[u32]) -> Vec<f64> {
+    let md = m.description();
+    let mut state_nominals = vec![1.0; md.states.len()];
+    m.nominals(&mut state_nominals);
+    knowns
+        .iter()
+        .map(|vr| match md.states.iter().position(|s| s == vr) {
+            Some(k) => state_nominals[k],
+            None => 1.0,
+        })
+        .collect()
+}
+
+/// A model at a random point: every state `nominal * U(-1, 1) * scale`, every input
+/// uniform in its range cut to `± input_span(name)`.
+fn random_point(r: &Registration, rng: &mut Rng) -> Box<dyn AnyModel> {
+    let md = r.description;
+    let mut m = (r.new_model)();
+    let (knowns, _) = roles(md);
+    let nominal = nominals(m.as_ref(), &knowns);
+    for (&vr, nom) in knowns.iter().zip(&nominal) {
+        let v = &md.variables[vr as usize];
+        let value = if md.states.contains(&vr) {
+            nom * rng.unit()
+        } else {
+            let span = input_span(md.identifier, v.name);
+            let (lo, hi) = (v.min.max(-span), v.max.min(span));
+            lo + (hi - lo) * 0.5 * (rng.unit() + 1.0)
+        };
+        m.set_real(vr, value);
+    }
+    m
+}
+
+/// How far an input is driven at the random points: SteerByWire's voltages cross the
+/// supply limit (48 V) so that the clipped branch is covered too.
+fn input_span(identifier: &str, name: &str) -> f64 {
+    match (identifier, name) {
+        ("SteerByWire", "u1" | "u2") => 80.0,
+        ("SteerByWire", "T_hum") => 20.0,
+        ("SteerByWire", "T_ext") => 200.0,
+        _ => 1.0,
+    }
+}
+
+/// The values of `unknowns` after `update`.
+fn values(m: &mut dyn AnyModel, unknowns: &[u32]) -> Vec<f64> {
+    m.update(0.0);
+    unknowns.iter().map(|&vr| m.get_real(vr)).collect()
+}
+
+/// The exact Jacobian `J[i][j] = d unknowns[i] / d knowns[j]`, one column per call.
+fn jacobian(m: &mut dyn AnyModel, unknowns: &[u32], knowns: &[u32]) -> Vec<Vec<f64>> {
+    let mut j = vec![vec![0.0; knowns.len()]; unknowns.len()];
+    let mut column = vec![0.0; unknowns.len()];
+    for (k, &known) in knowns.iter().enumerate() {
+        m.update(0.0);
+        let mut out = Sensitivities::new(unknowns, &mut column);
+        m.directional_derivative(0.0, &Seed::new(&[known], &[1.0]), &mut out)
+            .unwrap();
+        for (row, d) in j.iter_mut().zip(&column) {
+            row[k] = *d;
+        }
+    }
+    j
+}
+
+/// Central differences of the same unknowns, step `1e-6 * nominal`.
+fn finite_differences(
+    r: &Registration,
+    m: &dyn AnyModel,
+    unknowns: &[u32],
+    knowns: &[u32],
+    nominal: &[f64],
+) -> Vec<Vec<f64>> {
+    let md = r.description;
+    let mut j = vec![vec![0.0; knowns.len()]; unknowns.len()];
+    for (k, (&known, nom)) in knowns.iter().zip(nominal).enumerate() {
+        let x = m.get_real(known);
+        let h = 1e-6 * nom;
+        let at = |value: f64| {
+            let mut probe = (r.new_model)();
+            for v in md.variables.iter().filter(|v| v.kind == Kind::Real) {
+                if v.causality == Causality::Input || md.states.contains(&v.value_reference) {
+                    probe.set_real(v.value_reference, m.get_real(v.value_reference));
+                }
+            }
+            probe.set_real(known, value);
+            values(probe.as_mut(), unknowns)
+        };
+        let (plus, minus) = (at(x + h), at(x - h));
+        for (i, row) in j.iter_mut().enumerate() {
+            row[k] = (plus[i] - minus[i]) / (2.0 * h);
+        }
+    }
+    j
+}
+
+#[test]
+fn some_fmus_provide_directional_derivatives() {
+    let names: Vec<&str> = providers().map(|r| r.description.identifier).collect();
+    assert!(names.contains(&"SteerByWire"), "{names:?}");
+}
+
+#[test]
+fn directional_derivatives_equal_central_differences_at_random_points() {
+    for r in providers() {
+        let md = r.description;
+        let (knowns, unknowns) = roles(md);
+        let mut rng = Rng(0xd1ec_7104_a1de_0013);
+        let mut worst: f64 = 0.0;
+        for point in 0..POINTS {
+            let mut m = random_point(r, &mut rng);
+            let nominal = nominals(m.as_ref(), &knowns);
+            let exact = jacobian(m.as_mut(), &unknowns, &knowns);
+            let fd = finite_differences(r, m.as_ref(), &unknowns, &knowns, &nominal);
+            for (i, (row, fd_row)) in exact.iter().zip(&fd).enumerate() {
+                let scaled = |row: &[f64], k: usize| row[k] * nominal[k];
+                let scale = (0..knowns.len())
+                    .map(|k| scaled(row, k).abs())
+                    .fold(f64::MIN_POSITIVE, f64::max);
+                for k in 0..knowns.len() {
+                    let err = (scaled(row, k) - scaled(fd_row, k)).abs() / scale;
+                    worst = worst.max(err);
+                    assert!(
+                        err <= RTOL,
+                        "{} point {point}: d {} / d {} = {} exact, {} by differences",
+                        md.identifier,
+                        md.variables[unknowns[i] as usize].name,
+                        md.variables[knowns[k] as usize].name,
+                        row[k],
+                        fd_row[k]
+                    );
+                }
+            }
+        }
+        eprintln!(
+            "{}: worst relative difference {worst:.2e} over {POINTS} points",
+            md.identifier
+        );
+    }
+}
+
+/// `(index, dependencies)` of the `<Unknown>`s of `section` that declare them (1-based).
+fn declared(xml: &str, section: &str) -> Vec<(usize, Vec<usize>)> {
+    let start = xml.find(&format!("<{section}>")).expect(section);
+    let end = xml.find(&format!("</{section}>")).expect(section);
+    xml[start..end]
+        .split("<Unknown")
+        .skip(1)
+        .filter_map(|u| {
+            let attr = |name: &str| {
+                let p = u.find(&format!("{name}=\""))? + name.len() + 2;
+                Some(u[p..p + u[p..].find('"')?].to_string())
+            };
+            let index = attr("index")?.parse().ok()?;
+            let deps = attr("dependencies")?
+                .split_whitespace()
+                .map(|d| d.parse().unwrap())
+                .collect();
+            Some((index, deps))
+        })
+        .collect()
+}
+
+#[test]
+fn undeclared_dependencies_have_exactly_zero_derivative() {
+    for r in providers() {
+        let md = r.description;
+        let (knowns, _) = roles(md);
+        let mut sections = declared(md.xml, "Outputs");
+        sections.extend(declared(md.xml, "Derivatives"));
+        let unknowns: Vec<u32> = sections.iter().map(|(i, _)| *i as u32 - 1).collect();
+        let mut rng = Rng(0x5eed_0000_0013);
+        for _ in 0..POINTS {
+            let mut m = random_point(r, &mut rng);
+            let exact = jacobian(m.as_mut(), &unknowns, &knowns);
+            for ((index, deps), row) in sections.iter().zip(&exact) {
+                for (k, &known) in knowns.iter().enumerate() {
+                    if !deps.contains(&(known as usize + 1)) {
+                        assert_eq!(
+                            row[k],
+                            0.0,
+                            "{}: d {} / d {} = {} but the ModelStructure declares no \
+                             dependency",
+                            md.identifier,
+                            md.variables[index - 1].name,
+                            md.variables[known as usize].name,
+                            row[k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+// ------------------------------------------------------------ SteerByWire through the C ABI
+
+const SBW_STATES: [&str; 6] = ["theta1", "omega1", "theta2", "omega2", "i1", "i2"];
+const SBW_INPUTS: [&str; 4] = ["T_hum", "u1", "u2", "T_ext"];
+const SBW_DERIVATIVES: [&str; 6] = [
+    "der(theta1)",
+    "der(omega1)",
+    "der(theta2)",
+    "der(omega2)",
+    "der(i1)",
+    "der(i2)",
+];
+
+/// One call of `fmi2GetDirectionalDerivative` by names.
+fn directional(i: &Instance, unknowns: &[&str], knowns: &[&str], seed: &[f64]) -> (i32, Vec<f64>) {
+    let u: Vec<u32> = unknowns.iter().map(|n| vr(i.fmu, n)).collect();
+    let k: Vec<u32> = knowns.iter().map(|n| vr(i.fmu, n)).collect();
+    let mut out = vec![f64::NAN; u.len()];
+    // SAFETY: arrays of the lengths passed.
+    let status = unsafe {
+        (i.fmu.api.fmi2GetDirectionalDerivative)(
+            i.c,
+            u.as_ptr(),
+            u.len(),
+            k.as_ptr(),
+            k.len(),
+            seed.as_ptr(),
+            out.as_mut_ptr(),
+        )
+    };
+    (status, out)
+}
+
+/// The analytic `[A B]` (rows: derivatives; columns: states, inputs) and the rows of the
+/// outputs `delta_f, T_m1, T_m2`, from the equations of `docs/steer_by_wire.md` at the
+/// FMU's start parameters.
+fn analytic(i: &Instance, mechanical: bool) -> (Vec<[f64; 10]>, Vec<[f64; 10]>) {
+    let p = |n: &str| i.real(n);
+    let (j1, b1, k1, l1, r1, ke1, kt1) = (
+        p("J1"),
+        p("B1"),
+        p("K1"),
+        p("L1"),
+        p("R1"),
+        p("Ke1"),
+        p("Kt1"),
+    );
+    let (j2, b2, k2, l2, r2, ke2, kt2) = (
+        p("J2"),
+        p("B2"),
+        p("K2"),
+        p("L2"),
+        p("R2"),
+        p("Ke2"),
+        p("Kt2"),
+    );
+    let (kc, bc, n, eta) = (p("K_col"), p("B_col"), p("n"), p("eta"));
+    let road = eta / n / j2;
+    let ab = if mechanical {
+        vec![
+            [0., 1., 0., 0., 0., 0., 0., 0., 0., 0.],
+            [
+                -(k1 + kc) / j1,
+                -(b1 + bc) / j1,
+                kc / j1,
+                bc / j1,
+                0.,
+                0.,
+                1. / j1,
+                0.,
+                0.,
+                0.,
+            ],
+            [0., 0., 0., 1., 0., 0., 0., 0., 0., 0.],
+            [
+                kc / j2,
+                bc / j2,
+                -(k2 + kc) / j2,
+                -(b2 + bc) / j2,
+                0.,
+                0.,
+                0.,
+                0.,
+                0.,
+                road,
+            ],
+            [0., 0., 0., 0., -r1 / l1, 0., 0., 0., 0., 0.],
+            [0., 0., 0., 0., 0., -r2 / l2, 0., 0., 0., 0.],
+        ]
+    } else {
+        vec![
+            [0., 1., 0., 0., 0., 0., 0., 0., 0., 0.],
+            [
+                -k1 / j1,
+                -b1 / j1,
+                0.,
+                0.,
+                kt1 / j1,
+                0.,
+                1. / j1,
+                0.,
+                0.,
+                0.,
+            ],
+            [0., 0., 0., 1., 0., 0., 0., 0., 0., 0.],
+            [0., 0., -k2 / j2, -b2 / j2, 0., kt2 / j2, 0., 0., 0., road],
+            [0., -ke1 / l1, 0., 0., -r1 / l1, 0., 0., 1. / l1, 0., 0.],
+            [0., 0., 0., -ke2 / l2, 0., -r2 / l2, 0., 0., 1. / l2, 0.],
+        ]
+    };
+    let motors = if mechanical { 0.0 } else { 1.0 };
+    let cd = vec![
+        [0., 0., 1. / n, 0., 0., 0., 0., 0., 0., 0.],
+        [0., 0., 0., 0., motors * kt1, 0., 0., 0., 0., 0.],
+        [0., 0., 0., 0., 0., motors * kt2, 0., 0., 0., 0.],
+    ];
+    (ab, cd)
+}
+
+fn assert_matrix(i: &Instance, unknowns: &[&str], expected: &[[f64; 10]], what: &str) {
+    let knowns: Vec<&str> = SBW_STATES.iter().chain(&SBW_INPUTS).copied().collect();
+    for (k, known) in knowns.iter().enumerate() {
+        let (status, column) = directional(i, unknowns, &[known], &[1.0]);
+        assert_eq!(status, OK, "{:?}", i.messages());
+        for (row, (got, want)) in column.iter().zip(expected.iter().map(|r| r[k])).enumerate() {
+            assert!(
+                (got - want).abs() <= 1e-12 * want.abs(),
+                "{what}: d {} / d {known} = {got}, analytic {want}",
+                unknowns[row]
+            );
+        }
+    }
+}
+
+#[test]
+fn steer_by_wire_derivatives_are_the_analytic_matrices_in_me_and_cs() {
+    let fmu = fmu("SteerByWire");
+    for kind in [MODEL_EXCHANGE, CO_SIMULATION] {
+        for mechanical in [false, true] {
+            let i = Instance::new(fmu, kind);
+            assert_eq!(i.setup(), OK);
+            assert_eq!(
+                i.set_integer("architecture", if mechanical { 1 } else { 2 }),
+                OK
+            );
+            assert_eq!(i.set_real("K1", 3.0), OK);
+            assert_eq!(i.set_real("B1", 0.2), OK);
+            i.initialize();
+            for (name, value) in [("T_hum", 1.5), ("u1", 3.0), ("u2", -7.0), ("T_ext", -40.0)] {
+                assert_eq!(i.set_real(name, value), OK);
+            }
+            if kind == CO_SIMULATION {
+                assert_eq!(i.step(0.0, 0.01), OK);
+            }
+            let (ab, cd) = analytic(&i, mechanical);
+            let what = format!("kind {kind}, mechanical {mechanical}");
+            assert_matrix(&i, &SBW_DERIVATIVES, &ab, &what);
+            assert_matrix(&i, &["delta_f", "T_m1", "T_m2"], &cd, &what);
+        }
+    }
+}
+
+#[test]
+fn a_clipped_voltage_has_zero_derivative() {
+    let i = Instance::initialized(fmu("SteerByWire"), CO_SIMULATION);
+    assert_eq!(i.set_real("u1", 100.0), OK);
+    let (status, d) = directional(&i, &["der(i1)"], &["u1"], &[1.0]);
+    assert_eq!((status, d), (OK, vec![0.0]));
+}
+
+#[test]
+fn a_seed_combines_knowns_linearly() {
+    let i = Instance::initialized(fmu("SteerByWire"), MODEL_EXCHANGE);
+    let knowns = ["omega1", "i1", "T_hum"];
+    let seed = [0.3, -2.0, 5.0];
+    let (status, combined) = directional(&i, &["der(omega1)", "der(i1)"], &knowns, &seed);
+    assert_eq!(status, OK);
+    for (row, unknown) in ["der(omega1)", "der(i1)"].iter().enumerate() {
+        let sum: f64 = knowns
+            .iter()
+            .zip(seed)
+            .map(|(k, s)| s * directional(&i, &[unknown], &[k], &[1.0]).1[0])
+            .sum();
+        assert!(
+            (combined[row] - sum).abs() <= 1e-12 * sum.abs(),
+            "{unknown}"
+        );
+    }
+}
+
+/// Unknowns, knowns, seed, and a word the log line must contain.
+type Refusal = (
+    &'static [&'static str],
+    &'static [&'static str],
+    &'static [f64],
+    &'static str,
+);
+
+#[test]
+fn bad_arguments_are_refused_with_a_log_line_and_change_nothing() {
+    let fmu = fmu("SteerByWire");
+    let i = Instance::initialized(fmu, MODEL_EXCHANGE);
+    assert_eq!(i.set_real("T_hum", 2.0), OK);
+    let before = directional(&i, &["der(omega1)"], &["T_hum"], &[1.0]);
+    let refusals: [Refusal; 5] = [
+        (&["der(omega1)"], &["J1"], &[1.0], "J1"),
+        (&["T_hum"], &["theta1"], &[1.0], "T_hum"),
+        (&["der(omega1)"], &["T_hum"], &[f64::NAN], "not finite"),
+        (&["J1"], &["theta1"], &[1.0], "J1"),
+        (&["der(omega1)"], &["architecture"], &[1.0], "architecture"),
+    ];
+    for (unknowns, knowns, seed, named) in refusals {
+        i.clear_log();
+        assert_eq!(directional(&i, unknowns, knowns, seed).0, ERROR);
+        let line = i.last_message();
+        assert!(
+            line.starts_with("fmi2GetDirectionalDerivative: ") && line.contains(named),
+            "{line}"
+        );
+    }
+    let null = std::ptr::null::<u32>();
+    let no_seed = std::ptr::null::<f64>();
+    let good = [vr(fmu, "der(omega1)")];
+    let mut out = [0.0];
+    // SAFETY: NULL arrays with non-zero counts, and a value reference past the last.
+    unsafe {
+        let f = fmu.api.fmi2GetDirectionalDerivative;
+        for (u, k, s, o, named) in [
+            (
+                null,
+                good.as_ptr(),
+                [1.0].as_ptr(),
+                out.as_mut_ptr(),
+                "vUnknown_ref is NULL",
+            ),
+            (
+                good.as_ptr(),
+                null,
+                [1.0].as_ptr(),
+                out.as_mut_ptr(),
+                "vKnown_ref is NULL",
+            ),
+            (
+                good.as_ptr(),
+                good.as_ptr(),
+                no_seed,
+                out.as_mut_ptr(),
+                "dvKnown is NULL",
+            ),
+            (
+                good.as_ptr(),
+                good.as_ptr(),
+                [1.0].as_ptr(),
+                std::ptr::null_mut(),
+                "dvUnknown is NULL",
+            ),
+            (
+                [9999].as_ptr(),
+                good.as_ptr(),
+                [1.0].as_ptr(),
+                out.as_mut_ptr(),
+                "9999",
+            ),
+        ] {
+            assert_eq!(f(i.c, u, 1, k, 1, s, o), ERROR);
+            assert!(i.last_message().contains(named), "{}", i.last_message());
+        }
+    }
+    assert_eq!(
+        directional(&i, &["der(omega1)"], &["T_hum"], &[1.0]),
+        before
+    );
+    let fresh = Instance::new(fmu, MODEL_EXCHANGE);
+    assert_eq!(
+        directional(&fresh, &["der(omega1)"], &["T_hum"], &[1.0]).0,
+        ERROR
+    );
+    assert!(fresh.last_message().contains("illegal call sequence"));
+}
+
+#[test]
+fn an_fmu_without_them_refuses_the_call() {
+    let i = Instance::initialized(fmu("Driver"), CO_SIMULATION);
+    // SAFETY: empty arrays.
+    let status = unsafe {
+        (i.fmu.api.fmi2GetDirectionalDerivative)(
+            i.c,
+            std::ptr::null(),
+            0,
+            std::ptr::null(),
+            0,
+            std::ptr::null(),
+            std::ptr::null_mut(),
+        )
+    };
+    assert_eq!(status, ERROR);
+    assert!(i.last_message().contains("providesDirectionalDerivative"));
+}
