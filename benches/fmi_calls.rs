@@ -2,7 +2,9 @@
 //! functions: `fmi2DoStep` over 1 ms and `fmi2GetReal` of all outputs; the full step of
 //! Vehicle4WS as a master takes it (inputs set, step, all outputs read); and the whole car,
 //! SbwVehicle, through its 10 s default lane change (its real-time factor is 10 s over the
-//! time per iteration).
+//! time per iteration); and for every FMU that provides directional derivatives, one
+//! right-hand side (`fmi2GetDerivatives`) beside one directional derivative (all state
+//! derivatives along one known) and the full Jacobian `[A B]` (one call per state and input).
 
 #[path = "../tests/linked/mod.rs"]
 mod linked;
@@ -167,8 +169,57 @@ fn whole_car(c: &mut Criterion) {
     group.finish();
 }
 
+/// One right-hand side, one directional derivative and the Jacobian `[A B]`, side by side.
+fn directional_derivatives(c: &mut Criterion) {
+    for r in sbw4ws::fmus::REGISTRY.iter().filter(|r| {
+        r.description
+            .xml
+            .contains("providesDirectionalDerivative=\"true\"")
+    }) {
+        let md = r.description;
+        let id = md.identifier;
+        let instance = initialized(id, 0);
+        let n = md.states.len();
+        let mut knowns = md.states.to_vec();
+        knowns.extend(input_vrs(id));
+        let mut dx = vec![0.0; n];
+        // SAFETY: a live ME instance in event mode.
+        unsafe { fmi2EnterContinuousTimeMode(instance) };
+        let column = |known: &u32, dx: &mut [f64]| {
+            // SAFETY: arrays of the lengths given.
+            unsafe {
+                fmi2GetDirectionalDerivative(
+                    instance,
+                    md.derivatives.as_ptr(),
+                    n,
+                    known,
+                    1,
+                    &1.0,
+                    dx.as_mut_ptr(),
+                )
+            }
+        };
+        let mut group = c.benchmark_group(format!("{id}/derivatives"));
+        group.bench_function("fmi2GetDerivatives (one right-hand side)", |b| {
+            // SAFETY: an array of n elements.
+            b.iter(|| black_box(unsafe { fmi2GetDerivatives(instance, dx.as_mut_ptr(), n) }))
+        });
+        group.bench_function("fmi2GetDirectionalDerivative (one column)", |b| {
+            b.iter(|| black_box(column(&knowns[0], &mut dx)))
+        });
+        group.bench_function(
+            format!("full Jacobian [A B] ({} columns)", knowns.len()),
+            |b| b.iter(|| knowns.iter().map(|k| column(k, &mut dx)).sum::<i32>()),
+        );
+        group.finish();
+        // SAFETY: freed once.
+        unsafe { fmi2FreeInstance(instance) };
+    }
+}
+
 criterion_group!(
     benches,
+    directional_derivatives,
     do_step,
     get_outputs,
     full_step,

@@ -1,6 +1,7 @@
 //! Hot paths allocate nothing: a counting global allocator around `fmi2DoStep`, `fmi2GetReal`,
 //! `fmi2SetReal` of every FMU and the Model Exchange state/derivative calls of every FMU that
-//! offers Model Exchange, all taken from the registry.
+//! offers Model Exchange, and `fmi2GetDirectionalDerivative` of every FMU that provides it,
+//! all taken from the registry.
 
 mod linked;
 
@@ -130,6 +131,42 @@ fn model_exchange_states_and_derivatives_allocate_nothing() {
             }
         });
         assert_eq!(count, 0, "{id}: {count} allocations");
+        // SAFETY: freed once.
+        unsafe { fmi2FreeInstance(c) };
+    }
+}
+
+#[test]
+fn directional_derivatives_allocate_nothing() {
+    let _guard = SERIAL.lock().unwrap();
+    for r in sbw4ws::fmus::REGISTRY.iter().filter(|r| {
+        r.description
+            .xml
+            .contains("providesDirectionalDerivative=\"true\"")
+    }) {
+        let md = r.description;
+        let c = initialized(md.identifier, 0);
+        let unknowns = md.derivatives;
+        let mut column = vec![0.0; unknowns.len()];
+        let count = allocations(|| {
+            for k in 0..1000 {
+                let known = md.states[k % md.states.len()];
+                // SAFETY: arrays of the lengths given.
+                let status = unsafe {
+                    fmi2GetDirectionalDerivative(
+                        c,
+                        unknowns.as_ptr(),
+                        unknowns.len(),
+                        &known,
+                        1,
+                        &1.0,
+                        column.as_mut_ptr(),
+                    )
+                };
+                assert_eq!(status, 0);
+            }
+        });
+        assert_eq!(count, 0, "{}: {count} allocations", md.identifier);
         // SAFETY: freed once.
         unsafe { fmi2FreeInstance(c) };
     }

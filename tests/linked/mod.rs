@@ -38,6 +38,15 @@ unsafe extern "C" {
     pub fn fmi2SetTime(c: Component, t: f64) -> c_int;
     pub fn fmi2SetContinuousStates(c: Component, x: *const f64, n: usize) -> c_int;
     pub fn fmi2GetDerivatives(c: Component, dx: *mut f64, n: usize) -> c_int;
+    pub fn fmi2GetDirectionalDerivative(
+        c: Component,
+        unknowns: *const c_uint,
+        n_unknown: usize,
+        knowns: *const c_uint,
+        n_known: usize,
+        seed: *const f64,
+        sensitivity: *mut f64,
+    ) -> c_int;
 }
 
 /// A logger that drops every message. The C type is variadic; on x86-64 System V (the only
