@@ -12,6 +12,7 @@ from .cli import dispatch
 #: Subcommands: name -> module whose ``main(argv)`` runs it with the remaining arguments.
 SUBCOMMANDS: dict[str, str] = {
     "run": "sbw4ws_sim.cli",
+    "linearize": "sbw4ws_sim.linearize_cli",
 }
 
 
