@@ -39,7 +39,7 @@ class Mode:
     eigenvalue: complex
     #: ``|lambda|`` [rad/s]
     natural_frequency: float
-    #: ``-Re(lambda) / |lambda|`` (1 for a real negative eigenvalue)
+    #: ``-Re(lambda) / |lambda|`` (1 for a real negative eigenvalue, NaN for zero)
     damping: float
     #: the states of the largest share of the eigenvector, largest first
     states: tuple[str, ...]
@@ -79,7 +79,7 @@ class Linearization:
             if involving and order[0] not in involving:
                 continue
             size = abs(lam)
-            damping = -lam.real / size if size > 0 else 1.0
+            damping = -lam.real / size if size > 0 else float("nan")
             found.append(Mode(lam, size, damping, tuple(order)))
         return found
 
@@ -170,7 +170,7 @@ def _trim(s: _Session, states: list, inputs: list, x: np.ndarray, u: np.ndarray,
 
 
 def linearize(
-    fmu: Path,
+    fmu: str | Path,
     parameters: Mapping[str, float] | None = None,
     inputs: Mapping[str, float] | None = None,
     states: Mapping[str, float] | None = None,
