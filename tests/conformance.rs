@@ -844,19 +844,12 @@ fn reset_returns_to_the_instantiated_state() {
     assert_eq!(i.real("theta1"), 0.0);
 }
 
-/// xorshift64*: a seeded generator for the fuzzer.
-struct Rng(u64);
+/// Random reals for the fuzzer: a third of them special (NaN, infinities, extremes).
+trait FuzzReal {
+    fn real(&mut self) -> f64;
+}
 
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: u64) -> usize {
-        (self.next() % n) as usize
-    }
+impl FuzzReal for Rng {
     fn real(&mut self) -> f64 {
         const SPECIAL: [f64; 8] = [0.0, -0.0, 1.0, -1.0, f64::NAN, f64::INFINITY, 1e308, 1e-300];
         if self.below(3) == 0 {

@@ -25,22 +25,6 @@ const RTOL: f64 = 1e-6;
 /// Random operating points per FMU.
 const POINTS: usize = 60;
 
-/// xorshift64*, seeded: the same points on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    /// Uniform in `[-1, 1)`.
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
-
 fn provides(md: &ModelDescription) -> bool {
     md.xml.contains("providesDirectionalDerivative=\"true\"")
 }
@@ -203,35 +187,13 @@ fn directional_derivatives_equal_central_differences_at_random_points() {
     }
 }
 
-/// `(index, dependencies)` of the `<Unknown>`s of `section` that declare them (1-based).
-fn declared(xml: &str, section: &str) -> Vec<(usize, Vec<usize>)> {
-    let start = xml.find(&format!("<{section}>")).expect(section);
-    let end = xml.find(&format!("</{section}>")).expect(section);
-    xml[start..end]
-        .split("<Unknown")
-        .skip(1)
-        .filter_map(|u| {
-            let attr = |name: &str| {
-                let p = u.find(&format!("{name}=\""))? + name.len() + 2;
-                Some(u[p..p + u[p..].find('"')?].to_string())
-            };
-            let index = attr("index")?.parse().ok()?;
-            let deps = attr("dependencies")?
-                .split_whitespace()
-                .map(|d| d.parse().unwrap())
-                .collect();
-            Some((index, deps))
-        })
-        .collect()
-}
-
 #[test]
 fn undeclared_dependencies_have_exactly_zero_derivative() {
     for r in providers() {
         let md = r.description;
         let (knowns, _) = roles(md);
-        let mut sections = declared(md.xml, "Outputs");
-        sections.extend(declared(md.xml, "Derivatives"));
+        let mut sections = declared_dependencies(md.xml, "Outputs");
+        sections.extend(declared_dependencies(md.xml, "Derivatives"));
         let unknowns: Vec<u32> = sections.iter().map(|(i, _)| *i as u32 - 1).collect();
         let mut rng = Rng(0x5eed_0000_0013);
         for _ in 0..POINTS {
@@ -293,74 +255,26 @@ fn directional(i: &Instance, unknowns: &[&str], knowns: &[&str], seed: &[f64]) -
 /// The analytic `[A B]` (rows: derivatives; columns: states, inputs) and the rows of the
 /// outputs `delta_f, T_m1, T_m2`, from the equations of `docs/steer_by_wire.md` at the
 /// FMU's start parameters.
+#[rustfmt::skip]
 fn analytic(i: &Instance, mechanical: bool) -> (Vec<[f64; 10]>, Vec<[f64; 10]>) {
     let p = |n: &str| i.real(n);
-    let (j1, b1, k1, l1, r1, ke1, kt1) = (
-        p("J1"),
-        p("B1"),
-        p("K1"),
-        p("L1"),
-        p("R1"),
-        p("Ke1"),
-        p("Kt1"),
-    );
-    let (j2, b2, k2, l2, r2, ke2, kt2) = (
-        p("J2"),
-        p("B2"),
-        p("K2"),
-        p("L2"),
-        p("R2"),
-        p("Ke2"),
-        p("Kt2"),
-    );
+    let (j1, b1, k1, l1, r1, ke1, kt1) = (p("J1"), p("B1"), p("K1"), p("L1"), p("R1"), p("Ke1"), p("Kt1"));
+    let (j2, b2, k2, l2, r2, ke2, kt2) = (p("J2"), p("B2"), p("K2"), p("L2"), p("R2"), p("Ke2"), p("Kt2"));
     let (kc, bc, n, eta) = (p("K_col"), p("B_col"), p("n"), p("eta"));
     let road = eta / n / j2;
     let ab = if mechanical {
         vec![
             [0., 1., 0., 0., 0., 0., 0., 0., 0., 0.],
-            [
-                -(k1 + kc) / j1,
-                -(b1 + bc) / j1,
-                kc / j1,
-                bc / j1,
-                0.,
-                0.,
-                1. / j1,
-                0.,
-                0.,
-                0.,
-            ],
+            [-(k1 + kc) / j1, -(b1 + bc) / j1, kc / j1, bc / j1, 0., 0., 1. / j1, 0., 0., 0.],
             [0., 0., 0., 1., 0., 0., 0., 0., 0., 0.],
-            [
-                kc / j2,
-                bc / j2,
-                -(k2 + kc) / j2,
-                -(b2 + bc) / j2,
-                0.,
-                0.,
-                0.,
-                0.,
-                0.,
-                road,
-            ],
+            [kc / j2, bc / j2, -(k2 + kc) / j2, -(b2 + bc) / j2, 0., 0., 0., 0., 0., road],
             [0., 0., 0., 0., -r1 / l1, 0., 0., 0., 0., 0.],
             [0., 0., 0., 0., 0., -r2 / l2, 0., 0., 0., 0.],
         ]
     } else {
         vec![
             [0., 1., 0., 0., 0., 0., 0., 0., 0., 0.],
-            [
-                -k1 / j1,
-                -b1 / j1,
-                0.,
-                0.,
-                kt1 / j1,
-                0.,
-                1. / j1,
-                0.,
-                0.,
-                0.,
-            ],
+            [-k1 / j1, -b1 / j1, 0., 0., kt1 / j1, 0., 1. / j1, 0., 0., 0.],
             [0., 0., 0., 1., 0., 0., 0., 0., 0., 0.],
             [0., 0., -k2 / j2, -b2 / j2, 0., kt2 / j2, 0., 0., 0., road],
             [0., -ke1 / l1, 0., 0., -r1 / l1, 0., 0., 1. / l1, 0., 0.],

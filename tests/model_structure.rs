@@ -4,36 +4,12 @@
 //! themselves through the `Model` trait, at an operating point with every input and state
 //! away from zero. Every FMU of the registry is checked.
 
+mod common;
+
+use common::declared_dependencies as unknowns;
 use sbw4ws::fmi::model::AnyModel;
 use sbw4ws::fmi::variables::{Causality, Initial, Kind, ModelDescription};
 use sbw4ws::fmus::{REGISTRY, Registration};
-
-/// `(index, dependencies)` of the `<Unknown>` elements under `section` that declare their
-/// dependencies (an Unknown without the attribute depends on every known: nothing to check).
-fn unknowns(xml: &str, section: &str) -> Vec<(usize, Vec<usize>)> {
-    let Some(start) = xml.find(&format!("<{section}>")) else {
-        return Vec::new();
-    };
-    let end = xml.find(&format!("</{section}>")).expect(section);
-    xml[start..end]
-        .split("<Unknown")
-        .skip(1)
-        .filter_map(|u| {
-            let attr = |name: &str| {
-                u.find(&format!("{name}=\"")).map(|p| {
-                    let s = &u[p + name.len() + 2..];
-                    s[..s.find('"').unwrap()].to_string()
-                })
-            };
-            let index = attr("index").unwrap().parse().unwrap();
-            let deps = attr("dependencies")?
-                .split_whitespace()
-                .map(|d| d.parse().unwrap())
-                .collect();
-            Some((index, deps))
-        })
-        .collect()
-}
 
 /// Values of all unknowns (outputs and derivatives) after `update`.
 fn evaluate(m: &mut dyn AnyModel, time: f64) -> Vec<f64> {

@@ -450,3 +450,50 @@ impl Drop for Instance {
         unsafe { (self.fmu.api.fmi2FreeInstance)(self.c) };
     }
 }
+
+/// xorshift64*: a seeded generator, the same numbers on every run.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    pub fn below(&mut self, n: u64) -> usize {
+        (self.next() % n) as usize
+    }
+    /// Uniform in `[-1, 1)`.
+    pub fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+/// `(index, dependencies)` of the `<Unknown>` elements under `section` of a model
+/// description that declare their dependencies (1-based indices; an Unknown without the
+/// attribute depends on every known: nothing to check); none if the section is absent.
+pub fn declared_dependencies(xml: &str, section: &str) -> Vec<(usize, Vec<usize>)> {
+    let Some(start) = xml.find(&format!("<{section}>")) else {
+        return Vec::new();
+    };
+    let end = xml.find(&format!("</{section}>")).expect(section);
+    xml[start..end]
+        .split("<Unknown")
+        .skip(1)
+        .filter_map(|u| {
+            let attr = |name: &str| {
+                u.find(&format!("{name}=\"")).map(|p| {
+                    let s = &u[p + name.len() + 2..];
+                    s[..s.find('"').unwrap()].to_string()
+                })
+            };
+            let index = attr("index").unwrap().parse().unwrap();
+            let deps = attr("dependencies")?
+                .split_whitespace()
+                .map(|d| d.parse().unwrap())
+                .collect();
+            Some((index, deps))
+        })
+        .collect()
+}
