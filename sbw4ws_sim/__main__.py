@@ -13,6 +13,7 @@ from .cli import dispatch
 SUBCOMMANDS: dict[str, str] = {
     "run": "sbw4ws_sim.cli",
     "sweep": "sbw4ws_sim.sweep.cli",
+    "linearize": "sbw4ws_sim.linearize_cli",
 }
 
 
