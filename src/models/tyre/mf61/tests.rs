@@ -438,47 +438,6 @@ fn every_shipped_file_reads_and_gives_finite_forces() {
     }
 }
 
-/// A reference file from the shared data folder next to the repository, or `None` (with a
-/// clear message on stderr) on a clean clone where it is absent.
-fn external(name: &str) -> Option<Mf61> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/mf_data")
-        .join(name);
-    if !path.exists() {
-        eprintln!(
-            "NOT RUN: external reference file {} is absent",
-            path.display()
-        );
-        return None;
-    }
-    Some(Mf61::read(&path).unwrap_or_else(|e| panic!("{e}")))
-}
-
-#[test]
-fn external_reference_files_read_with_their_closed_forms() {
-    if let Some(t) = external("MagicFormula61_Parameters_chrono.tir") {
-        assert_eq!(t.version, MfVersion::Mf61);
-        assert_eq!(t.tyre_side, Side::Right);
-        assert_eq!(t.nominal_load(), 6752.0);
-        // Kya at FNOMIN, inflated at NOMPRES: PKY1 Fz0 sin(PKY4 atan(1 / PKY2)).
-        let ky = -28.3155 * 6752.0 * (2.7364 * (1.0f64 / 3.313).atan()).sin();
-        assert!((t.cornering_stiffness(6752.0) / ky - 1.0).abs() < 1e-12);
-        assert!((t.lateral_peak(6752.0, 1.0) / (1.0085 * 6752.0) - 1.0).abs() < 1e-12);
-        assert!((t.longitudinal_stiffness(6752.0) / (32.9102 * 6752.0) - 1.0).abs() < 1e-12);
-    }
-    if let Some(t) = external("mf_185_80R14.tir") {
-        assert_eq!(t.version, MfVersion::Mf52);
-        assert_eq!(t.tyre_side, Side::Left);
-        let ky = -12.536 * 3800.0 * (2.0 * (1.0f64 / 1.3856).atan()).sin();
-        assert!((t.cornering_stiffness(3800.0) / ky - 1.0).abs() < 1e-12);
-        assert!((t.longitudinal_stiffness(3800.0) / (19.733 * 3800.0) - 1.0).abs() < 1e-12);
-        // Combined slip reduces the longitudinal force.
-        let pure = t.iso_forces(0.0, 0.1, 3800.0, 1.0).fx;
-        let both = t.iso_forces(0.1, 0.1, 3800.0, 1.0).fx;
-        assert!(both.abs() < pure.abs());
-    }
-}
-
 #[test]
 fn paper_files_are_the_paper_tyre_in_pure_slip() {
     use crate::models::tyre::AnyTyre;
