@@ -23,7 +23,6 @@ from __future__ import annotations
 import csv
 import sys
 import tempfile
-import zipfile
 from multiprocessing import Pool
 from pathlib import Path
 
@@ -32,15 +31,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from fmpy import read_model_description  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "examples"))
-sys.path.insert(0, str(REPO / "tests" / "python"))
 import four_ws_figures as swd  # noqa: E402
-from fmi_importer import Importer  # noqa: E402
-from vehicle_helpers import Vehicle, unzip_fmu  # noqa: E402
 
 from sbw4ws_sim.scenarios import Scenario, run  # noqa: E402
 
@@ -55,11 +50,7 @@ def sine_with_dwell_sweep() -> list[dict[str, float]]:
     """Per (mode, amplitude): displacement at 1.07 s, peak |beta|, |r|, |vy|."""
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        vehicle = Vehicle(unzip_fmu(REPO / "dist" / "Vehicle4WS.fmu", Path(tmp) / "Vehicle4WS"))
-        target = Path(tmp) / "FourWsController"
-        with zipfile.ZipFile(REPO / "dist" / "FourWsController.fmu") as archive:
-            archive.extractall(target)
-        fws = Importer(target, read_model_description(str(target)))
+        vehicle, fws = swd.open_vehicle_and_controller(Path(tmp))
         for mode in MODES:
             for a in AMPLITUDES:
                 tr = swd.run(vehicle, fws, mode, swd.V, float(a))

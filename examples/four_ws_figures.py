@@ -34,7 +34,6 @@ import argparse
 import csv
 import sys
 import tempfile
-import zipfile
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -69,6 +68,13 @@ RECORD = {
     "car": ["x", "y", "psi", "vx", "vy", "yaw_rate", "beta", "ay"],
     "ctl": [*[f"delta_{w}" for w in WHEELS], "delta_r_cmd", *[f"guard_{w}" for w in WHEELS]],
 }
+
+
+def open_vehicle_and_controller(folder: Path) -> tuple[Vehicle, Importer]:
+    """Vehicle4WS and FourWsController of dist/, unzipped into ``folder``."""
+    vehicle = Vehicle(unzip_fmu(REPO / "dist" / "Vehicle4WS.fmu", folder / "Vehicle4WS"))
+    target = unzip_fmu(REPO / "dist" / "FourWsController.fmu", folder / "FourWsController")
+    return vehicle, Importer(target, read_model_description(str(target)))
 
 
 def run(vehicle: Vehicle, fws: Importer, mode: str, v: float, amplitude: float) -> Trace:
@@ -203,11 +209,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     args.figures, args.data = output_folders(args, "four_ws_figures")
     with tempfile.TemporaryDirectory() as tmp:
-        vehicle = Vehicle(unzip_fmu(REPO / "dist" / "Vehicle4WS.fmu", Path(tmp) / "Vehicle4WS"))
-        target = Path(tmp) / "FourWsController"
-        with zipfile.ZipFile(REPO / "dist" / "FourWsController.fmu") as archive:
-            archive.extractall(target)
-        fws = Importer(target, read_model_description(str(target)))
+        vehicle, fws = open_vehicle_and_controller(Path(tmp))
 
         runs = {mode: run(vehicle, fws, mode, V, AMPLITUDE) for mode in MODES}
         figures(runs, args.figures)
