@@ -37,7 +37,7 @@ mod tests;
 pub use params::{GRAVITY, Geometry, VehicleParams};
 pub use state::{
     AX_LAG, AY_LAG, N_STATES, OMEGA, OMEGA_FL, OMEGA_FR, OMEGA_RL, OMEGA_RR, PITCH, PITCH_RATE,
-    PSI, R, ROLL, ROLL_RATE, STATE_NAMES, VX, VY, X, Y, initial_state, nominals,
+    PSI, R, ROLL, ROLL_RATE, STATE_NAMES, VX, VY, X, Y, initial_state,
 };
 
 use crate::models::tyre::AnyTyre;

@@ -77,20 +77,6 @@ pub fn initial_state(params: &VehicleParams) -> [f64; N_STATES] {
     x
 }
 
-/// Typical magnitudes of the states, for the error control of a Model Exchange solver.
-pub fn nominals() -> [f64; N_STATES] {
-    let mut n = [1.0; N_STATES];
-    n[VX] = 10.0;
-    n[ROLL] = 0.1;
-    n[PITCH] = 0.1;
-    n[X] = 100.0;
-    n[Y] = 100.0;
-    for j in OMEGA {
-        n[j] = 30.0;
-    }
-    n
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,6 +98,5 @@ mod tests {
         assert_eq!(x[VX], 15.5);
         assert!(OMEGA.iter().all(|&j| (x[j] * p.rw - 15.5).abs() < 1e-12));
         assert_eq!(x.iter().filter(|v| **v != 0.0).count(), 5);
-        assert!(nominals().iter().all(|v| *v > 0.0));
     }
 }
