@@ -9,7 +9,6 @@ use super::steer_by_wire::plant_params;
 use crate::fmi::values::ValueStore;
 use crate::fmi::{Model, StateVisitor};
 use crate::models::lqg::{LqgController, LqgParams, LqgWeights};
-use crate::models::steer_by_wire::SbwParams;
 
 /// The LqgController FMU.
 #[derive(Clone)]
@@ -25,10 +24,7 @@ impl LqgControllerFmu {
     fn params(&self) -> LqgParams {
         let v = |vr| self.values.real(vr);
         LqgParams {
-            plant: SbwParams {
-                eta: v(vr::ETA),
-                ..plant_params(&self.values)
-            },
+            plant: plant_params(&self.values, vr::ETA),
             ts: v(vr::TS),
             sigma_theta: v(vr::SIGMA_THETA),
             seed: u64::from(self.values.integer(vr::SEED).unsigned_abs()),

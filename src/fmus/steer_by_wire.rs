@@ -27,8 +27,8 @@ pub(crate) fn architecture(value: i32) -> Architecture {
 /// The plant parameters from a value store laid out like SteerByWire.xml's first 20
 /// variables (`architecture` .. `u_max`), which LqgController.xml repeats with the same value
 /// references (checked by a test of this module). `eta`, added later, sits at a different
-/// place in each XML; each binding reads it itself (1 here).
-pub(crate) fn plant_params(values: &ValueStore) -> SbwParams {
+/// place in each XML: the caller names its value reference.
+pub(crate) fn plant_params(values: &ValueStore, eta: u32) -> SbwParams {
     let v = |vr| values.real(vr);
     SbwParams {
         architecture: architecture(values.integer(vr::ARCHITECTURE)),
@@ -51,7 +51,7 @@ pub(crate) fn plant_params(values: &ValueStore) -> SbwParams {
         n: v(vr::N),
         q: v(vr::Q),
         u_max: v(vr::U_MAX),
-        eta: 1.0,
+        eta: v(eta),
     }
 }
 
@@ -59,10 +59,7 @@ impl SteerByWireFmu {
     fn plant(&self) -> SteerByWire {
         let v = |vr| self.values.real(vr);
         SteerByWire {
-            params: SbwParams {
-                eta: v(vr::ETA),
-                ..plant_params(&self.values)
-            },
+            params: plant_params(&self.values, vr::ETA),
             inputs: SbwInputs {
                 t_hum: v(vr::T_HUM),
                 u1: v(vr::U1),
