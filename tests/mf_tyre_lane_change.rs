@@ -3,22 +3,21 @@
 //! change as the paper's own tyre: the responses agree within the fit's error.
 //!
 //! The model is driven through its public pieces (`body::evaluate`, `body::derivatives`) with
-//! the axle tyres given explicitly; the paper files are symmetric, so one tyre per axle (no
-//! left/right mirroring) is exact.
+//! the wheel tyres given explicitly, those of the files mounted by `tyre::files::wheel_tyres`
+//! as the Vehicle4WS binding mounts them.
 
-use sbw4ws::models::tyre::AnyTyre;
-use sbw4ws::models::tyre::mf61::Mf61;
+use sbw4ws::models::tyre::{AnyTyre, files};
 use sbw4ws::models::vehicle::{
     Geometry, N_STATES, R, VY, VehicleInputs, VehicleParams, Y, body, initial_state,
 };
 use sbw4ws::solver::{Ode, Rk4};
 use std::path::Path;
 
-/// The vehicle with given axle tyres.
+/// The vehicle with given wheel tyres (fl, fr, rl, rr).
 struct Car {
     params: VehicleParams,
     geometry: Geometry,
-    tyres: [AnyTyre; 2],
+    tyres: [AnyTyre; 4],
     inputs: VehicleInputs,
 }
 
@@ -43,7 +42,7 @@ impl Ode for Car {
 
 /// Lateral acceleration, yaw rate, lateral speed and lateral position every 10 ms of a
 /// one-period sine of front steer (amplitude `amplitude` rad, period 2.5 s) at 60 km/h.
-fn lane_change(tyres: [AnyTyre; 2], amplitude: f64) -> Vec<[f64; 4]> {
+fn lane_change(tyres: [AnyTyre; 4], amplitude: f64) -> Vec<[f64; 4]> {
     let params = VehicleParams {
         vx0: 60.0 / 3.6,
         ..VehicleParams::default()
@@ -83,11 +82,14 @@ fn lane_change(tyres: [AnyTyre; 2], amplitude: f64) -> Vec<[f64; 4]> {
     trace
 }
 
-fn paper_files() -> [AnyTyre; 2] {
+fn paper_files() -> [AnyTyre; 4] {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/tyres");
-    let read =
-        |name: &str| AnyTyre::Mf61(Mf61::read(&dir.join(name)).unwrap_or_else(|e| panic!("{e}")));
-    [read("paper_front.tir"), read("paper_rear.tir")]
+    files::wheel_tyres(
+        ["paper_front.tir", "paper_rear.tir"],
+        Some(&dir),
+        VehicleParams::default().axle_tyres(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Largest difference of each signal, as a share of the paper run's largest magnitude.
@@ -110,7 +112,7 @@ fn paper_tir_files_reproduce_the_paper_tyre_lane_change() {
     // Peak ay 2.6, 4.8 and 6.5 m/s2 at mu = 0.85 (the last well into the non-linear range);
     // measured differences 0.4-0.6 % in ay, yaw rate and Y, 1.1-1.9 % in vy.
     for (amplitude, bound) in [(0.03, 0.03), (0.06, 0.03), (0.09, 0.05)] {
-        let paper = lane_change(VehicleParams::default().axle_tyres(), amplitude);
+        let paper = lane_change(VehicleParams::default().wheel_tyres(), amplitude);
         let file = lane_change(paper_files(), amplitude);
         let peak_ay = paper.iter().map(|s| s[0].abs()).fold(0.0, f64::max);
         let d = differences(&paper, &file);

@@ -64,7 +64,7 @@ fn sum4(a: [f64; 4]) -> f64 {
 pub fn evaluate(
     params: &VehicleParams,
     geometry: &Geometry,
-    tyres: &[AnyTyre; 2],
+    tyres: &[AnyTyre; 4],
     inputs: &VehicleInputs,
     steer: &[(f64, f64); 4],
     x: &[f64],
@@ -92,7 +92,7 @@ pub fn evaluate(
     let mut yaw = [0.0; 4];
     let mut torque = [0.0; 4];
     for j in 0..4 {
-        let f = tyres[j / 2].forces(&TyreInput {
+        let f = tyres[j].forces(&TyreInput {
             alpha: slip.alpha[j],
             kappa: slip.kappa[j],
             fz: loads.fz[j],

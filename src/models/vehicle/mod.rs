@@ -136,12 +136,13 @@ pub struct VehicleOutputs {
 }
 
 /// The vehicle as an ODE: parameters, what follows from them alone (the geometry and the
-/// axle tyres, whose curve peaks take Newton solves), and the inputs held over a step.
+/// tyres, whose curve peaks take Newton solves), and the inputs held over a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Vehicle {
     params: VehicleParams,
     geometry: Geometry,
-    tyres: [AnyTyre; 2],
+    /// One tyre per wheel, order fl, fr, rl, rr.
+    tyres: [AnyTyre; 4],
     /// Inputs, held constant by the solver over a step.
     pub inputs: VehicleInputs,
     /// `sin_cos` of the steer angles `steer_delta`, kept while `inputs.delta` stays.
@@ -162,7 +163,7 @@ impl Vehicle {
         Self {
             params,
             geometry: params.geometry(),
-            tyres: params.axle_tyres(),
+            tyres: params.wheel_tyres(),
             inputs: VehicleInputs::default(),
             steer: [(0.0, 1.0); 4],
             steer_delta: [0.0; 4],
@@ -180,6 +181,18 @@ impl Vehicle {
             inputs: self.inputs,
             ..Self::new(params)
         };
+    }
+
+    /// The tyre of each wheel, order fl, fr, rl, rr.
+    pub fn tyres(&self) -> &[AnyTyre; 4] {
+        &self.tyres
+    }
+
+    /// Mounts other tyres (one per wheel, order fl, fr, rl, rr), e.g. those of tyre property
+    /// files ([`crate::models::tyre::files::wheel_tyres`]); [`Vehicle::set_params`] mounts the
+    /// parameters' own tyres again.
+    pub fn set_tyres(&mut self, tyres: [AnyTyre; 4]) {
+        self.tyres = tyres;
     }
 
     /// `sin_cos` of the current steer angles.

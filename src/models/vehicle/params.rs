@@ -242,6 +242,13 @@ impl VehicleParams {
         }
     }
 
+    /// The tyre of each wheel (fl, fr, rl, rr): each axle's tyre ([`Self::axle_tyres`]) on
+    /// both of its sides.
+    pub fn wheel_tyres(&self) -> [AnyTyre; 4] {
+        let [front, rear] = self.axle_tyres();
+        [front, front, rear, rear]
+    }
+
     /// The tyres of the front and the rear axle, of the selected model, each referred to
     /// its axle's static wheel load.
     pub fn axle_tyres(&self) -> [AnyTyre; 2] {
