@@ -198,6 +198,8 @@
     <!-- 127 --><ScalarVariable name="der(ax_lag)" valueReference="126" causality="local" variability="continuous" initial="calculated"><Real unit="m/s3" derivative="79"/></ScalarVariable>
     <!-- 128 --><ScalarVariable name="der(ay_lag)" valueReference="127" causality="local" variability="continuous" initial="calculated"><Real unit="m/s3" derivative="80"/></ScalarVariable>
     <!-- 129 --><ScalarVariable name="max_substeps" valueReference="128" causality="parameter" variability="tunable" description="largest number of solver sub-steps plus samples that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)"><Integer start="100000" min="1"/></ScalarVariable>
+    <!-- 130 --><ScalarVariable name="tyre_file_front" valueReference="129" causality="parameter" variability="fixed" description="Magic Formula 5.2/6.1 tyre property file (.tir) of the front tyres, relative to the FMU's resources folder (e.g. tyres/paper_front.tir) or absolute; empty: the tyre of tire_model. The file's UNLOADED_RADIUS replaces Rw"><String start=""/></ScalarVariable>
+    <!-- 131 --><ScalarVariable name="tyre_file_rear" valueReference="130" causality="parameter" variability="fixed" description="Magic Formula 5.2/6.1 tyre property file (.tir) of the rear tyres, relative to the FMU's resources folder (e.g. tyres/paper_rear.tir) or absolute; empty: the tyre of tire_model. The file's UNLOADED_RADIUS replaces Rw"><String start=""/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

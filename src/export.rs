@@ -134,7 +134,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: Fmi2String,
     fmu_type: c_int,
     fmu_guid: Fmi2String,
-    _fmu_resource_location: Fmi2String,
+    fmu_resource_location: Fmi2String,
     functions: *const CallbackFunctions,
     _visible: Fmi2Boolean,
     logging_on: Fmi2Boolean,
@@ -148,7 +148,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return std::ptr::null_mut();
         }
         // SAFETY: NULL or NUL-terminated strings valid for the call (FMI 2.0 2.1.5).
-        let (name, guid) = unsafe { (c_str(instance_name), c_str(fmu_guid)) };
+        let (name, guid, resources) = unsafe {
+            (
+                c_str(instance_name),
+                c_str(fmu_guid),
+                c_str(fmu_resource_location),
+            )
+        };
         let refuse = |name: &str, message: String| {
             Logger::new(callbacks.as_ref(), name, true)
                 .error(&format!("fmi2Instantiate: {message}"));
@@ -183,11 +189,16 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 ),
             );
         };
+        let resource_location = match resources.map(CStr::to_str).transpose() {
+            Ok(location) => location,
+            Err(_) => return refuse(name, "fmuResourceLocation is not UTF-8".into()),
+        };
         let args = InstantiateArgs {
             instance_name: name,
             interface,
             callbacks: callbacks.as_ref(),
             logging_on: boolean(logging_on),
+            resource_location,
         };
         match (registration.instantiate)(&args) {
             Some(component) => Box::into_raw(Box::new(Handle {
@@ -343,16 +354,18 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 }
 
 /// # Safety
-/// The instance contract of this module; `vr` points to `nvr` elements.
+/// The instance contract of this module; `vr` and `value` point to `nvr` elements. The
+/// strings written to `value` stay valid until the next `fmi2GetString` on the instance.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetString(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
-    _value: *mut Fmi2String,
+    value: *mut Fmi2String,
 ) -> Status {
-    // SAFETY: the importer passes an array of nvr elements (FMI 2.0 2.1.7).
-    let call = |i: &mut dyn Component| unsafe { i.get_string(slice(vr, nvr)) };
+    // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
+    let call =
+        |i: &mut dyn Component| unsafe { i.get_string(slice(vr, nvr), slice_mut(value, nvr)) };
     // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
     unsafe { with(c, call) }
 }
@@ -403,16 +416,25 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 }
 
 /// # Safety
-/// The instance contract of this module; `vr` points to `nvr` elements.
+/// The instance contract of this module; `vr` and `value` point to `nvr` elements, each
+/// string NULL or NUL-terminated and valid for the call.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetString(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     nvr: usize,
-    _value: *const Fmi2String,
+    value: *const Fmi2String,
 ) -> Status {
-    // SAFETY: the importer passes an array of nvr elements (FMI 2.0 2.1.7).
-    let call = |i: &mut dyn Component| unsafe { i.set_string(slice(vr, nvr)) };
+    let call = |i: &mut dyn Component| {
+        // SAFETY: the importer passes arrays of nvr elements (FMI 2.0 2.1.7).
+        let (vrs, pointers) = unsafe { (slice(vr, nvr), slice(value, nvr)) };
+        // SAFETY: each string is NULL or NUL-terminated and valid for the call (FMI 2.0
+        // 2.1.7); strings are set before initialization only, so this allocation is off the
+        // hot paths.
+        let texts: Option<Vec<Option<&CStr>>> =
+            pointers.map(|list| list.iter().map(|&p| unsafe { c_str(p) }).collect());
+        i.set_string(vrs, texts.as_deref())
+    };
     // SAFETY: `c` is NULL or live and unshared: the instance contract of this function.
     unsafe { with(c, call) }
 }

@@ -4,7 +4,10 @@
 //! `binaries/<platform>/` (`linux64` `.so`, and `win64` `.dll`, `darwin64` `.dylib` when
 //! those builds are given), `documentation/index.html` generated from the same variable table
 //! the code uses, and `documentation/build-info.txt` saying how each binary was built, what it
-//! needs and how it is tested.
+//! needs and how it is tested. An FMU with String parameters (files it may read, e.g.
+//! Vehicle4WS's `tyre_file_front`) also carries the repository's `resources/` folder under
+//! `resources/` (FMI 2.0 section 2.3: the folder `fmuResourceLocation` points to), so
+//! relative names such as `tyres/paper_front.tir` resolve inside the unzipped FMU.
 //!
 //! It then writes `dist/SbwVehicle.ssp` (SSP 1.0): `SystemStructure.ssd` from
 //! `modelDescription/SbwVehicle.ssd`, every FMU it references under `resources/`, the
@@ -26,6 +29,7 @@ mod build_info;
 mod documentation;
 
 use build_info::{Binary, Platform};
+use sbw4ws::fmi::variables::{Causality, Kind, ModelDescription};
 use sbw4ws::fmus::REGISTRY;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -155,6 +159,7 @@ fn run(options: &Options) -> Result<(), String> {
     }
     std::fs::create_dir_all(&options.out)
         .map_err(|e| format!("cannot create {}: {e}", options.out.display()))?;
+    let resources = resource_entries(&Path::new(env!("CARGO_MANIFEST_DIR")).join("resources"))?;
     let mut written = Vec::new();
     for registration in REGISTRY {
         let md = registration.description;
@@ -174,6 +179,9 @@ fn run(options: &Options) -> Result<(), String> {
         for binary in &options.binaries {
             entries.push((binary.platform.entry(md.identifier), binary.data.clone()));
         }
+        if reads_files(md) {
+            entries.extend(resources.iter().cloned());
+        }
         let path = options.out.join(format!("{}.fmu", md.identifier));
         write_archive(&path, entries)?;
         println!("wrote {}", path.display());
@@ -190,6 +198,42 @@ fn run(options: &Options) -> Result<(), String> {
         lines.iter().map(|l| format!("{l}\n")).collect::<String>(),
     )
     .map_err(|e| format!("cannot write {}: {e}", record.display()))
+}
+
+/// Whether the FMU has String parameters, which may name files of its resources folder.
+fn reads_files(md: &ModelDescription) -> bool {
+    md.variables
+        .iter()
+        .any(|v| v.kind == Kind::String && v.causality == Causality::Parameter)
+}
+
+/// Every file under `dir`, as archive entries `resources/<path>` with `/` separators.
+fn resource_entries(dir: &Path) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let mut entries = Vec::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(folder) = pending.pop() {
+        let listing =
+            std::fs::read_dir(&folder).map_err(|e| format!("cannot list {}: {e}", folder.display()))?;
+        for entry in listing {
+            let path = entry
+                .map_err(|e| format!("cannot list {}: {e}", folder.display()))?
+                .path();
+            if path.is_dir() {
+                pending.push(path);
+                continue;
+            }
+            let relative = path.strip_prefix(dir).map_err(|e| e.to_string())?;
+            let name: Vec<String> = relative
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect();
+            let data =
+                std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            entries.push((format!("resources/{}", name.join("/")), data));
+        }
+    }
+    entries.sort();
+    Ok(entries)
 }
 
 /// The system structure of the whole car.

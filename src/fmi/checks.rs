@@ -2,13 +2,29 @@
 //! (`fmi2Set*`) and by restored states (`fmi2DeSerializeFMUstate`), so a state buffer can
 //! hold nothing a setter would refuse:
 //! Reals finite and inside the XML's `[min, max]`, Integers inside theirs, Enumerations one
-//! of their items, the model's own check of each parameter and input, and, for a state past
+//! of their items, Strings at most [`MAX_STRING_BYTES`] long, the model's own check of each parameter and input, and, for a state past
 //! initialization, the model's validation of all parameters together (FMI 2.0 sections
 //! 2.1.7 and 2.1.8).
 
 use super::model::Model;
 use super::snapshot::Snapshot;
 use super::variables::{Causality, Kind, VariableInfo};
+
+/// The longest String value an instance takes, in bytes (UTF-8): a path of `PATH_MAX`
+/// (4096 on Linux) fits; anything longer is refused rather than stored.
+pub const MAX_STRING_BYTES: usize = 4096;
+
+/// A String is at most [`MAX_STRING_BYTES`] long.
+pub fn string_allowed(v: &VariableInfo, value: &str) -> Result<(), String> {
+    if value.len() > MAX_STRING_BYTES {
+        return Err(format!(
+            "{} refused: a string of {} bytes is longer than {MAX_STRING_BYTES}",
+            v.name,
+            value.len()
+        ));
+    }
+    Ok(())
+}
 
 /// A Real is finite and inside the variable's `[min, max]`.
 pub fn real_in_range(v: &VariableInfo, value: f64) -> Result<(), String> {
@@ -84,6 +100,13 @@ pub fn restored_content<M: Model>(snapshot: &Snapshot<M>, initialized: bool) -> 
                 model
                     .check_integer(vr, value)
                     .map_err(|why| format!("{} = {value} refused: {why}", v.name))?;
+            }
+            Kind::String => {
+                let value = model.get_string(vr);
+                string_allowed(v, value)?;
+                model
+                    .check_string(vr, value)
+                    .map_err(|why| format!("{} = {value:?} refused: {why}", v.name))?;
             }
             _ => {}
         }

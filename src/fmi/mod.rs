@@ -4,7 +4,7 @@
 //! Version-neutral (any FMI edge uses them): the [`model::Model`] trait, the value store
 //! ([`values`]), the generated variable tables ([`variables`]), FMU-state snapshots and
 //! their serialization ([`snapshot`]), the checks shared by setters and restored states
-//! ([`checks`]), the arguments of a directional derivative ([`derivatives`]), the Co-Simulation loop ([`stepping`]) and a model stepped inside a
+//! ([`checks`]), the FMU's resources folder from its URI ([`resources`]), the arguments of a directional derivative ([`derivatives`]), the Co-Simulation loop ([`stepping`]) and a model stepped inside a
 //! composite FMU ([`submodel`]).
 //!
 //! FMI 2.0 ([`fmi2`]): the C types, the state machine, logging through the importer's
@@ -15,6 +15,7 @@ pub mod checks;
 pub mod derivatives;
 pub mod fmi2;
 pub mod model;
+pub mod resources;
 pub mod snapshot;
 pub mod stepping;
 pub mod submodel;

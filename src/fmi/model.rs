@@ -14,6 +14,7 @@
 use super::derivatives::{Seed, Sensitivities};
 use super::values::ValueStore;
 use super::variables::ModelDescription;
+use std::path::Path;
 
 /// Reads or writes every piece of state that an FMU snapshot must capture. The same
 /// `visit_state` walk serves serialization and deserialization, so the two cannot drift.
@@ -22,6 +23,9 @@ pub trait StateVisitor {
     fn integer(&mut self, value: &mut i32);
     fn boolean(&mut self, value: &mut bool);
     fn word(&mut self, value: &mut u64);
+    /// A String value; a reader refuses one that is not UTF-8 or longer than
+    /// [`crate::fmi::checks::MAX_STRING_BYTES`].
+    fn string(&mut self, value: &mut String);
 }
 
 /// What ties a model to its generated description and value store: the same for every
@@ -77,6 +81,25 @@ pub trait Model: Bound {
     fn set_boolean(&mut self, vr: u32, value: bool) {
         self.values_mut().set_boolean(vr, value);
     }
+
+    /// Value of a String variable.
+    fn get_string(&self, vr: u32) -> &str {
+        self.values().string(vr)
+    }
+    /// Model-specific check of a String about to be set.
+    fn check_string(&self, _vr: u32, _value: &str) -> Result<(), String> {
+        Ok(())
+    }
+    /// Writes a String that passed all checks.
+    fn set_string(&mut self, vr: u32, value: &str) {
+        self.values_mut().set_string(vr, value);
+    }
+
+    /// The FMU's `resources` folder, from the `fmuResourceLocation` the importer gave to
+    /// `fmi2Instantiate` (`None` when it gave none, or not a `file:` URI). The FMI layer
+    /// hands it to every model it creates (at instantiation, reset and as the template of
+    /// a deserialized state) before any other call; a model that reads no files ignores it.
+    fn set_resource_location(&mut self, _resources: Option<&Path>) {}
 
     /// Recomputes the values that depend on states and inputs (the Reference-FMUs'
     /// `calculateValues`), called once before values are read after a change.
@@ -164,6 +187,9 @@ pub trait AnyModel {
     fn set_integer(&mut self, vr: u32, value: i32);
     fn get_boolean(&self, vr: u32) -> bool;
     fn set_boolean(&mut self, vr: u32, value: bool);
+    fn get_string(&self, vr: u32) -> &str;
+    fn set_string(&mut self, vr: u32, value: &str);
+    fn set_resource_location(&mut self, resources: Option<&Path>);
     fn update(&mut self, time: f64);
     fn validate(&self) -> Result<(), String>;
     fn continuous_states(&self, x: &mut [f64]);
@@ -200,6 +226,15 @@ impl<M: Model> AnyModel for M {
     }
     fn set_boolean(&mut self, vr: u32, value: bool) {
         Model::set_boolean(self, vr, value);
+    }
+    fn get_string(&self, vr: u32) -> &str {
+        Model::get_string(self, vr)
+    }
+    fn set_string(&mut self, vr: u32, value: &str) {
+        Model::set_string(self, vr, value);
+    }
+    fn set_resource_location(&mut self, resources: Option<&Path>) {
+        Model::set_resource_location(self, resources);
     }
     fn update(&mut self, time: f64) {
         Model::update(self, time);

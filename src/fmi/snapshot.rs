@@ -6,24 +6,26 @@
 //! | bytes | content |
 //! |---|---|
 //! | 8 | magic `SBW4WSST` |
-//! | 2 | format version (2) |
+//! | 2 | format version (3) |
 //! | 2 | length `g` of the GUID |
 //! | g | model GUID (UTF-8) |
 //! | 8 | layout of the model: a hash of its variable table (names, types, states) |
 //! | 8 | length `p` of the payload |
-//! | p | payload: instance time, state code, last successful time, sample origin, samples taken, then the model's fields in `Model::visit_state` order (f64 as IEEE bits, i32, bool as one byte, u64), then a hash of the sequence of field types walked |
+//! | p | payload: instance time, state code, last successful time, sample origin, samples taken, then the model's fields in `Model::visit_state` order (f64 as IEEE bits, i32, bool as one byte, u64, a string as its u32 byte length and UTF-8 bytes), then a hash of the sequence of field types walked |
 //! | 8 | FNV-1a 64 checksum of everything before it |
 //!
 //! A buffer that is truncated, carries another magic, version, GUID or model layout, has a
-//! wrong checksum, a payload of the wrong length or field types, or a non-finite number, is
-//! refused before any field is used. Version history: 1 had no layout hashes; 2 added them.
+//! wrong checksum, a payload of the wrong length or field types, a non-finite number, or a
+//! string that is not UTF-8 or longer than [`MAX_STRING_BYTES`], is refused before any field
+//! is used. Version history: 1 had no layout hashes; 2 added them; 3 added String fields.
 //! The test `format_fingerprint_is_versioned` fails when the byte layout changes while
 //! [`FORMAT_VERSION`] does not.
 
+use super::checks::MAX_STRING_BYTES;
 use super::model::StateVisitor;
 
 const MAGIC: &[u8; 8] = b"SBW4WSST";
-pub const FORMAT_VERSION: u16 = 2;
+pub const FORMAT_VERSION: u16 = 3;
 
 /// The instance's time keeping.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -119,6 +121,7 @@ const TAG_REAL: u8 = b'R';
 const TAG_INTEGER: u8 = b'I';
 const TAG_BOOLEAN: u8 = b'B';
 const TAG_WORD: u8 = b'W';
+const TAG_STRING: u8 = b'S';
 
 /// FNV-1a step over one byte.
 fn fnv_step(hash: u64, byte: u8) -> u64 {
@@ -149,6 +152,12 @@ impl StateVisitor for Writer<'_> {
     fn word(&mut self, value: &mut u64) {
         self.types = fnv_step(self.types, TAG_WORD);
         self.out.extend_from_slice(&value.to_le_bytes());
+    }
+    fn string(&mut self, value: &mut String) {
+        self.types = fnv_step(self.types, TAG_STRING);
+        let len = u32::try_from(value.len()).unwrap_or(u32::MAX);
+        self.out.extend_from_slice(&len.to_le_bytes());
+        self.out.extend_from_slice(value.as_bytes());
     }
 }
 
@@ -207,6 +216,27 @@ impl StateVisitor for Reader<'_> {
     fn word(&mut self, value: &mut u64) {
         if let Some(b) = self.take::<8>(TAG_WORD) {
             *value = u64::from_le_bytes(b);
+        }
+    }
+    fn string(&mut self, value: &mut String) {
+        let Some(len) = self.take::<4>(TAG_STRING) else {
+            return;
+        };
+        let len = u32::from_le_bytes(len) as usize;
+        if len > MAX_STRING_BYTES {
+            return self.fail("a string is longer than an instance takes");
+        }
+        if self.bytes.len() < len {
+            return self.fail("the payload is shorter than this model's layout");
+        }
+        let (text, rest) = self.bytes.split_at(len);
+        self.bytes = rest;
+        match std::str::from_utf8(text) {
+            Ok(text) => {
+                value.clear();
+                value.push_str(text);
+            }
+            Err(_) => self.fail("a string is not UTF-8"),
         }
     }
 }
@@ -370,12 +400,14 @@ mod tests {
         a: f64,
         b: i32,
         c: bool,
+        d: String,
     }
 
     fn visit(t: &mut Toy, v: &mut dyn StateVisitor) {
         v.real(&mut t.a);
         v.integer(&mut t.b);
         v.boolean(&mut t.c);
+        v.string(&mut t.d);
     }
 
     fn sample() -> Snapshot<Toy> {
@@ -384,6 +416,7 @@ mod tests {
                 a: 1.5,
                 b: -3,
                 c: true,
+                d: "tyres/ä.tir".into(),
             },
             clock: Clock {
                 time: 0.25,
@@ -454,6 +487,7 @@ mod tests {
             v.real(&mut t.a);
             v.boolean(&mut t.c);
             v.integer(&mut t.b);
+            v.string(&mut t.d);
         };
         assert!(deserialize("{g}", 7, &bytes, Toy::default(), swapped).is_err());
         let mut nan = sample();
@@ -463,6 +497,41 @@ mod tests {
             .err()
             .unwrap();
         assert!(err.contains("non-finite"), "{err}");
+    }
+
+    /// A buffer whose checksum is right but whose string is not UTF-8, or longer than an
+    /// instance takes, is refused by the string check itself.
+    #[test]
+    fn strings_round_trip_and_bad_strings_are_refused() {
+        let resealed = |mut bytes: Vec<u8>| {
+            let n = bytes.len() - 8;
+            let sum = checksum(&bytes[..n]);
+            bytes[n..].copy_from_slice(&sum.to_le_bytes());
+            bytes
+        };
+        let mut long = sample();
+        long.model.d = "x".repeat(MAX_STRING_BYTES);
+        let bytes = serialize("{g}", 7, &long, visit);
+        let back = deserialize("{g}", 7, &bytes, Toy::default(), visit).unwrap();
+        assert_eq!(back.model.d.len(), MAX_STRING_BYTES);
+
+        long.model.d.push('x');
+        let bytes = serialize("{g}", 7, &long, visit);
+        let err = deserialize("{g}", 7, &bytes, Toy::default(), visit)
+            .err()
+            .unwrap();
+        assert!(err.contains("longer"), "{err}");
+
+        let mut bytes = serialize("{g}", 7, &sample(), visit);
+        let at = bytes
+            .windows(3)
+            .position(|w| w == "ä".as_bytes().iter().chain(b".").copied().collect::<Vec<u8>>())
+            .unwrap();
+        bytes[at] = 0xff;
+        let err = deserialize("{g}", 7, &resealed(bytes), Toy::default(), visit)
+            .err()
+            .unwrap();
+        assert!(err.contains("UTF-8"), "{err}");
     }
 
     #[test]

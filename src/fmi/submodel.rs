@@ -17,10 +17,14 @@ pub trait Submodel: Send {
     fn get_real(&self, vr: u32) -> f64;
     fn get_integer(&self, vr: u32) -> i32;
     fn get_boolean(&self, vr: u32) -> bool;
+    fn get_string(&self, vr: u32) -> &str;
     /// Writes a value the composite has checked against its own description.
     fn set_real(&mut self, vr: u32, value: f64);
     fn set_integer(&mut self, vr: u32, value: i32);
     fn set_boolean(&mut self, vr: u32, value: bool);
+    fn set_string(&mut self, vr: u32, value: &str);
+    /// The composite FMU's resources folder ([`Model::set_resource_location`]).
+    fn set_resource_location(&mut self, resources: Option<&std::path::Path>);
     /// What `fmi2ExitInitializationMode` asks of the model: its consistency check and
     /// design work.
     fn exit_initialization(&mut self) -> Result<(), String>;
@@ -58,6 +62,9 @@ impl<M: Model> Submodel for Simulation<M> {
     fn get_boolean(&self, vr: u32) -> bool {
         self.model.get_boolean(vr)
     }
+    fn get_string(&self, vr: u32) -> &str {
+        self.model.get_string(vr)
+    }
     fn set_real(&mut self, vr: u32, value: f64) {
         self.model.set_real(vr, value);
         self.dirty = true;
@@ -69,6 +76,13 @@ impl<M: Model> Submodel for Simulation<M> {
     fn set_boolean(&mut self, vr: u32, value: bool) {
         self.model.set_boolean(vr, value);
         self.dirty = true;
+    }
+    fn set_string(&mut self, vr: u32, value: &str) {
+        self.model.set_string(vr, value);
+        self.dirty = true;
+    }
+    fn set_resource_location(&mut self, resources: Option<&std::path::Path>) {
+        self.model.set_resource_location(resources);
     }
     fn exit_initialization(&mut self) -> Result<(), String> {
         self.model.validate()?;

@@ -104,6 +104,7 @@ impl SbwVehicleFmu {
                 match md::DESCRIPTION.variables[k as usize].kind {
                     Kind::Real => self.parts[part].set_real(vr, self.values.real(k)),
                     Kind::Boolean => self.parts[part].set_boolean(vr, self.values.boolean(k)),
+                    Kind::String => self.parts[part].set_string(vr, self.values.string(k)),
                     _ => self.parts[part].set_integer(vr, self.values.integer(k)),
                 }
             }
@@ -178,6 +179,17 @@ impl Model for SbwVehicleFmu {
     fn set_boolean(&mut self, vr: u32, value: bool) {
         self.values.set_boolean(vr, value);
         self.forward(vr, |part, vr| part.set_boolean(vr, value));
+    }
+
+    fn set_string(&mut self, vr: u32, value: &str) {
+        self.values.set_string(vr, value);
+        self.forward(vr, |part, vr| part.set_string(vr, value));
+    }
+
+    fn set_resource_location(&mut self, resources: Option<&std::path::Path>) {
+        for part in &mut self.parts {
+            part.set_resource_location(resources);
+        }
     }
 
     fn update(&mut self, _time: f64) {

@@ -7,15 +7,26 @@
 //! between calls and rebuilt only when a parameter changes; inputs are copied into it when
 //! they are set. So a right-hand side of the RK4 step costs one evaluation of the equations,
 //! and the outputs after a step one more.
+//!
+//! Tyre property files (`docs/tyre_mf.md`): the String parameters `tyre_file_front` and
+//! `tyre_file_rear` name a `.tir` file per axle, relative to the FMU's resources folder or
+//! absolute (`models::tyre::files`). They are read at the end of initialization; a file's
+//! Magic Formula tyre then replaces the tyre of `tire_model` on both wheels of its axle, and
+//! its `UNLOADED_RADIUS` replaces the wheel radius `Rw` (the vehicle has one radius, so two
+//! files must agree on it). Nothing else of the vehicle changes: the file's `FNOMIN` is the
+//! tyre's own reference load, and its `VERTICAL_STIFFNESS` and `QSY*` rolling resistance
+//! have no counterpart in the vehicle (rigid wheels; rolling resistance `f_roll`).
 
 use crate::fmi::values::ValueStore;
 use crate::fmi::variables::Causality;
 use crate::fmi::{Model, StateVisitor};
-use crate::models::tyre::TyreModel;
+use crate::models::tyre::files::wheel_tyres;
+use crate::models::tyre::{AnyTyre, TyreModel};
 use crate::models::vehicle::{
     N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state,
 };
 use crate::solver::Ode;
+use std::path::{Path, PathBuf};
 
 /// Value references of a per-wheel quantity, wheel order fl, fr, rl, rr.
 type Wheels = [u32; 4];
@@ -31,12 +42,32 @@ const KAPPA: Wheels = [vr::KAPPA_FL, vr::KAPPA_FR, vr::KAPPA_RL, vr::KAPPA_RR];
 const MZ: Wheels = [vr::MZ_FL, vr::MZ_FR, vr::MZ_RL, vr::MZ_RR];
 const GRIP: Wheels = [vr::GRIP_FL, vr::GRIP_FR, vr::GRIP_RL, vr::GRIP_RR];
 
+/// The tyres of the files named by `tyre_file_front` and `tyre_file_rear`, as mounted.
+#[derive(Debug, Clone, PartialEq)]
+struct FileTyres {
+    /// The two names they were read for.
+    names: [String; 2],
+    /// One tyre per wheel, order fl, fr, rl, rr.
+    wheels: [AnyTyre; 4],
+    /// The files' `UNLOADED_RADIUS`, which replaces `Rw`.
+    radius: f64,
+}
+
+/// Two radii agree when they differ by less than a micrometre.
+const RADIUS_TOLERANCE: f64 = 1e-6;
+
 /// The Vehicle4WS FMU.
 #[derive(Clone)]
 pub struct Vehicle4WsFmu {
     values: ValueStore,
     /// The model at the stored parameters and inputs.
     vehicle: Vehicle,
+    /// The FMU's resources folder, for relative tyre file names.
+    resources: Option<PathBuf>,
+    /// The tyres of the named files, once read.
+    file_tyres: Option<FileTyres>,
+    /// Why the named files could not be read into a restored state, until they change.
+    file_error: Option<String>,
 }
 
 binding!(Vehicle4WsFmu, "Vehicle4WS");
@@ -50,7 +81,17 @@ fn tyre_model(value: i32) -> TyreModel {
 }
 
 impl Vehicle4WsFmu {
+    /// The parameters the vehicle runs with: those stored, `Rw` replaced by the tyre
+    /// files' radius once they are read.
     fn params(&self) -> VehicleParams {
+        let mut p = self.stored_params();
+        if let Some(tyres) = &self.file_tyres {
+            p.rw = tyres.radius;
+        }
+        p
+    }
+
+    fn stored_params(&self) -> VehicleParams {
         let v = |vr| self.values.real(vr);
         VehicleParams {
             m: v(vr::M),
@@ -119,10 +160,70 @@ impl Vehicle4WsFmu {
         }
     }
 
-    /// Rebuilds the model from the stored parameters and inputs.
+    /// Rebuilds the model from the stored parameters, tyre files and inputs.
     fn rebuild(&mut self) {
         self.vehicle = Vehicle::new(self.params());
+        if let Some(tyres) = &self.file_tyres {
+            self.vehicle.set_tyres(tyres.wheels);
+        }
         self.vehicle.inputs = self.inputs();
+    }
+
+    fn file_names(&self) -> [&str; 2] {
+        [
+            self.values.string(vr::TYRE_FILE_FRONT),
+            self.values.string(vr::TYRE_FILE_REAR),
+        ]
+    }
+
+    /// Reads the named tyre files: `None` when both names are empty; the error names the
+    /// file, and the line and key where there is one.
+    fn read_file_tyres(&self) -> Result<Option<FileTyres>, String> {
+        let names = self.file_names();
+        if names.iter().all(|n| n.is_empty()) {
+            return Ok(None);
+        }
+        let defaults = self.stored_params().axle_tyres();
+        let wheels = wheel_tyres(names, self.resources.as_deref(), defaults)
+            .map_err(|e| e.to_string())?;
+        let radii: Vec<(&str, f64)> = [(names[0], &wheels[0]), (names[1], &wheels[2])]
+            .into_iter()
+            .filter_map(|(name, tyre)| match tyre {
+                AnyTyre::Mf61(t) if !name.is_empty() => Some((name, t.c.r0)),
+                _ => None,
+            })
+            .collect();
+        let radius = radii[0].1;
+        if let [(front, a), (rear, b)] = radii[..]
+            && (a - b).abs() > RADIUS_TOLERANCE
+        {
+            return Err(format!(
+                "tyre files {front} and {rear}, key DIMENSION.UNLOADED_RADIUS: {a} m and {b} m \
+                 differ, and Vehicle4WS has one wheel radius Rw for all wheels"
+            ));
+        }
+        Ok(Some(FileTyres {
+            names: names.map(str::to_string),
+            wheels,
+            radius,
+        }))
+    }
+
+    /// After a state was restored: the tyres of the files it names, read again unless they
+    /// are those already mounted; a failure is kept for [`Model::validate`] to report.
+    fn remount(&mut self) {
+        let names = self.file_names();
+        if self
+            .file_tyres
+            .as_ref()
+            .is_some_and(|t| t.names.iter().zip(names).all(|(a, b)| a == b))
+        {
+            return;
+        }
+        (self.file_tyres, self.file_error) = match self.read_file_tyres() {
+            Ok(tyres) => (tyres, None),
+            Err(why) => (None, Some(why)),
+        };
     }
 
     /// Brings the model up to date after the variable `vr` was written.
@@ -168,6 +269,9 @@ impl Model for Vehicle4WsFmu {
         let mut fmu = Self {
             values: ValueStore::from_start(&md::DESCRIPTION),
             vehicle: Vehicle::default(),
+            resources: None,
+            file_tyres: None,
+            file_error: None,
         };
         fmu.rebuild();
         fmu.start_rolling();
@@ -185,6 +289,19 @@ impl Model for Vehicle4WsFmu {
     fn set_integer(&mut self, vr: u32, value: i32) {
         self.values.set_integer(vr, value);
         self.changed(vr);
+    }
+
+    /// A new file name: the tyres of `tire_model` again until the end of initialization
+    /// reads it.
+    fn set_string(&mut self, vr: u32, value: &str) {
+        self.values.set_string(vr, value);
+        self.file_tyres = None;
+        self.file_error = None;
+        self.rebuild();
+    }
+
+    fn set_resource_location(&mut self, resources: Option<&Path>) {
+        self.resources = resources.map(Path::to_path_buf);
     }
 
     fn update(&mut self, _time: f64) {
@@ -206,10 +323,24 @@ impl Model for Vehicle4WsFmu {
     }
 
     fn validate(&self) -> Result<(), String> {
+        if let Some(why) = &self.file_error {
+            return Err(why.clone());
+        }
         self.params().validate()
     }
 
+    /// Reads the tyre files; when their radius replaces `Rw`, the wheels start rolling at
+    /// `vx0` on that radius.
     fn exit_initialization(&mut self) -> Result<(), String> {
+        let rw = self.params().rw;
+        self.file_error = None;
+        self.file_tyres = self.read_file_tyres().inspect_err(|_| {
+            self.file_tyres = None;
+        })?;
+        self.rebuild();
+        if self.params().rw != rw {
+            self.start_rolling();
+        }
         self.params().validate()
     }
 
@@ -224,6 +355,7 @@ impl Model for Vehicle4WsFmu {
 
     fn visit_state(&mut self, visitor: &mut dyn StateVisitor) {
         self.values.visit(visitor);
+        self.remount();
         self.rebuild();
     }
 }

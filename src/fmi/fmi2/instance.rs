@@ -2,6 +2,11 @@
 //! common to Model Exchange and Co-Simulation (FMI 2.0 section 2.1: creation, debug logging,
 //! initialization, getting and setting values, FMU states).
 //!
+//! String values (section 2.1.7): `fmi2GetString` hands out pointers into a buffer the
+//! instance owns, valid until its next `fmi2GetString` (the standard asks the importer to
+//! copy them before its next call); `fmi2SetString` takes UTF-8 strings of at most
+//! [`checks::MAX_STRING_BYTES`] bytes.
+//!
 //! Every call goes through [`Instance::run`], which checks the state machine, traces the
 //! call and turns a refused argument into `fmi2Error` with a log line. A refused call leaves
 //! the instance in the state it was in, with its previous values, so the importer may correct
@@ -16,7 +21,8 @@ use crate::fmi::model::Model;
 use crate::fmi::snapshot::{self, Clock, Snapshot, SnapshotStore};
 use crate::fmi::stepping::Simulation;
 use crate::fmi::variables::{Kind, ModelDescription, VariableInfo};
-use std::ffi::CStr;
+use std::ffi::{CStr, CString, c_char};
+use std::path::PathBuf;
 
 /// What a call body returns: the status to hand back, or why the call is refused.
 pub type CallResult = Result<Status, String>;
@@ -29,11 +35,20 @@ pub struct Instance<M: Model> {
     /// The model, its clock and solver: the version-neutral part.
     pub(super) sim: Simulation<M>,
     snapshots: SnapshotStore<M>,
+    /// The FMU's resources folder from `fmuResourceLocation`, handed to every model.
+    resources: Option<PathBuf>,
+    /// The strings of the last `fmi2GetString`, which its returned pointers point into.
+    strings_out: Vec<CString>,
 }
 
 impl<M: Model> Instance<M> {
-    /// Creates an instance for `interface`, or explains why the model cannot serve it.
-    pub fn new(interface: Interface, log: Logger) -> Result<Self, String> {
+    /// Creates an instance for `interface` whose models read their files from `resources`,
+    /// or explains why the model cannot serve it.
+    pub fn new(
+        interface: Interface,
+        log: Logger,
+        resources: Option<PathBuf>,
+    ) -> Result<Self, String> {
         let description = M::DESCRIPTION;
         let supported = match interface {
             Interface::ModelExchange => description.model_exchange,
@@ -45,13 +60,32 @@ impl<M: Model> Instance<M> {
                 description.identifier
             ));
         }
-        Ok(Self {
+        let mut instance = Self {
             interface,
             log,
             state: ModelState::Instantiated,
             sim: Simulation::new(),
             snapshots: SnapshotStore::default(),
-        })
+            resources,
+            strings_out: Vec::new(),
+        };
+        instance.fresh_simulation();
+        Ok(instance)
+    }
+
+    /// The simulation at the model's start values, as after `fmi2Instantiate`.
+    fn fresh_simulation(&mut self) {
+        self.sim = Simulation::new();
+        self.sim
+            .model
+            .set_resource_location(self.resources.as_deref());
+    }
+
+    /// A model at its start values that knows the resources folder.
+    fn fresh_model(&self) -> M {
+        let mut model = M::new();
+        model.set_resource_location(self.resources.as_deref());
+        model
     }
 
     pub(super) fn description() -> &'static ModelDescription {
@@ -187,12 +221,18 @@ pub trait Common {
     fn get_real(&mut self, vrs: Option<&[u32]>, values: Option<&mut [f64]>) -> Status;
     fn get_integer(&mut self, vrs: Option<&[u32]>, values: Option<&mut [i32]>) -> Status;
     fn get_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&mut [Fmi2Boolean]>) -> Status;
-    /// No model of this crate has String variables: any value reference is refused.
-    fn get_string(&mut self, vrs: Option<&[u32]>) -> Status;
+    /// Writes pointers to NUL-terminated copies, owned by the instance and valid until its
+    /// next `fmi2GetString`.
+    fn get_string(
+        &mut self,
+        vrs: Option<&[u32]>,
+        values: Option<&mut [*const c_char]>,
+    ) -> Status;
     fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Status;
     fn set_integer(&mut self, vrs: Option<&[u32]>, values: Option<&[i32]>) -> Status;
     fn set_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&[Fmi2Boolean]>) -> Status;
-    fn set_string(&mut self, vrs: Option<&[u32]>) -> Status;
+    /// `values[i]` is `None` for a NULL pointer.
+    fn set_string(&mut self, vrs: Option<&[u32]>, values: Option<&[Option<&CStr>]>) -> Status;
     /// `token` is 0 for a new snapshot, or the token of one to overwrite.
     fn get_fmu_state(&mut self, token: Option<&mut usize>) -> Status;
     fn set_fmu_state(&mut self, token: usize) -> Status;
@@ -303,7 +343,7 @@ impl<M: Model> Common for Instance<M> {
 
     fn reset(&mut self) -> Status {
         self.run("fmi2Reset", allowed::RESET, |s| {
-            s.sim = Simulation::new();
+            s.fresh_simulation();
             s.state = ModelState::Instantiated;
             s.log.event("reset to the state after fmi2Instantiate");
             Ok(Status::Ok)
@@ -361,11 +401,26 @@ impl<M: Model> Common for Instance<M> {
         })
     }
 
-    fn get_string(&mut self, vrs: Option<&[u32]>) -> Status {
-        self.run("fmi2GetString", allowed::GET_VALUES, |_| {
-            let vrs = vrs.ok_or("vr is NULL")?;
+    fn get_string(
+        &mut self,
+        vrs: Option<&[u32]>,
+        values: Option<&mut [*const c_char]>,
+    ) -> Status {
+        self.run("fmi2GetString", allowed::GET_VALUES, |s| {
+            let (vrs, values) = arrays(vrs, values)?;
             for &vr in vrs {
                 Self::variable(vr, &[Kind::String])?;
+            }
+            s.sim.refresh();
+            s.strings_out.clear();
+            for &vr in vrs {
+                // A stored string passed `fmi2SetString`'s checks, which refuse NUL bytes.
+                let text = CString::new(s.sim.model.get_string(vr))
+                    .map_err(|_| format!("value reference {vr} holds a NUL byte"))?;
+                s.strings_out.push(text);
+            }
+            for (out, text) in values.iter_mut().zip(&s.strings_out) {
+                *out = text.as_ptr();
             }
             Ok(Status::Ok)
         })
@@ -424,12 +479,28 @@ impl<M: Model> Common for Instance<M> {
         })
     }
 
-    fn set_string(&mut self, vrs: Option<&[u32]>) -> Status {
-        self.run("fmi2SetString", allowed::SET_DISCRETE, |_| {
-            let vrs = vrs.ok_or("vr is NULL")?;
-            for &vr in vrs {
-                Self::variable(vr, &[Kind::String])?;
+    fn set_string(&mut self, vrs: Option<&[u32]>, values: Option<&[Option<&CStr>]>) -> Status {
+        self.run("fmi2SetString", allowed::SET_DISCRETE, |s| {
+            let (vrs, values) = arrays(vrs, values)?;
+            let mut texts = Vec::with_capacity(vrs.len());
+            for (i, (&vr, value)) in vrs.iter().zip(values).enumerate() {
+                let v = Self::variable(vr, &[Kind::String])?;
+                s.settable(v)?;
+                let text = value
+                    .ok_or_else(|| format!("value[{i}] for {} is NULL", v.name))?
+                    .to_str()
+                    .map_err(|_| format!("{} refused: value[{i}] is not UTF-8", v.name))?;
+                checks::string_allowed(v, text)?;
+                s.sim
+                    .model
+                    .check_string(vr, text)
+                    .map_err(|why| format!("{} = {text:?} refused: {why}", v.name))?;
+                texts.push(text);
             }
+            for (&vr, text) in vrs.iter().zip(texts) {
+                s.sim.model.set_string(vr, text);
+            }
+            s.sim.dirty = true;
             Ok(Status::Ok)
         })
     }
@@ -514,7 +585,7 @@ impl<M: Model> Common for Instance<M> {
             let token = token.ok_or("FMUstate is NULL")?;
             let layout = snapshot::layout_of(M::DESCRIPTION);
             let snapshot =
-                snapshot::deserialize(M::DESCRIPTION.guid, layout, bytes, M::new(), |m, v| {
+                snapshot::deserialize(M::DESCRIPTION.guid, layout, bytes, s.fresh_model(), |m, v| {
                     m.visit_state(v)
                 })?;
             restorable(s.interface, &snapshot)

@@ -16,6 +16,7 @@ pub mod types;
 use std::ffi::CStr;
 
 use crate::fmi::model::Model;
+use crate::fmi::resources::folder_of_uri;
 pub use instance::{Common, Instance};
 pub use types::{Interface, Status};
 
@@ -30,12 +31,29 @@ pub struct InstantiateArgs<'a> {
     pub interface: Interface,
     pub callbacks: Option<&'a types::CallbackFunctions>,
     pub logging_on: bool,
+    /// `fmuResourceLocation`, `None` when NULL.
+    pub resource_location: Option<&'a str>,
 }
 
 /// Creates an instance of `M` as a trait object, or logs why not.
 pub fn instantiate<M: Model>(args: &InstantiateArgs) -> Option<Box<dyn Component>> {
     let log = logger::Logger::new(args.callbacks, args.instance_name, args.logging_on);
-    match Instance::<M>::new(args.interface, log) {
+    let resources = args
+        .resource_location
+        .and_then(|uri| match folder_of_uri(uri) {
+            Ok(folder) => Some(folder),
+            Err(why) => {
+                log.warning(
+                    Status::Warning,
+                    &format!(
+                        "fmi2Instantiate: fmuResourceLocation {why}: files named relative to \
+                         the resources folder will be refused"
+                    ),
+                );
+                None
+            }
+        });
+    match Instance::<M>::new(args.interface, log, resources) {
         Ok(instance) => {
             instance.log_event_instantiated();
             Some(Box::new(instance))
