@@ -1,8 +1,15 @@
 //! Cost of one tyre evaluation (`Tyre::forces`, combined slip), side by side: the paper's
 //! Magic Formula (the default tyre of Vehicle4WS) and the MF 6.1 tyre read from
-//! `resources/tyres/paper_front.tir`, over the same 64 slip states.
+//! `resources/tyres/paper_front.tir`, over the same 64 slip states; and what it costs the
+//! FMU: Vehicle4WS's `fmi2DoStep` of 1 ms (4 RK4 stages, 16 tyre evaluations) through the
+//! C ABI with the default tyre and with the paper `.tir` pair in `tyre_file_front/rear`,
+//! in a lane change (front steer 0.05 rad).
+
+#[path = "../tests/linked/mod.rs"]
+mod linked;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use linked::*;
 use sbw4ws::models::tyre::mf61::Mf61;
 use sbw4ws::models::tyre::{Tyre, TyreInput};
 use sbw4ws::models::vehicle::VehicleParams;
@@ -47,5 +54,41 @@ fn tyres(c: &mut Criterion) {
     run(c, "tyre/MF 6.1 paper_front.tir x64", &mf61);
 }
 
-criterion_group!(benches, tyres);
+fn vehicle_do_step(c: &mut Criterion) {
+    let (front, rear) = (shipped_tyre("paper_front.tir"), shipped_tyre("paper_rear.tir"));
+    let runs: [(&str, Vec<(&str, &str)>); 2] = [
+        ("paper tyre (tire_model)", vec![]),
+        (
+            "MF 6.1 paper_front/rear.tir",
+            vec![("tyre_file_front", &front), ("tyre_file_rear", &rear)],
+        ),
+    ];
+    let md = sbw4ws::fmus::find_by_identifier("Vehicle4WS").unwrap().description;
+    let steer: Vec<u32> = md
+        .variables
+        .iter()
+        .filter(|v| v.name == "delta_fl" || v.name == "delta_fr")
+        .map(|v| v.value_reference)
+        .collect();
+    let mut group = c.benchmark_group("Vehicle4WS fmi2DoStep 1 ms");
+    for (name, strings) in runs {
+        let instance = initialized_with("Vehicle4WS", 1, &strings);
+        // SAFETY: a live instance and two value references with two values.
+        unsafe { assert_eq!(fmi2SetReal(instance, steer.as_ptr(), 2, [0.05; 2].as_ptr()), 0) };
+        let mut t = 0.0;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                // SAFETY: a live CS instance.
+                let status = unsafe { fmi2DoStep(instance, t, 1e-3, 1) };
+                t += 1e-3;
+                black_box(status)
+            })
+        });
+        // SAFETY: freed once.
+        unsafe { fmi2FreeInstance(instance) };
+    }
+    group.finish();
+}
+
+criterion_group!(benches, tyres, vehicle_do_step);
 criterion_main!(benches);

@@ -81,7 +81,9 @@ def _number(what: str) -> Callable[[str], float]:
 
 
 def parse_value(text: str) -> Value:
-    """``true``/``false``, an integer or a real number."""
+    """``true``/``false``, an integer, a real number, or else the text itself (for a String
+    parameter such as ``vehicle.tyre_file_front``; a Real or Integer parameter refuses it
+    when it is set)."""
     lowered = text.strip().casefold()
     if lowered in ("true", "false"):
         return lowered == "true"
@@ -92,7 +94,7 @@ def parse_value(text: str) -> Value:
     try:
         return float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number or true/false") from None
+        return text
 
 
 def assignment(text: str) -> tuple[str, str, Value]:

@@ -105,6 +105,12 @@ class Instance:
     def set_integer(self, **values: int) -> None:
         self.fmu.setInteger([self.vr[n] for n in values], list(values.values()))
 
+    def get_string(self, *names: str) -> list[str]:
+        return [bytes(s).decode("utf-8") for s in self.fmu.getString([self.vr[n] for n in names])]
+
+    def set_string(self, **values: str) -> None:
+        self.fmu.setString([self.vr[n] for n in values], list(values.values()))
+
     # -- Co-Simulation --------------------------------------------------------------------
     def step(self, h: float) -> None:
         """``fmi2DoStep(time, h)``, then advances the importer's clock."""
@@ -230,12 +236,18 @@ def variable_table(md: ModelDescription) -> dict[str, tuple[int, str]]:
     return _TABLES[md.guid]
 
 
-def set_value(inst: Instance, name: str, value: float | int | bool, who: str = "") -> None:
-    """Sets one variable with the setter of its type; an unknown name is an InputError."""
+def set_value(inst: Instance, name: str, value: float | int | bool | str, who: str = "") -> None:
+    """Sets one variable with the setter of its type; an unknown name, or text for a variable
+    that is not a String, is an InputError."""
     table = variable_table(inst.md)
     if name not in table:
         raise InputError(f"{who or inst.md.modelName} ({inst.md.modelName}) has no variable {name!r}")
     vr, kind = table[name]
+    if kind == "String":
+        inst.fmu.setString([vr], [str(value)])
+        return
+    if isinstance(value, str):
+        raise InputError(f"{name} is a {kind} variable: {value!r} is not a number or true/false")
     if kind == "Real":
         inst.fmu.setReal([vr], [float(value)])
     elif kind == "Integer":
@@ -246,9 +258,11 @@ def set_value(inst: Instance, name: str, value: float | int | bool, who: str = "
         raise InputError(f"{name}: variables of type {kind} cannot be set here")
 
 
-def get_value(inst: Instance, name: str) -> float | int | bool:
+def get_value(inst: Instance, name: str) -> float | int | bool | str:
     """The current value of one variable, read with the getter of its type."""
     vr, kind = variable_table(inst.md)[name]
+    if kind == "String":
+        return bytes(inst.fmu.getString([vr])[0]).decode("utf-8")
     if kind == "Real":
         return float(inst.fmu.getReal([vr])[0])
     if kind == "Integer":

@@ -127,7 +127,7 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
     ties = car_ties(where.dist)
     resolved, outcomes = apply_ties(ties, explicit, defaults, integer_parameters(models))
     values = dict(defaults)
-    values.update({f"{c}.{p}": float(v) for c, group in resolved.items() for p, v in group.items()})
+    values.update({f"{c}.{p}": float(v) for c, group in resolved.items() for p, v in group.items() if not isinstance(v, str)})
     stop = scenario.stop_time(values)
     record = list(dict.fromkeys(connected_signals(system) + EXTRA))
     events: list[Event] = []

@@ -11,12 +11,13 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ElementTree
 import zipfile
+from xml.sax.saxutils import escape
 from collections.abc import Mapping
 from pathlib import Path
 
 from .errors import InputError
 
-Value = float | int | bool
+Value = float | int | bool | str
 #: ``{component: {parameter: value}}``
 Parameters = dict[str, dict[str, Value]]
 
@@ -34,6 +35,8 @@ def _value(kind: str, text: str, where: str) -> Value:
             if text not in ("true", "false", "1", "0"):
                 raise ValueError(text)
             return text in ("true", "1")
+        if kind == "String":
+            return text
     except ValueError:
         raise InputError(f"{where}: {text!r} is not a valid {kind} value") from None
     raise InputError(f"{where}: values of type {kind} are not supported")
@@ -78,6 +81,8 @@ def read_ssv(path: Path, member: str | None = None) -> Parameters:
 
 
 def _typed(value: Value) -> tuple[str, str]:
+    if isinstance(value, str):
+        return "String", escape(value, {'"': "&quot;"})
     if isinstance(value, bool):
         return "Boolean", "true" if value else "false"
     if isinstance(value, int):

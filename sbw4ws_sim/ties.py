@@ -147,7 +147,8 @@ def apply_ties(
     values: dict[str, float] = {k: float(v) for k, v in defaults.items()}
     for component, group in explicit.items():
         for name, value in group.items():
-            values[f"{component}.{name}"] = float(value)
+            if not isinstance(value, str):
+                values[f"{component}.{name}"] = float(value)
     out: Parameters = {c: dict(group) for c, group in explicit.items()}
     outcomes: list[TiedValue] = []
     for tie in ties:

@@ -1,5 +1,6 @@
 //! Hot paths allocate nothing: a counting global allocator around `fmi2DoStep`, `fmi2GetReal`,
-//! `fmi2SetReal` of every FMU and the Model Exchange state/derivative calls of every FMU that
+//! `fmi2SetReal` of every FMU (and of Vehicle4WS and SbwVehicle running the MF 6.1 tyres of
+//! the shipped `.tir` files) and the Model Exchange state/derivative calls of every FMU that
 //! offers Model Exchange, and `fmi2GetDirectionalDerivative` of every FMU that provides it,
 //! all taken from the registry.
 
@@ -76,8 +77,17 @@ fn model_exchange_fmus() -> impl Iterator<Item = &'static str> {
 #[test]
 fn co_simulation_step_get_and_set_allocate_nothing() {
     let _guard = SERIAL.lock().unwrap();
-    for id in identifiers() {
-        let c = initialized(id, 1);
+    let (front, rear) = (shipped_tyre("paper_front.tir"), shipped_tyre("paper_rear.tir"));
+    let tyre_files = [("tyre_file_front", front.as_str()), ("tyre_file_rear", &rear)];
+    let composite_files = [
+        ("vehicle.tyre_file_front", front.as_str()),
+        ("vehicle.tyre_file_rear", &rear),
+    ];
+    let runs = identifiers()
+        .map(|id| (id, &[][..]))
+        .chain([("Vehicle4WS", &tyre_files[..]), ("SbwVehicle", &composite_files[..])]);
+    for (id, strings) in runs {
+        let c = initialized_with(id, 1, strings);
         let outputs = output_vrs(id);
         let inputs = input_vrs(id);
         let mut values = vec![0.0; outputs.len()];
@@ -100,7 +110,10 @@ fn co_simulation_step_get_and_set_allocate_nothing() {
                 t += 1e-3;
             }
         });
-        assert_eq!(count, 0, "{id}: {count} allocations in 1000 steps");
+        assert_eq!(
+            count, 0,
+            "{id} {strings:?}: {count} allocations in 1000 steps"
+        );
         // SAFETY: freed once.
         unsafe { fmi2FreeInstance(c) };
     }

@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use std::ffi::{CString, c_char, c_int, c_void};
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
 
 const SBW: &str = "SteerByWire";
 
@@ -894,9 +894,32 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
             states[rng.below(states.len() as u64)]
         }
     };
+    let strings = string_arguments(rng, i.fmu, n);
+    let string_vrs: Vec<u32> = strings.iter().map(|(vr, _)| *vr).collect();
+    let string_pointers: Vec<*const c_char> = strings
+        .iter()
+        .map(|(_, s)| s.as_ref().map_or(std::ptr::null(), |s| s.as_ptr()))
+        .collect();
+    let mut string_out = vec![std::ptr::null::<c_char>(); 8];
+    let svp = if null {
+        std::ptr::null()
+    } else {
+        string_vrs.as_ptr()
+    };
     // SAFETY: every pointer is NULL or points to a buffer at least as long as the count.
     unsafe {
-        match rng.below(29) {
+        match rng.below(31) {
+            29 => {
+                let status = (api.fmi2GetString)(i.c, svp, n, string_out.as_mut_ptr());
+                if status == OK {
+                    for &p in &string_out[..n] {
+                        assert!(!p.is_null(), "a NULL string under fmi2OK");
+                        CStr::from_ptr(p).to_str().expect("UTF-8 under fmi2OK");
+                    }
+                }
+                status
+            }
+            30 => (api.fmi2SetString)(i.c, svp, n, string_pointers.as_ptr()),
             0 => i.setup(),
             26 => {
                 let stop = [0.05, 1.0, 0.0, f64::NAN, -1.0, 1e300][rng.below(6)];
@@ -1000,6 +1023,43 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
             _ => (api.fmi2GetNominalsOfContinuousStates)(i.c, out.as_mut_ptr(), rng.below(8)),
         }
     }
+}
+
+/// The value references of the FMU's String variables.
+fn string_variables(fmu: &Fmu) -> Vec<u32> {
+    fmu.xml
+        .split("<ScalarVariable ")
+        .skip(1)
+        .filter(|v| v.split("</ScalarVariable>").next().unwrap_or("").contains("<String"))
+        .map(|v| attribute(&format!(" {v}"), "valueReference").parse().unwrap())
+        .collect()
+}
+
+/// `n` (value reference, string) pairs for Get/SetString: mostly the FMU's String variables
+/// (or any value reference when it has none), with strings that are valid, NULL, not UTF-8,
+/// longer than an instance takes, or name tyre files that exist, are bad or are missing.
+fn string_arguments(rng: &mut Rng, fmu: &Fmu, n: usize) -> Vec<(u32, Option<CString>)> {
+    let variables = string_variables(fmu);
+    let absolute = format!("{}/resources/tyres/paper_rear.tir", env!("CARGO_MANIFEST_DIR"));
+    (0..n)
+        .map(|_| {
+            let vr = if variables.is_empty() || rng.below(4) == 0 {
+                rng.below(200) as u32
+            } else {
+                variables[rng.below(variables.len() as u64)]
+            };
+            let text: Option<Vec<u8>> = match rng.below(7) {
+                0 => None,
+                1 => Some(b"\xff\xfe not UTF-8".to_vec()),
+                2 => Some(vec![b'a'; 5000]),
+                3 => Some(absolute.clone().into_bytes()),
+                4 => Some(b"tyres/paper_front.tir".to_vec()),
+                5 => Some(b"tyres/none.tir".to_vec()),
+                _ => Some(Vec::new()),
+            };
+            (vr, text.map(|t| CString::new(t).unwrap()))
+        })
+        .collect()
 }
 
 /// A buffer with an 8-byte field after the header overwritten by an impossible or extreme

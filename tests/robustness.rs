@@ -359,10 +359,10 @@ fn fnv(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Where the fields of a version-2 buffer start: after magic, version, GUID length, GUID,
+/// Where the fields of a version-3 buffer start: after magic, version, GUID length, GUID,
 /// layout hash and payload length. The payload begins with time, state code, last
 /// successful time, sample origin, samples taken; then the value store: one f64 per
-/// variable, one i32 per variable, one byte per variable.
+/// variable, one i32 per variable, one byte per variable (then the String variables).
 struct Offsets {
     payload: usize,
     variables: usize,
@@ -493,16 +493,16 @@ fn crafted_states_failing_the_models_validation_are_refused() {
     );
 }
 
-/// A buffer of the old format version (1, before the layout hashes) is refused by its
-/// version, never misread, even with a valid checksum.
+/// A buffer of an old format version (2, before String fields) is refused by its version,
+/// never misread, even with a valid checksum.
 #[test]
 fn a_buffer_of_another_format_version_is_refused_by_its_version() {
     let i = Instance::initialized(fmu("SteerByWire"), CO_SIMULATION);
     let bytes = state_bytes(&i);
-    let old = forge(&bytes, 8, &1u16.to_le_bytes());
+    let old = forge(&bytes, 8, &2u16.to_le_bytes());
     assert_eq!(deserialize(&i, &old), ERROR);
     assert!(
-        i.last_message().contains("format version 1 is not 2"),
+        i.last_message().contains("format version 2 is not 3"),
         "{}",
         i.last_message()
     );

@@ -283,6 +283,17 @@ impl Instance {
         kind: c_int,
         guid: &str,
     ) -> Result<Self, Vec<LogLine>> {
+        Self::try_new_at(fmu, name, kind, guid, Some(c"file:///tmp"))
+    }
+
+    /// Instantiates with `fmuResourceLocation` = `resources` (NULL for `None`).
+    pub fn try_new_at(
+        fmu: &'static Fmu,
+        name: &str,
+        kind: c_int,
+        guid: &str,
+        resources: Option<&CStr>,
+    ) -> Result<Self, Vec<LogLine>> {
         let log: Arc<LogSink> = Arc::new(Mutex::new(Vec::new()));
         // SAFETY: `record` has the register layout of the variadic logger on x86-64 SysV
         // (see its comment); only the function pointer type differs.
@@ -314,7 +325,7 @@ impl Instance {
                 name.as_ptr(),
                 kind,
                 guid.as_ptr(),
-                c"file:///tmp".as_ptr(),
+                resources.map_or(std::ptr::null(), CStr::as_ptr),
                 &*callbacks,
                 0,
                 0,
@@ -394,6 +405,29 @@ impl Instance {
         let r = vr(self.fmu, name);
         // SAFETY: one-element arrays.
         unsafe { (self.fmu.api.fmi2SetReal)(self.c, &r, 1, &value) }
+    }
+
+    /// `fmi2SetString` of one variable.
+    pub fn set_string(&self, name: &str, value: &str) -> c_int {
+        let text = CString::new(value).unwrap();
+        let p = text.as_ptr();
+        // SAFETY: one value reference and one valid C string.
+        unsafe { (self.fmu.api.fmi2SetString)(self.c, &vr(self.fmu, name), 1, &p) }
+    }
+
+    /// `fmi2GetString` of one variable: the status and a copy of the string.
+    pub fn string(&self, name: &str) -> (c_int, String) {
+        let mut p: *const c_char = std::ptr::null();
+        // SAFETY: one value reference and room for one pointer.
+        let status = unsafe { (self.fmu.api.fmi2GetString)(self.c, &vr(self.fmu, name), 1, &mut p) };
+        let text = if p.is_null() {
+            String::new()
+        } else {
+            // SAFETY: under fmi2OK the FMU wrote a pointer to a NUL-terminated string valid
+            // until its next call.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        };
+        (status, text)
     }
 
     pub fn set_integer(&self, name: &str, value: c_int) -> c_int {

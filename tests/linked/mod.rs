@@ -34,6 +34,12 @@ unsafe extern "C" {
     pub fn fmi2EnterContinuousTimeMode(c: Component) -> c_int;
     pub fn fmi2GetReal(c: Component, vr: *const c_uint, n: usize, v: *mut f64) -> c_int;
     pub fn fmi2SetReal(c: Component, vr: *const c_uint, n: usize, v: *const f64) -> c_int;
+    pub fn fmi2SetString(
+        c: Component,
+        vr: *const c_uint,
+        n: usize,
+        v: *const *const c_char,
+    ) -> c_int;
     pub fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: c_int) -> c_int;
     pub fn fmi2SetTime(c: Component, t: f64) -> c_int;
     pub fn fmi2SetContinuousStates(c: Component, x: *const f64, n: usize) -> c_int;
@@ -88,7 +94,26 @@ pub fn callbacks() -> sbw4ws::fmi::types::CallbackFunctions {
 
 /// An initialized instance of the FMU `identifier` for interface `kind` (0 ME, 1 CS).
 pub fn initialized(identifier: &str, kind: c_int) -> Component {
+    initialized_with(identifier, kind, &[])
+}
+
+/// The repository's copy of a shipped tyre file, by absolute path.
+pub fn shipped_tyre(file: &str) -> String {
+    format!("{}/resources/tyres/{file}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Like [`initialized`], with the String parameters `strings` (name, value) set first.
+pub fn initialized_with(identifier: &str, kind: c_int, strings: &[(&str, &str)]) -> Component {
     let registration = sbw4ws::fmus::find_by_identifier(identifier).expect("registered FMU");
+    let vr_of = |name: &str| {
+        registration
+            .description
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("{identifier} has no variable {name}"))
+            .value_reference
+    };
     let guid = std::ffi::CString::new(registration.description.guid).unwrap();
     let callbacks = callbacks();
     // SAFETY: valid C strings and callback functions; the instance copies the callbacks.
@@ -103,6 +128,10 @@ pub fn initialized(identifier: &str, kind: c_int) -> Component {
             0,
         );
         assert!(!c.is_null());
+        for (name, value) in strings {
+            let text = std::ffi::CString::new(*value).unwrap();
+            assert_eq!(fmi2SetString(c, &vr_of(name), 1, &text.as_ptr()), 0);
+        }
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
         assert_eq!(fmi2EnterInitializationMode(c), 0);
         assert_eq!(fmi2ExitInitializationMode(c), 0);
