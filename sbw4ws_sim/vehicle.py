@@ -57,10 +57,11 @@ def unzip_fmu(fmu: Path, target: Path) -> Path:
 
 
 def start_values(md: ModelDescription) -> dict[str, float]:
-    """Start value of every variable that has one, as float (enumerations too)."""
+    """Start value of every variable that has one, as float (enumerations too; Strings,
+    the tyre file names, are left out)."""
     out: dict[str, float] = {}
     for v in md.modelVariables:
-        if v.start is not None:
+        if v.start is not None and v.type != "String":
             out[v.name] = float(v.start)
     return out
 

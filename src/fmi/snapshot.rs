@@ -471,7 +471,7 @@ mod tests {
         let fingerprint = checksum(&bytes);
         assert_eq!(
             (FORMAT_VERSION, bytes.len(), fingerprint),
-            (2, 100, 0x5778_aebb_a0cf_d426),
+            (3, 116, 0x13ab_9f67_46dc_774b),
             "the serialized layout changed: bump FORMAT_VERSION and update this line"
         );
     }

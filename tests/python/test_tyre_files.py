@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy.fmi2 import FMICallException
+from fmpy.fmi1 import FMICallException
 
 from sbw4ws_sim.importer import Instance
 from sbw4ws_sim.vehicle import Vehicle, unzip_fmu
