@@ -6,6 +6,7 @@ naming the file, line and key, and the instance runs after ``fmi2Reset`` with a 
 
 from __future__ import annotations
 
+import csv
 import shutil
 import zipfile
 from collections.abc import Iterator
@@ -15,6 +16,7 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
+from sbw4ws_sim import cli
 from sbw4ws_sim.importer import Instance
 from sbw4ws_sim.vehicle import Vehicle, unzip_fmu
 
@@ -135,3 +137,38 @@ def test_a_bad_file_is_refused_with_one_line_and_reset_recovers(
     vehicle.initialize(inst)
     trace = lane_change(inst, 0.02)
     assert np.all(np.isfinite(trace)) and np.abs(trace[:, 0]).max() > 0.5
+
+
+def _whole_car(tmp_path: Path, name: str, backend: str, *sets: str) -> tuple[int, Path]:
+    out = tmp_path / name
+    args = ["--maneuver", "StepSteer", "--mode", "FrontOnly", "--duration", "1.5", "--no-plots", "--backend", backend]
+    for assignment in sets:
+        args += ["--set", assignment]
+    return cli.main([*args, "--out", str(out)]), out
+
+
+def _column(out: Path, name: str) -> np.ndarray:
+    (path,) = sorted(out.glob("*.csv"))
+    with path.open() as f:
+        rows = list(csv.reader(f))
+    column = [n.split(" [")[0] for n in rows[0]].index(name)
+    return np.array([float(r[column]) for r in rows[1:]])
+
+
+@pytest.mark.parametrize("backend", ["composite", "fmus"])
+def test_the_whole_car_takes_the_files_through_set(tmp_path: Path, backend: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """``sbw4ws-sim --set vehicle.tyre_file_front=...`` reaches the vehicle in SbwVehicle.fmu
+    and in the five-FMU master; a missing file is one line and a non-zero exit."""
+    status, default = _whole_car(tmp_path, "default", backend)
+    assert status == 0
+    files = [f"vehicle.{key}={value}" for key, value in RELATIVE.items()]
+    status, paper = _whole_car(tmp_path, "paper", backend, *files)
+    assert status == 0
+    ay_default, ay_paper = _column(default, "vehicle.ay"), _column(paper, "vehicle.ay")
+    difference = np.abs(ay_paper - ay_default).max() / np.abs(ay_default).max()
+    assert 1e-6 < difference < FIT_ERROR, difference
+    capsys.readouterr()
+    status, _ = _whole_car(tmp_path, "bad", backend, "vehicle.tyre_file_front=tyres/none.tir")
+    err = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("running ")]
+    assert status != 0
+    assert len(err) == 1 and "tyres/none.tir" in err[0] and "cannot be read" in err[0], err
