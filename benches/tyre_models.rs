@@ -55,7 +55,10 @@ fn tyres(c: &mut Criterion) {
 }
 
 fn vehicle_do_step(c: &mut Criterion) {
-    let (front, rear) = (shipped_tyre("paper_front.tir"), shipped_tyre("paper_rear.tir"));
+    let (front, rear) = (
+        shipped_tyre("paper_front.tir"),
+        shipped_tyre("paper_rear.tir"),
+    );
     let runs: [(&str, Vec<(&str, &str)>); 2] = [
         ("paper tyre (tire_model)", vec![]),
         (
@@ -63,7 +66,9 @@ fn vehicle_do_step(c: &mut Criterion) {
             vec![("tyre_file_front", &front), ("tyre_file_rear", &rear)],
         ),
     ];
-    let md = sbw4ws::fmus::find_by_identifier("Vehicle4WS").unwrap().description;
+    let md = sbw4ws::fmus::find_by_identifier("Vehicle4WS")
+        .unwrap()
+        .description;
     let steer: Vec<u32> = md
         .variables
         .iter()
@@ -74,7 +79,12 @@ fn vehicle_do_step(c: &mut Criterion) {
     for (name, strings) in runs {
         let instance = initialized_with("Vehicle4WS", 1, &strings);
         // SAFETY: a live instance and two value references with two values.
-        unsafe { assert_eq!(fmi2SetReal(instance, steer.as_ptr(), 2, [0.05; 2].as_ptr()), 0) };
+        unsafe {
+            assert_eq!(
+                fmi2SetReal(instance, steer.as_ptr(), 2, [0.05; 2].as_ptr()),
+                0
+            )
+        };
         let mut t = 0.0;
         group.bench_function(name, |b| {
             b.iter(|| {

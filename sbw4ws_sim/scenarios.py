@@ -79,7 +79,7 @@ class Scenario:
     duration: float | None = None
     mu_change: tuple[float, float] | None = None
     preview_time: float = 0.7
-    overrides: tuple[tuple[str, str, float | int | bool], ...] = ()
+    overrides: tuple[tuple[str, str, float | int | bool | str], ...] = ()
 
     @property
     def label(self) -> str:
@@ -134,7 +134,7 @@ class Scenario:
         self.check()
         mu = road(self.road).mu
         speed = self.speed_kmh / 3.6
-        driver: dict[str, float | int | bool] = {
+        driver: dict[str, float | int | bool | str] = {
             "maneuver": MANEUVERS[self.maneuver],
             "v_target": speed,
             "preview_time": self.preview_time,

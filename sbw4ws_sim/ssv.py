@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ElementTree
 import zipfile
-from xml.sax.saxutils import escape
 from collections.abc import Mapping
 from pathlib import Path
+from xml.sax.saxutils import escape
 
 from .errors import InputError
 

@@ -77,15 +77,22 @@ fn model_exchange_fmus() -> impl Iterator<Item = &'static str> {
 #[test]
 fn co_simulation_step_get_and_set_allocate_nothing() {
     let _guard = SERIAL.lock().unwrap();
-    let (front, rear) = (shipped_tyre("paper_front.tir"), shipped_tyre("paper_rear.tir"));
-    let tyre_files = [("tyre_file_front", front.as_str()), ("tyre_file_rear", &rear)];
+    let (front, rear) = (
+        shipped_tyre("paper_front.tir"),
+        shipped_tyre("paper_rear.tir"),
+    );
+    let tyre_files = [
+        ("tyre_file_front", front.as_str()),
+        ("tyre_file_rear", &rear),
+    ];
     let composite_files = [
         ("vehicle.tyre_file_front", front.as_str()),
         ("vehicle.tyre_file_rear", &rear),
     ];
-    let runs = identifiers()
-        .map(|id| (id, &[][..]))
-        .chain([("Vehicle4WS", &tyre_files[..]), ("SbwVehicle", &composite_files[..])]);
+    let runs = identifiers().map(|id| (id, &[][..])).chain([
+        ("Vehicle4WS", &tyre_files[..]),
+        ("SbwVehicle", &composite_files[..]),
+    ]);
     for (id, strings) in runs {
         let c = initialized_with(id, 1, strings);
         let outputs = output_vrs(id);

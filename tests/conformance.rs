@@ -1030,8 +1030,17 @@ fn string_variables(fmu: &Fmu) -> Vec<u32> {
     fmu.xml
         .split("<ScalarVariable ")
         .skip(1)
-        .filter(|v| v.split("</ScalarVariable>").next().unwrap_or("").contains("<String"))
-        .map(|v| attribute(&format!(" {v}"), "valueReference").parse().unwrap())
+        .filter(|v| {
+            v.split("</ScalarVariable>")
+                .next()
+                .unwrap_or("")
+                .contains("<String")
+        })
+        .map(|v| {
+            attribute(&format!(" {v}"), "valueReference")
+                .parse()
+                .unwrap()
+        })
         .collect()
 }
 
@@ -1040,7 +1049,10 @@ fn string_variables(fmu: &Fmu) -> Vec<u32> {
 /// longer than an instance takes, or name tyre files that exist, are bad or are missing.
 fn string_arguments(rng: &mut Rng, fmu: &Fmu, n: usize) -> Vec<(u32, Option<CString>)> {
     let variables = string_variables(fmu);
-    let absolute = format!("{}/resources/tyres/paper_rear.tir", env!("CARGO_MANIFEST_DIR"));
+    let absolute = format!(
+        "{}/resources/tyres/paper_rear.tir",
+        env!("CARGO_MANIFEST_DIR")
+    );
     (0..n)
         .map(|_| {
             let vr = if variables.is_empty() || rng.below(4) == 0 {

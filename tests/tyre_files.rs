@@ -63,6 +63,9 @@ fn run(i: &Instance) -> Vec<u64> {
     bits
 }
 
+/// One FMI call on an instance, as a test case.
+type Call<'a> = Box<dyn Fn() -> c_int + 'a>;
+
 /// The log lines added by `call`.
 fn new_lines(i: &Instance, call: impl FnOnce() -> c_int) -> (c_int, Vec<String>) {
     i.clear_log();
@@ -85,7 +88,12 @@ fn strings_start_empty_and_read_back_what_was_set() {
     let status = unsafe { (i.fmu.api.fmi2GetString)(i.c, vrs.as_ptr(), 2, out.as_mut_ptr()) };
     assert_eq!(status, OK);
     // SAFETY: under fmi2OK the pointers are valid until the next fmi2GetString.
-    let texts = out.map(|p| unsafe { std::ffi::CStr::from_ptr(p) }.to_str().unwrap().to_string());
+    let texts = out.map(|p| {
+        unsafe { std::ffi::CStr::from_ptr(p) }
+            .to_str()
+            .unwrap()
+            .to_string()
+    });
     assert_eq!(texts, [name.to_string(), "b".to_string()]);
 }
 
@@ -102,29 +110,53 @@ fn bad_string_calls_are_refused_with_one_log_line_and_the_instance_works() {
     let fitting = CString::new(vec![b'a'; 4096]).unwrap();
     let mut out: *const c_char = std::ptr::null();
     // SAFETY: every pointer is NULL or valid for the count given.
-    let cases: Vec<(&str, Box<dyn Fn() -> c_int>)> = vec![
-        ("vr is NULL", Box::new(|| unsafe { (api.fmi2SetString)(i.c, std::ptr::null(), 1, &good) })),
-        ("value is NULL", Box::new(|| unsafe { (api.fmi2SetString)(i.c, &front, 1, std::ptr::null()) })),
-        ("value[0] for tyre_file_front is NULL", Box::new(|| unsafe {
-            (api.fmi2SetString)(i.c, &front, 1, &std::ptr::null())
-        })),
-        ("unknown value reference 9999", Box::new(|| unsafe { (api.fmi2SetString)(i.c, &9999, 1, &good) })),
-        ("is a Real, not a String", Box::new(|| unsafe {
-            (api.fmi2SetString)(i.c, &vr(i.fmu, "m"), 1, &good)
-        })),
-        ("not UTF-8", Box::new(|| unsafe { (api.fmi2SetString)(i.c, &front, 1, &non_utf8.as_ptr()) })),
-        ("4097 bytes is longer than 4096", Box::new(|| unsafe {
-            (api.fmi2SetString)(i.c, &front, 1, &long.as_ptr())
-        })),
-        ("unknown value reference 9999", Box::new(|| unsafe {
-            let mut p = std::ptr::null();
-            (api.fmi2GetString)(i.c, &9999, 1, &mut p)
-        })),
-        ("value is NULL", Box::new(|| unsafe { (api.fmi2GetString)(i.c, &front, 1, std::ptr::null_mut()) })),
-        ("is a String, not a Real", Box::new(|| unsafe {
-            let mut v = 0.0;
-            (api.fmi2GetReal)(i.c, &front, 1, &mut v)
-        })),
+    let cases: Vec<(&str, Call)> = vec![
+        (
+            "vr is NULL",
+            Box::new(|| unsafe { (api.fmi2SetString)(i.c, std::ptr::null(), 1, &good) }),
+        ),
+        (
+            "value is NULL",
+            Box::new(|| unsafe { (api.fmi2SetString)(i.c, &front, 1, std::ptr::null()) }),
+        ),
+        (
+            "value[0] for tyre_file_front is NULL",
+            Box::new(|| unsafe { (api.fmi2SetString)(i.c, &front, 1, &std::ptr::null()) }),
+        ),
+        (
+            "unknown value reference 9999",
+            Box::new(|| unsafe { (api.fmi2SetString)(i.c, &9999, 1, &good) }),
+        ),
+        (
+            "is a Real, not a String",
+            Box::new(|| unsafe { (api.fmi2SetString)(i.c, &vr(i.fmu, "m"), 1, &good) }),
+        ),
+        (
+            "not UTF-8",
+            Box::new(|| unsafe { (api.fmi2SetString)(i.c, &front, 1, &non_utf8.as_ptr()) }),
+        ),
+        (
+            "4097 bytes is longer than 4096",
+            Box::new(|| unsafe { (api.fmi2SetString)(i.c, &front, 1, &long.as_ptr()) }),
+        ),
+        (
+            "unknown value reference 9999",
+            Box::new(|| unsafe {
+                let mut p = std::ptr::null();
+                (api.fmi2GetString)(i.c, &9999, 1, &mut p)
+            }),
+        ),
+        (
+            "value is NULL",
+            Box::new(|| unsafe { (api.fmi2GetString)(i.c, &front, 1, std::ptr::null_mut()) }),
+        ),
+        (
+            "is a String, not a Real",
+            Box::new(|| unsafe {
+                let mut v = 0.0;
+                (api.fmi2GetReal)(i.c, &front, 1, &mut v)
+            }),
+        ),
     ];
     for (why, call) in &cases {
         let (status, lines) = new_lines(&i, call);
@@ -149,7 +181,11 @@ fn bad_string_calls_are_refused_with_one_log_line_and_the_instance_works() {
     let (status, lines) = new_lines(&i, || i.set_string("tyre_file_front", ""));
     assert_eq!(status, ERROR);
     assert_eq!(lines.len(), 1, "{lines:?}");
-    assert!(lines[0].contains("may not be set in state StepComplete"), "{}", lines[0]);
+    assert!(
+        lines[0].contains("may not be set in state StepComplete"),
+        "{}",
+        lines[0]
+    );
     assert_eq!(i.step(0.0, 0.01), OK, "still usable: {:?}", i.messages());
 }
 
@@ -172,8 +208,20 @@ fn relative_names_resolve_in_the_resources_folder_and_absolute_names_anywhere() 
     // Absolute names need no resources folder.
     let i = vehicle_at(None);
     let tyres = repo_resources().join("tyres");
-    assert_eq!(i.set_string("tyre_file_front", tyres.join("paper_front.tir").to_str().unwrap()), OK);
-    assert_eq!(i.set_string("tyre_file_rear", tyres.join("paper_rear.tir").to_str().unwrap()), OK);
+    assert_eq!(
+        i.set_string(
+            "tyre_file_front",
+            tyres.join("paper_front.tir").to_str().unwrap()
+        ),
+        OK
+    );
+    assert_eq!(
+        i.set_string(
+            "tyre_file_rear",
+            tyres.join("paper_rear.tir").to_str().unwrap()
+        ),
+        OK
+    );
     assert_eq!(exit_initialization(&i), OK, "{:?}", i.messages());
     assert_eq!(run(&i), relative);
 
@@ -194,7 +242,10 @@ fn relative_names_resolve_in_the_resources_folder_and_absolute_names_anywhere() 
             _ => format!("%{b:02X}"),
         })
         .collect();
-    assert!(escaped.contains("%20") && escaped.contains("%C3%A9"), "{escaped}");
+    assert!(
+        escaped.contains("%20") && escaped.contains("%C3%A9"),
+        "{escaped}"
+    );
     let i = vehicle_at(Some(&CString::new(format!("file://{escaped}")).unwrap()));
     assert_eq!(i.set_string("tyre_file_front", "tyres/paper_front.tir"), OK);
     assert_eq!(i.set_string("tyre_file_rear", "tyres/paper_rear.tir"), OK);
@@ -211,16 +262,24 @@ fn a_relative_name_without_a_resources_folder_is_refused_and_reset_recovers() {
     assert_eq!(status, ERROR);
     assert_eq!(lines.len(), 1, "{lines:?}");
     assert!(
-        lines[0].contains("tyre file tyres/paper_rear.tir") && lines[0].contains("no resources folder"),
+        lines[0].contains("tyre file tyres/paper_rear.tir")
+            && lines[0].contains("no resources folder"),
         "{}",
         lines[0]
     );
     // SAFETY: a live instance.
     assert_eq!(unsafe { (i.fmu.api.fmi2Reset)(i.c) }, OK);
     enter_initialization(&i);
-    assert_eq!(i.string("tyre_file_rear"), (OK, String::new()), "reset restores the start");
+    assert_eq!(
+        i.string("tyre_file_rear"),
+        (OK, String::new()),
+        "reset restores the start"
+    );
     let absolute = repo_resources().join("tyres/paper_rear.tir");
-    assert_eq!(i.set_string("tyre_file_rear", absolute.to_str().unwrap()), OK);
+    assert_eq!(
+        i.set_string("tyre_file_rear", absolute.to_str().unwrap()),
+        OK
+    );
     assert_eq!(leave_initialization(&i), OK, "{:?}", i.messages());
     assert_eq!(i.step(0.0, 0.01), OK);
 }
@@ -232,7 +291,9 @@ fn a_resource_location_that_is_not_a_file_uri_is_a_warning() {
     let i = vehicle_at(Some(&CString::new("http://example.org/resources").unwrap()));
     let warnings: Vec<LogLine> = i.log.lock().unwrap().clone();
     assert!(
-        warnings.iter().any(|l| l.status == WARNING && l.message.contains("not a file: URI")),
+        warnings
+            .iter()
+            .any(|l| l.status == WARNING && l.message.contains("not a file: URI")),
         "{warnings:?}"
     );
     assert_eq!(exit_initialization(&i), OK);
@@ -248,7 +309,10 @@ fn serialized(i: &Instance) -> Vec<u8> {
         assert_eq!((api.fmi2GetFMUstate)(i.c, &mut state), OK);
         assert_eq!((api.fmi2SerializedFMUstateSize)(i.c, state, &mut size), OK);
         let mut bytes = vec![0u8; size];
-        assert_eq!((api.fmi2SerializeFMUstate)(i.c, state, bytes.as_mut_ptr().cast(), size), OK);
+        assert_eq!(
+            (api.fmi2SerializeFMUstate)(i.c, state, bytes.as_mut_ptr().cast(), size),
+            OK
+        );
         assert_eq!((api.fmi2FreeFMUstate)(i.c, &mut state), OK);
         bytes
     }
@@ -259,7 +323,8 @@ fn restore(i: &Instance, bytes: &[u8]) -> c_int {
     let mut state = std::ptr::null_mut();
     // SAFETY: a buffer of bytes.len() bytes and a fresh token.
     unsafe {
-        let status = (api.fmi2DeSerializeFMUstate)(i.c, bytes.as_ptr().cast(), bytes.len(), &mut state);
+        let status =
+            (api.fmi2DeSerializeFMUstate)(i.c, bytes.as_ptr().cast(), bytes.len(), &mut state);
         if status != OK {
             return status;
         }
@@ -283,7 +348,10 @@ fn fmu_states_carry_the_tyre_files_and_their_tyres() {
     let b = vehicle_at(Some(&location));
     assert_eq!(exit_initialization(&b), OK);
     assert_eq!(restore(&b, &bytes), OK, "{:?}", b.messages());
-    assert_eq!(b.string("tyre_file_front"), (OK, "tyres/paper_front.tir".into()));
+    assert_eq!(
+        b.string("tyre_file_front"),
+        (OK, "tyres/paper_front.tir".into())
+    );
     let outputs = ["ay", "yaw_rate", "Fy_fl", "omega_rr"].map(|n| vr(a.fmu, n));
     for k in 50..80 {
         let t = k as f64 * 0.01;

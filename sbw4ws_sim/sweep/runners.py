@@ -252,7 +252,7 @@ class FiveFmuRunner:
         from ..master import Master
         from ..ties import apply_ties
 
-        explicit: dict[str, dict[str, float | int | bool]] = {}
+        explicit: dict[str, dict[str, float | int | bool | str]] = {}
         for path, value in case.parameters().items():
             component, name = path.split(".", 1)
             explicit.setdefault(component, {})[name] = value

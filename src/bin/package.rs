@@ -212,8 +212,8 @@ fn resource_entries(dir: &Path) -> Result<Vec<(String, Vec<u8>)>, String> {
     let mut entries = Vec::new();
     let mut pending = vec![dir.to_path_buf()];
     while let Some(folder) = pending.pop() {
-        let listing =
-            std::fs::read_dir(&folder).map_err(|e| format!("cannot list {}: {e}", folder.display()))?;
+        let listing = std::fs::read_dir(&folder)
+            .map_err(|e| format!("cannot list {}: {e}", folder.display()))?;
         for entry in listing {
             let path = entry
                 .map_err(|e| format!("cannot list {}: {e}", folder.display()))?

@@ -18,9 +18,7 @@ pub fn folder_of_uri(uri: &str) -> Result<PathBuf, String> {
     let path = if let Some(after) = rest.strip_prefix("//") {
         let (host, path) = after.split_at(after.find('/').unwrap_or(after.len()));
         if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
-            return Err(format!(
-                "{uri:?} names the host {host:?}, not this machine"
-            ));
+            return Err(format!("{uri:?} names the host {host:?}, not this machine"));
         }
         path
     } else {
@@ -62,8 +60,7 @@ fn percent_decode(text: &str) -> Option<String> {
 /// `/C:/dir` is `C:/dir` on Windows; elsewhere the path stands.
 fn platform_path(path: &str) -> &str {
     let b = path.as_bytes();
-    if cfg!(windows) && b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':'
-    {
+    if cfg!(windows) && b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':' {
         &path[1..]
     } else {
         path

@@ -525,7 +525,14 @@ mod tests {
         let mut bytes = serialize("{g}", 7, &sample(), visit);
         let at = bytes
             .windows(3)
-            .position(|w| w == "ä".as_bytes().iter().chain(b".").copied().collect::<Vec<u8>>())
+            .position(|w| {
+                w == "ä"
+                    .as_bytes()
+                    .iter()
+                    .chain(b".")
+                    .copied()
+                    .collect::<Vec<u8>>()
+            })
             .unwrap();
         bytes[at] = 0xff;
         let err = deserialize("{g}", 7, &resealed(bytes), Toy::default(), visit)

@@ -78,7 +78,8 @@ impl ValueStore {
 
     /// The value of the String variable `vr` (empty for a variable of another type).
     pub fn string(&self, vr: u32) -> &str {
-        self.string_slot(vr).map_or("", |i| self.strings[i].1.as_str())
+        self.string_slot(vr)
+            .map_or("", |i| self.strings[i].1.as_str())
     }
 
     /// Writes the String variable `vr` (ignored for a variable of another type).

@@ -184,8 +184,8 @@ impl Vehicle4WsFmu {
             return Ok(None);
         }
         let defaults = self.stored_params().axle_tyres();
-        let wheels = wheel_tyres(names, self.resources.as_deref(), defaults)
-            .map_err(|e| e.to_string())?;
+        let wheels =
+            wheel_tyres(names, self.resources.as_deref(), defaults).map_err(|e| e.to_string())?;
         let radii: Vec<(&str, f64)> = [(names[0], &wheels[0]), (names[1], &wheels[2])]
             .into_iter()
             .filter_map(|(name, tyre)| match tyre {

@@ -419,7 +419,8 @@ impl Instance {
     pub fn string(&self, name: &str) -> (c_int, String) {
         let mut p: *const c_char = std::ptr::null();
         // SAFETY: one value reference and room for one pointer.
-        let status = unsafe { (self.fmu.api.fmi2GetString)(self.c, &vr(self.fmu, name), 1, &mut p) };
+        let status =
+            unsafe { (self.fmu.api.fmi2GetString)(self.c, &vr(self.fmu, name), 1, &mut p) };
         let text = if p.is_null() {
             String::new()
         } else {

@@ -223,11 +223,7 @@ pub trait Common {
     fn get_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&mut [Fmi2Boolean]>) -> Status;
     /// Writes pointers to NUL-terminated copies, owned by the instance and valid until its
     /// next `fmi2GetString`.
-    fn get_string(
-        &mut self,
-        vrs: Option<&[u32]>,
-        values: Option<&mut [*const c_char]>,
-    ) -> Status;
+    fn get_string(&mut self, vrs: Option<&[u32]>, values: Option<&mut [*const c_char]>) -> Status;
     fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Status;
     fn set_integer(&mut self, vrs: Option<&[u32]>, values: Option<&[i32]>) -> Status;
     fn set_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&[Fmi2Boolean]>) -> Status;
@@ -401,11 +397,7 @@ impl<M: Model> Common for Instance<M> {
         })
     }
 
-    fn get_string(
-        &mut self,
-        vrs: Option<&[u32]>,
-        values: Option<&mut [*const c_char]>,
-    ) -> Status {
+    fn get_string(&mut self, vrs: Option<&[u32]>, values: Option<&mut [*const c_char]>) -> Status {
         self.run("fmi2GetString", allowed::GET_VALUES, |s| {
             let (vrs, values) = arrays(vrs, values)?;
             for &vr in vrs {
@@ -584,10 +576,13 @@ impl<M: Model> Common for Instance<M> {
             let bytes = bytes.ok_or("serializedState is NULL")?;
             let token = token.ok_or("FMUstate is NULL")?;
             let layout = snapshot::layout_of(M::DESCRIPTION);
-            let snapshot =
-                snapshot::deserialize(M::DESCRIPTION.guid, layout, bytes, s.fresh_model(), |m, v| {
-                    m.visit_state(v)
-                })?;
+            let snapshot = snapshot::deserialize(
+                M::DESCRIPTION.guid,
+                layout,
+                bytes,
+                s.fresh_model(),
+                |m, v| m.visit_state(v),
+            )?;
             restorable(s.interface, &snapshot)
                 .map_err(|why| format!("the state is refused as a whole: {why}"))?;
             if *token != 0 && s.snapshots.replace(*token, snapshot.clone()) {
