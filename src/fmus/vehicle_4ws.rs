@@ -68,6 +68,8 @@ pub struct Vehicle4WsFmu {
     file_tyres: Option<FileTyres>,
     /// Why the named files could not be read into a restored state, until they change.
     file_error: Option<String>,
+    /// The wheel radius the wheel spins were last started with ([`Self::start_rolling`]).
+    rolling_radius: f64,
 }
 
 binding!(Vehicle4WsFmu, "Vehicle4WS");
@@ -254,7 +256,9 @@ impl Vehicle4WsFmu {
 
     /// The states that follow `vx0` and `Rw` before the run: the speed and wheel spins.
     fn start_rolling(&mut self) {
-        let start = initial_state(&self.params());
+        let params = self.params();
+        self.rolling_radius = params.rw;
+        let start = initial_state(&params);
         let mut x = self.states();
         x[VX] = start[VX];
         for j in OMEGA {
@@ -272,6 +276,7 @@ impl Model for Vehicle4WsFmu {
             resources: None,
             file_tyres: None,
             file_error: None,
+            rolling_radius: 0.0,
         };
         fmu.rebuild();
         fmu.start_rolling();
@@ -329,18 +334,17 @@ impl Model for Vehicle4WsFmu {
         self.params().validate()
     }
 
-    /// Reads the tyre files; when their radius replaces `Rw`, the wheels start rolling at
-    /// `vx0` on that radius.
+    /// Reads the tyre files; when the radius the wheels run on is not the one their spins
+    /// were started with (a file's radius replaces `Rw`), they start rolling at `vx0` on it.
     fn exit_initialization(&mut self) -> Result<(), String> {
-        let rw = self.params().rw;
         self.file_error = None;
-        self.file_tyres = self.read_file_tyres().inspect_err(|_| {
-            self.file_tyres = None;
-        })?;
+        let read = self.read_file_tyres();
+        self.file_tyres = read.as_ref().ok().cloned().flatten();
         self.rebuild();
-        if self.params().rw != rw {
+        if self.params().rw != self.rolling_radius {
             self.start_rolling();
         }
+        read?;
         self.params().validate()
     }
 
@@ -368,6 +372,61 @@ mod tests {
     #[test]
     fn start_values_are_the_model_defaults() {
         assert_eq!(Vehicle4WsFmu::new().params(), VehicleParams::default());
+    }
+
+    /// A copy of a shipped file with another `UNLOADED_RADIUS`, in the temp folder.
+    fn file_with_radius(radius: f64) -> PathBuf {
+        let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/tyres/paper_rear.tir");
+        let text = std::fs::read_to_string(source).unwrap();
+        let path =
+            std::env::temp_dir().join(format!("sbw4ws-radius-{radius}-{}.tir", std::process::id()));
+        let edited = text.replace(
+            "UNLOADED_RADIUS = 0.31",
+            &format!("UNLOADED_RADIUS = {radius}"),
+        );
+        assert_ne!(edited, text);
+        std::fs::write(&path, edited).unwrap();
+        path
+    }
+
+    #[test]
+    fn a_tyre_file_replaces_the_wheel_radius_and_two_must_agree() {
+        let mut fmu = Vehicle4WsFmu::new();
+        let larger = file_with_radius(0.33);
+        fmu.set_string(vr::TYRE_FILE_REAR, larger.to_str().unwrap());
+        fmu.exit_initialization().unwrap();
+        assert_eq!(fmu.params().rw, 0.33);
+        assert_eq!(
+            fmu.stored_params().rw,
+            0.31,
+            "the parameter keeps its value"
+        );
+        let x = fmu.states();
+        assert!((x[OMEGA[0]] - fmu.stored_params().vx0 / 0.33).abs() < 1e-12);
+        assert!(matches!(fmu.vehicle.tyres()[2], AnyTyre::Mf61(_)));
+        assert!(!matches!(fmu.vehicle.tyres()[0], AnyTyre::Mf61(_)));
+
+        let front = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/tyres/paper_front.tir");
+        fmu.set_string(vr::TYRE_FILE_FRONT, front.to_str().unwrap());
+        let e = fmu.exit_initialization().unwrap_err();
+        assert!(
+            e.contains("paper_front.tir")
+                && e.contains(larger.to_str().unwrap())
+                && e.contains("DIMENSION.UNLOADED_RADIUS"),
+            "{e}"
+        );
+        assert_eq!(
+            fmu.params().rw,
+            0.31,
+            "a refused file leaves the paper tyres mounted"
+        );
+        let x = fmu.states();
+        let on_rw = fmu.stored_params().vx0 / 0.31;
+        assert!(
+            (x[OMEGA[0]] - on_rw).abs() < 1e-12,
+            "the wheels roll on Rw again"
+        );
+        std::fs::remove_file(larger).unwrap();
     }
 
     #[test]
