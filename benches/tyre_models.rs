@@ -1,9 +1,11 @@
 //! Cost of one tyre evaluation (`Tyre::forces`, combined slip), side by side: the paper's
 //! Magic Formula (the default tyre of Vehicle4WS) and the MF 6.1 tyre read from
 //! `resources/tyres/paper_front.tir`, over the same 64 slip states; and what it costs the
-//! FMU: Vehicle4WS's `fmi2DoStep` of 1 ms (4 RK4 stages, 16 tyre evaluations) through the
-//! C ABI with the default tyre and with the paper `.tir` pair in `tyre_file_front/rear`,
-//! in a lane change (front steer 0.05 rad).
+//! FMU: one second of Vehicle4WS (1000 `fmi2DoStep` of 1 ms, each 4 RK4 stages and 16 tyre
+//! evaluations) through the C ABI, from the start speed `vx0` (20 m/s) with 0.05 rad of front steer, with the
+//! default tyre and with the paper `.tir` pair in `tyre_file_front/rear`. Each iteration
+//! restores the FMU state of t = 0 first, so every one runs the same second (a car left
+//! to roll on for minutes would come to rest and be timed on subnormal numbers).
 
 #[path = "../tests/linked/mod.rs"]
 mod linked;
@@ -75,26 +77,30 @@ fn vehicle_do_step(c: &mut Criterion) {
         .filter(|v| v.name == "delta_fl" || v.name == "delta_fr")
         .map(|v| v.value_reference)
         .collect();
-    let mut group = c.benchmark_group("Vehicle4WS fmi2DoStep 1 ms");
+    let mut group = c.benchmark_group("Vehicle4WS 1 s of 1 ms fmi2DoStep");
     for (name, strings) in runs {
         let instance = initialized_with("Vehicle4WS", 1, &strings);
-        // SAFETY: a live instance and two value references with two values.
+        let mut start = std::ptr::null_mut();
+        // SAFETY: a live instance, two value references with two values, a fresh token.
         unsafe {
             assert_eq!(
                 fmi2SetReal(instance, steer.as_ptr(), 2, [0.05; 2].as_ptr()),
                 0
-            )
-        };
-        let mut t = 0.0;
+            );
+            assert_eq!(fmi2GetFMUstate(instance, &mut start), 0);
+        }
         group.bench_function(name, |b| {
             b.iter(|| {
-                // SAFETY: a live CS instance.
-                let status = unsafe { fmi2DoStep(instance, t, 1e-3, 1) };
-                t += 1e-3;
-                black_box(status)
+                // SAFETY: a live CS instance and a state of it.
+                unsafe {
+                    assert_eq!(fmi2SetFMUstate(instance, start), 0);
+                    for k in 0..1000 {
+                        assert_eq!(fmi2DoStep(instance, f64::from(k) * 1e-3, 1e-3, 1), 0);
+                    }
+                }
             })
         });
-        // SAFETY: freed once.
+        // SAFETY: freed once (with its state).
         unsafe { fmi2FreeInstance(instance) };
     }
     group.finish();

@@ -41,6 +41,8 @@ unsafe extern "C" {
         v: *const *const c_char,
     ) -> c_int;
     pub fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: c_int) -> c_int;
+    pub fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) -> c_int;
+    pub fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> c_int;
     pub fn fmi2SetTime(c: Component, t: f64) -> c_int;
     pub fn fmi2SetContinuousStates(c: Component, x: *const f64, n: usize) -> c_int;
     pub fn fmi2GetDerivatives(c: Component, dx: *mut f64, n: usize) -> c_int;
