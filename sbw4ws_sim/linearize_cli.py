@@ -1,8 +1,14 @@
 """``sbw4ws-sim linearize FMU [--set NAME=VALUE] [--input NAME=VALUE] ...``: trims an FMU of
 ``dist/`` to a steady state, linearizes it from its own directional derivatives
 (:mod:`sbw4ws_sim.linearize`) and prints its modes (eigenvalue, natural frequency, damping,
-the states taking part), optionally the matrices. A user's mistake ends with one line and
-exit status 2; an FMU that refuses a call with exit status 1.
+the states taking part), optionally the matrices.
+
+``sbw4ws-sim linearize vehicle --speed V [--ay AY] [--steering 2WS|Horiuchi]``: the car
+(Vehicle4WS) trimmed in straight running or a steady turn, its modes with the yaw/sideslip
+pair marked, beside the bicycle model's (:mod:`sbw4ws_sim.linearize_vehicle`).
+
+A user's mistake (an infeasible operating point included) ends with one line and exit
+status 2; an FMU that refuses a call with exit status 1.
 """
 
 from __future__ import annotations
@@ -14,12 +20,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .cli import EXIT_FAILED, EXIT_USAGE, _Parser
+from .cli import EXIT_FAILED, EXIT_USAGE, _Parser, choice
 from .errors import InputError, SimulationError
-from .linearize import Linearization, linearize
+from .linearize import Linearization, Mode, linearize
+from .linearize_vehicle import DRIVES, STEERINGS, YAW_SIDESLIP, CarLinearization, OperatingPoint, linearize_car
 from .paths import dist_dir
 
 PROG = "sbw4ws-sim linearize"
+#: the FMU argument that selects the car's operating points
+CAR = "vehicle"
 
 
 def _named_number(text: str) -> tuple[str, float]:
@@ -34,12 +43,17 @@ def _named_number(text: str) -> tuple[str, float]:
 
 def parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Linearize an FMU at a steady state and print its modes.")
-    p.add_argument("fmu", help="an FMU of the dist folder by name (e.g. SteerByWire) or a path to a .fmu")
+    p.add_argument("fmu", help=f"an FMU of the dist folder by name (e.g. SteerByWire) or a path to a .fmu; {CAR!r}: the car at an operating point")
     p.add_argument("--set", action="append", type=_named_number, default=[], metavar="NAME=VALUE", help="a parameter")
     p.add_argument("--input", action="append", type=_named_number, default=[], metavar="NAME=VALUE", help="an input")
     p.add_argument("--state", action="append", type=_named_number, default=[], metavar="NAME=VALUE", help="a state (the trim's first guess)")
     p.add_argument("--no-trim", action="store_true", help="linearize where the states are, without trimming")
     p.add_argument("--matrices", action="store_true", help="also print A, B, C, D")
+    car = p.add_argument_group(f"the car ({CAR})")
+    car.add_argument("--speed", type=float, default=None, metavar="M/S", help="forward speed of the operating point")
+    car.add_argument("--ay", type=float, default=0.0, metavar="M/S2", help="lateral acceleration (0: straight running; left positive)")
+    car.add_argument("--steering", type=choice(STEERINGS, "steering"), default="2WS", help=f"{' or '.join(STEERINGS)} (Horiuchi's law as a state feedback)")
+    car.add_argument("--drive", type=choice(DRIVES, "drive"), default="all", help=f"wheels driven: {', '.join(DRIVES)}")
     p.add_argument("--dist", type=Path, default=None, metavar="DIR", help="folder of the FMUs (default: $SBW4WS_DIST, else the checkout's dist/)")
     return p
 
@@ -56,43 +70,84 @@ def _fmu_path(name: str, dist: Path | None) -> Path:
     return candidate
 
 
+MODE_HEADER = f"{'eigenvalue [1/s]':>28}  {'f_n [Hz]':>9}  {'damping':>8}  states"
+
+
+def _mode_line(m: Mode, note: str = "") -> str:
+    lam = m.eigenvalue
+    return f"{lam.real:>13.5g} {lam.imag:>+12.5g}j  {m.natural_frequency / (2 * np.pi):>9.4g}  {m.damping:>8.4f}  {' '.join(m.states[:3])}{note}"
+
+
+def _matrices(lin: Linearization) -> list[str]:
+    lines = []
+    with np.printoptions(precision=6, linewidth=160):
+        for name, rows, cols, value in (
+            ("A", lin.states, lin.states, lin.A),
+            ("B", lin.states, lin.inputs, lin.B),
+            ("C", lin.outputs, lin.states, lin.C),
+            ("D", lin.outputs, lin.inputs, lin.D),
+        ):
+            lines.append(f"{name} (rows {', '.join(rows)}; columns {', '.join(cols)}):\n{value}")
+    return lines
+
+
 def report(lin: Linearization, matrices: bool) -> str:
     """The modes as a table, and the matrices if asked."""
-    lines = [f"{'eigenvalue [1/s]':>28}  {'f_n [Hz]':>9}  {'damping':>8}  states"]
-    for m in lin.modes():
-        lam = m.eigenvalue
-        lines.append(
-            f"{lam.real:>13.5g} {lam.imag:>+12.5g}j  {m.natural_frequency / (2 * np.pi):>9.4g}  {m.damping:>8.4f}  {' '.join(m.states[:3])}"
-        )
+    lines = [MODE_HEADER, *(_mode_line(m) for m in lin.modes())]
     if matrices:
-        with np.printoptions(precision=6, linewidth=160):
-            for name, rows, cols, value in (
-                ("A", lin.states, lin.states, lin.A),
-                ("B", lin.states, lin.inputs, lin.B),
-                ("C", lin.outputs, lin.states, lin.C),
-                ("D", lin.outputs, lin.inputs, lin.D),
-            ):
-                lines.append(f"{name} (rows {', '.join(rows)}; columns {', '.join(cols)}):\n{value}")
+        lines += _matrices(lin)
     return "\n".join(lines)
+
+
+def report_car(car: CarLinearization, matrices: bool) -> str:
+    """The trimmed operating point, the modes (the yaw/sideslip ones marked) and the
+    bicycle model's eigenvalues."""
+    deg = np.degrees
+    p = car.point
+    lines = [
+        f"Vehicle4WS, {p.describe()}",
+        f"trim: delta_f {deg(car.delta_f):.4f} deg, delta_r {deg(car.delta_r):.4f} deg, "
+        f"torques {' '.join(f'{t:.2f}' for t in car.torques)} N m (fl fr rl rr), "
+        f"vy {car.state('vy'):.4f} m/s, yaw rate {car.state('yaw_rate'):.4f} rad/s, roll {deg(car.state('roll')):.3f} deg",
+        f"modes of {'A' if car.law is None else 'A + B_r K (Horiuchi)'} without the integrators x, y, psi "
+        f"(* = yaw/sideslip, by participation in {' and '.join(YAW_SIDESLIP)}):",
+        MODE_HEADER,
+    ]
+    chosen = {id(m) for m in car.yaw_sideslip}
+    lines += [_mode_line(m, "  *" if id(m) in chosen else "") for m in car.modes]
+    bicycle = car.bicycle_eigenvalues()
+    lines.append(f"bicycle model ({p.steering}): " + ", ".join(f"{z.real:.5g} {z.imag:+.5g}j" for z in bicycle))
+    if matrices:
+        lines += _matrices(car.plant)
+    return "\n".join(lines)
+
+
+def _run(a: argparse.Namespace) -> str:
+    if a.fmu.casefold() != CAR:
+        if a.speed is not None or a.ay != 0.0:
+            raise InputError(f"--speed and --ay are options of the car ({CAR!r}), not of {a.fmu}")
+        lin = linearize(_fmu_path(a.fmu, a.dist), parameters=dict(a.set), inputs=dict(a.input), states=dict(a.state), trim=not a.no_trim)
+        return report(lin, a.matrices)
+    if a.speed is None:
+        raise InputError(f"{CAR}: give the operating point's forward speed with --speed M/S")
+    if a.state or a.no_trim:
+        raise InputError(f"{CAR}: the operating point is trimmed from --speed and --ay; --state and --no-trim do not apply")
+    point = OperatingPoint(a.speed, a.ay, a.steering, a.drive)
+    car = linearize_car(_fmu_path("Vehicle4WS", a.dist), point, parameters=dict(a.set), inputs=dict(a.input))
+    return report_car(car, a.matrices)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     a = parser().parse_args(argv)
     try:
-        lin = linearize(
-            _fmu_path(a.fmu, a.dist),
-            parameters=dict(a.set),
-            inputs=dict(a.input),
-            states=dict(a.state),
-            trim=not a.no_trim,
-        )
+        text = _run(a)
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return EXIT_USAGE
     except SimulationError as e:
         print(f"{PROG}: {e}", file=sys.stderr)
         return EXIT_FAILED
-    print(report(lin, a.matrices))
+    print(text)
     return 0
 
 

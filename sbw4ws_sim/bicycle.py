@@ -1,0 +1,84 @@
+"""The linear single-track (bicycle) model of the car's yaw and sideslip, from Vehicle4WS's
+own parameters: the analytic reference of the car's linearization (docs/results.md §10).
+
+With the axles' cornering stiffnesses ``Cf = 2 C_alpha_f``, ``Cr = 2 C_alpha_r``
+(``C_alpha_f``, ``C_alpha_r`` are per tyre, docs/parameters.md), the slip angles at the
+axles ``alpha_f = delta_f - (vy + lf r)/V``, ``alpha_r = delta_r - (vy - lr r)/V`` and
+``m (dvy/dt + V r) = Cf alpha_f + Cr alpha_r``, ``Iz dr/dt = lf Cf alpha_f - lr Cr alpha_r``
+(Wideberg eqs 1.2-1.3 with linear tyres, one wheel per axle, no aligning moment)::
+
+    d/dt [vy]   [ -(Cf + Cr)/(m V)          -(lf Cf - lr Cr)/(m V) - V ] [vy]   [ Cf/m      Cr/m     ] [delta_f]
+         [r ] = [ -(lf Cf - lr Cr)/(Iz V)   -(lf^2 Cf + lr^2 Cr)/(Iz V) ] [r ] + [ lf Cf/Iz  -lr Cr/Iz ] [delta_r]
+
+A rear steer law ``delta_r = k_delta delta_f + k_Omega r`` (Horiuchi's, :mod:`.horiuchi`)
+closes the loop: ``A + B[:, 1] [0, k_Omega]``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+#: the states of :meth:`Bicycle.a`, named as Vehicle4WS names them
+STATES: tuple[str, str] = ("vy", "yaw_rate")
+
+
+@dataclass(frozen=True)
+class Bicycle:
+    """Mass, yaw inertia, axle positions and axle cornering stiffnesses of the car."""
+
+    m: float
+    iz: float
+    lf: float
+    lr: float
+    #: cornering stiffness of the front and the rear axle (two tyres) [N/rad]
+    c_f: float
+    c_r: float
+
+    @staticmethod
+    def of_car(parameters: Mapping[str, float]) -> Bicycle:
+        """The bicycle of a Vehicle4WS parameter set (``m``, ``Iz``, ``lf``, ``lr``,
+        ``C_alpha_f``, ``C_alpha_r`` per tyre)."""
+        p = parameters
+        return Bicycle(p["m"], p["Iz"], p["lf"], p["lr"], 2.0 * p["C_alpha_f"], 2.0 * p["C_alpha_r"])
+
+    def a(self, v: float) -> np.ndarray:
+        """The state matrix over ``(vy, yaw_rate)`` at forward speed ``v`` [m/s]."""
+        m, iz, lf, lr, cf, cr = self.m, self.iz, self.lf, self.lr, self.c_f, self.c_r
+        return np.array(
+            [
+                [-(cf + cr) / (m * v), -(lf * cf - lr * cr) / (m * v) - v],
+                [-(lf * cf - lr * cr) / (iz * v), -(lf * lf * cf + lr * lr * cr) / (iz * v)],
+            ]
+        )
+
+    def b(self) -> np.ndarray:
+        """The input matrix over ``(delta_f, delta_r)``, each the angle of both wheels of
+        an axle."""
+        return np.array([[self.c_f / self.m, self.c_r / self.m], [self.lf * self.c_f / self.iz, -self.lr * self.c_r / self.iz]])
+
+    def closed_loop(self, v: float, k_omega: float) -> np.ndarray:
+        """The state matrix with the rear steer fed back from the yaw rate,
+        ``delta_r = k_Omega r`` (the feed-forward ``k_delta delta_f`` moves no pole)."""
+        return self.a(v) + np.outer(self.b()[:, 1], [0.0, k_omega])
+
+    def steady_turn(self, v: float, ay: float, k_delta: float = 0.0, k_omega: float = 0.0) -> tuple[float, float]:
+        """``(delta_f, vy)`` of the steady turn at speed ``v`` and lateral acceleration
+        ``ay`` (yaw rate ``ay / v``), the rear steered by ``k_delta delta_f + k_Omega r``."""
+        r = ay / v
+        b = self.b()
+        b_front = b[:, 0] + k_delta * b[:, 1]
+        a = self.closed_loop(v, k_omega)
+        # 0 = a[:, 0] vy + a[:, 1] r + b_front delta_f, solved for (vy, delta_f)
+        vy, delta_f = np.linalg.solve(np.column_stack([a[:, 0], b_front]), -a[:, 1] * r)
+        return float(delta_f), float(vy)
+
+
+def eigenvalues(a: np.ndarray) -> np.ndarray:
+    """The eigenvalues of a 2x2 matrix from its trace and determinant, ``Im >= 0`` first."""
+    half_trace = 0.5 * (a[0, 0] + a[1, 1])
+    det = a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]
+    root = np.sqrt(complex(half_trace * half_trace - det))
+    return np.array([half_trace + root, half_trace - root])
