@@ -12,6 +12,14 @@ axles ``alpha_f = delta_f - (vy + lf r)/V``, ``alpha_r = delta_r - (vy - lr r)/V
 
 A rear steer law ``delta_r = k_delta delta_f + k_Omega r`` (Horiuchi's, :mod:`.horiuchi`)
 closes the loop: ``A + B[:, 1] [0, k_Omega]``.
+
+What the bicycle model leaves out of the car in straight running even in its linear range
+(no aligning moment, rolling resistance or drag) is the two-track car's coupling of yaw and
+wheel spin (:func:`with_wheel_spin`): a yaw rate makes the left and right contact points
+roll at ``V -+ (t/2) r``, so with the wheel speeds held the longitudinal slips differ,
+``kappa_j = (Rw omega_j - V + y_j r) / V``, and the forces ``C_s kappa_j`` give a yaw moment
+``-sum y_j Fx_j`` (a yaw damping of ``C_s sum y_j^2 / V``) until the wheels have spun up or
+down, ``Jw domega_j/dt = -Rw Fx_j``, within their time constant ``Jw V / (Rw^2 C_s)``.
 """
 
 from __future__ import annotations
@@ -74,6 +82,25 @@ class Bicycle:
         # 0 = a[:, 0] vy + a[:, 1] r + b_front delta_f, solved for (vy, delta_f)
         vy, delta_f = np.linalg.solve(np.column_stack([a[:, 0], b_front]), -a[:, 1] * r)
         return float(delta_f), float(vy)
+
+
+def with_wheel_spin(bicycle: Bicycle, v: float, a: np.ndarray, car: Mapping[str, float]) -> np.ndarray:
+    """``a`` (a bicycle state matrix over ``(vy, yaw_rate)`` at speed ``v``) extended by the
+    four wheel speeds (fl, fr, rl, rr) of the car ``car`` (``C_s`` per tyre, ``Rw``, ``Jw``,
+    ``track_f``, ``track_r``), linearized in straight running without drive torque: the
+    states ``(vy, yaw_rate, omega_fl, omega_fr, omega_rl, omega_rr)``."""
+    c_s, rw, jw = car["C_s"], car["Rw"], car["Jw"]
+    lateral = (0.5 * car["track_f"], -0.5 * car["track_f"], 0.5 * car["track_r"], -0.5 * car["track_r"])
+    out = np.zeros((6, 6))
+    out[:2, :2] = a
+    for j, y in enumerate(lateral):
+        # dFx_j = C_s (Rw d omega_j + y_j d r) / V
+        d_omega, d_r = c_s * rw / v, c_s * y / v
+        out[1, 2 + j] -= y * d_omega / bicycle.iz
+        out[1, 1] -= y * d_r / bicycle.iz
+        out[2 + j, 2 + j] = -rw * d_omega / jw
+        out[2 + j, 1] = -rw * d_r / jw
+    return out
 
 
 def eigenvalues(a: np.ndarray) -> np.ndarray:

@@ -54,7 +54,8 @@ class Mode:
     natural_frequency: float
     #: ``-Re(lambda) / |lambda|`` (1 for a real negative eigenvalue, NaN for zero)
     damping: float
-    #: the states of the largest share of the eigenvector, largest first
+    #: the states of the largest share of the eigenvector (by ``|v_i|``; by participation
+    #: factor from :func:`modal_analysis`), largest first
     states: tuple[str, ...]
     #: participation factor of each state, ``|v_i w_i|`` (right and left eigenvectors,
     #: ``w v = 1``), normalised to sum 1: independent of the states' units
@@ -89,7 +90,8 @@ def integrators(a: np.ndarray, states: Sequence[str]) -> tuple[str, ...]:
 
 def modal_analysis(a: np.ndarray, states: Sequence[str]) -> list[Mode]:
     """The modes of ``a`` (rows and columns named ``states``) without its
-    :func:`integrators`, each with its participation factors; sorted by real part."""
+    :func:`integrators`, each with its participation factors (and its states ordered by
+    them); sorted by real part."""
     pure = set(integrators(a, states))
     keep = [i for i, s in enumerate(states) if s not in pure]
     names = [states[i] for i in keep]
@@ -102,7 +104,7 @@ def modal_analysis(a: np.ndarray, states: Sequence[str]) -> list[Mode]:
             continue
         factors = np.abs(right[:, k] * left[k, :])
         factors = factors / factors.sum()
-        found.append(_mode(lam, np.abs(right[:, k]), names, dict(zip(names, factors.tolist(), strict=True))))
+        found.append(_mode(lam, factors, names, dict(zip(names, factors.tolist(), strict=True))))
     return found
 
 
@@ -271,7 +273,7 @@ class Session:
             if size <= TRIM_TOLERANCE:
                 return x, u, dict(zip(spec.free_inputs, z.tolist(), strict=True))
             jx = self.jacobian(derivative_vrs, [state_vrs[i] for i in free])
-            ju = self.jacobian(derivative_vrs, input_vrs) if spec.free_inputs else np.zeros((len(derivative_vrs), 0))
+            ju = self.jacobian(derivative_vrs, input_vrs) if spec.free_inputs else np.zeros((len(derivative_vrs), len(input_vrs)))
             jacobian = np.hstack([jx[rows], ju[rows] @ directions]) / scale[:, None]
             step = np.linalg.lstsq(jacobian, -f, rcond=None)[0]
             for _ in range(TRIM_HALVINGS):

@@ -34,10 +34,10 @@ import pytest
 from fmi_importer import Importer, Instance
 from fmpy import read_model_description
 
-from sbw4ws_sim.bicycle import Bicycle, eigenvalues
+from sbw4ws_sim.bicycle import Bicycle, eigenvalues, with_wheel_spin
 from sbw4ws_sim.errors import InputError
 from sbw4ws_sim.horiuchi import HoriuchiLaw
-from sbw4ws_sim.linearize_vehicle import OperatingPoint, horiuchi_of_car, linearize_car
+from sbw4ws_sim.linearize_vehicle import POSE, YAW_SIDESLIP, CarLinearization, OperatingPoint, horiuchi_of_car, linearize_car
 from sbw4ws_sim.runner import car_ties
 from sbw4ws_sim.vehicle import CarGeometry, bicycle_yaw_gain, start_values
 
@@ -165,6 +165,192 @@ def test_horiuchi_feedback_refuses_the_rear_limit(car_defaults: dict[str, float]
 
 
 # ---------------------------------------------------------------------------------------
+# Trims: checked through the FMU's own outputs and derivatives, in a fresh instance
+
+
+def evaluate_at(car_fmu: Path, unzipped: Path, lin: CarLinearization, parameters: dict[str, float]) -> tuple[dict[str, float], dict[str, float]]:
+    """The outputs and the state derivatives of a new Model Exchange instance at the trim."""
+    md = read_model_description(str(car_fmu))
+    importer = Importer(unzipped, md)
+    try:
+        inst = importer.open("ModelExchange", parameters=parameters)
+        inst.set(**dict(zip(lin.plant.inputs, lin.plant.u0.tolist(), strict=True)))
+        inst.set_states(list(lin.plant.x0))
+        derivatives = dict(zip(lin.plant.states, inst.derivatives().tolist(), strict=True))
+        outputs = dict(zip(lin.plant.outputs, inst.get(*lin.plant.outputs), strict=True))
+    finally:
+        importer.close()
+    return outputs, derivatives
+
+
+@pytest.fixture(scope="module")
+def car_unzipped(car_fmu: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    target = tmp_path_factory.mktemp("Vehicle4WS")
+    with zipfile.ZipFile(car_fmu) as archive:
+        archive.extractall(target)
+    return target
+
+
+def test_straight_running_holds_the_speed_against_rolling_resistance_and_drag(
+    car_fmu: Path, car_unzipped: Path, car_defaults: dict[str, float]
+) -> None:
+    v = 25.0
+    lin = linearize_car(car_fmu, OperatingPoint(v))
+    out, dx = evaluate_at(car_fmu, car_unzipped, lin, {})
+    nominal = {name: 1.0 for name in dx}
+    assert max(abs(dx[s]) / nominal[s] for s in dx if s not in POSE) < 1e-8, dx
+    assert out["vx"] == v
+    assert max(abs(out["vy"]), abs(out["yaw_rate"]), abs(lin.delta_f), abs(lin.delta_r)) < 1e-12
+    p = car_defaults
+    drag = 0.5 * p["rho_air"] * p["Cd"] * p["frontal_area"] * v * v
+    wheels = ("fl", "fr", "rl", "rr")
+    assert sum(out[f"Fx_{w}"] for w in wheels) == pytest.approx(drag, rel=1e-9)
+    for w, torque in zip(wheels, lin.torques, strict=True):
+        rolling = p["f_roll"] * out[f"Fz_{w}"] * p["Rw"] * np.tanh(out[f"omega_{w}"] / p["omega_eps"])
+        assert torque == pytest.approx(p["Rw"] * out[f"Fx_{w}"] + rolling, rel=1e-9), w
+        # the wheel speed is the one its slip needs: Rw omega = V (1 + kappa)
+        assert p["Rw"] * out[f"omega_{w}"] == pytest.approx(v * (1.0 + out[f"kappa_{w}"]), rel=1e-12), w
+        assert 0.0 < out[f"kappa_{w}"] < 1e-2
+    assert len(set(lin.torques)) == 1, "drive 'all' shares the torque equally"
+
+
+@pytest.mark.parametrize("steering", ["2WS", "Horiuchi"])
+def test_steady_cornering_zeroes_every_derivative_but_the_pose(
+    car_fmu: Path, car_unzipped: Path, dist_dir: Path, car_defaults: dict[str, float], steering: str
+) -> None:
+    v, ay = 20.0, 4.0
+    lin = linearize_car(car_fmu, OperatingPoint(v, ay, steering, "rear"))
+    out, dx = evaluate_at(car_fmu, car_unzipped, lin, {})
+    assert max(abs(dx[s]) for s in dx if s not in POSE) < 1e-8, dx
+    assert dx["psi"] == pytest.approx(ay / v, rel=1e-12)
+    assert out["ay"] == pytest.approx(ay, rel=1e-9)
+    assert (out["vx"], out["yaw_rate"]) == (v, ay / v)
+    assert lin.torques[0] == lin.torques[1] == 0.0 and lin.torques[2] == lin.torques[3] > 0.0
+    assert out["roll"] > 0.0 and out["Fz_fr"] > out["Fz_fl"], "left turn: the body rolls onto the right wheels"
+    bike = Bicycle.of_car(car_defaults)
+    if steering == "2WS":
+        assert lin.delta_r == 0.0
+        # understeer: more steer than the bicycle's (aligning moments, load transfer)
+        assert lin.delta_f > bike.steady_turn(v, ay)[0] > 0.0
+    else:
+        law = horiuchi_of_car(car_defaults, dist_dir / "FourWsController.fmu", car_ties(dist_dir))
+        assert lin.delta_r == pytest.approx(law.rear_steer(lin.delta_f, v, ay / v), rel=1e-12)
+        # zero for the bicycle model; the car's aligning moments and load transfer leave
+        # about a quarter of 2WS's sideslip (measured 0.24)
+        assert abs(out["beta"]) < 0.3 * abs(linearize_car(car_fmu, OperatingPoint(v, ay)).state("vy") / v)
+
+
+def test_the_jacobian_at_a_turn_agrees_with_central_differences(car_fmu: Path, car_unzipped: Path) -> None:
+    """The delivered A, B come from the FMU's directional derivatives; central differences
+    of its derivatives (steps 1e-6 of each state's and input's scale) cross-check them."""
+    lin = linearize_car(car_fmu, OperatingPoint(20.0, 5.0))
+    md = read_model_description(str(car_fmu))
+    importer = Importer(car_unzipped, md)
+    try:
+        inst = importer.open("ModelExchange")
+        x0, u0 = lin.plant.x0, lin.plant.u0
+        inputs = list(lin.plant.inputs)
+
+        def f(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+            inst.set(**dict(zip(inputs, u.tolist(), strict=True)))
+            inst.set_states(list(x))
+            return inst.derivatives()
+
+        def central(k: int, of_state: bool) -> np.ndarray:
+            base = x0 if of_state else u0
+            h = 1e-6 * max(1.0, abs(base[k]))
+            up, down = base.copy(), base.copy()
+            up[k] += h
+            down[k] -= h
+            if of_state:
+                return (f(up, u0) - f(down, u0)) / (2 * h)
+            return (f(x0, up) - f(x0, down)) / (2 * h)
+
+        a = np.column_stack([central(k, True) for k in range(len(x0))])
+        b = np.column_stack([central(k, False) for k in range(len(u0))])
+    finally:
+        importer.close()
+    for exact, differences in ((lin.plant.A, a), (lin.plant.B, b)):
+        scale = np.maximum(np.abs(exact).max(axis=1, keepdims=True), 1e-12)
+        assert np.max(np.abs(exact - differences) / scale) < 1e-5
+
+
+# ---------------------------------------------------------------------------------------
+# Modes
+
+
+def pair(values: np.ndarray | list[complex]) -> complex:
+    """Of two eigenvalues, the one with ``Im >= 0`` (the slower if both are real)."""
+    return max((complex(z) for z in values), key=lambda z: (z.imag, z.real))
+
+
+@pytest.mark.parametrize("v", [10.0, 20.0, 30.0])
+def test_linear_range_eigenvalues_within_1_percent_of_the_bicycle_model(
+    car_fmu: Path, car_defaults: dict[str, float], v: float
+) -> None:
+    """2WS, straight running, aligning moments, rolling resistance and drag off. What is
+    left (0.86 % at 10 m/s, 0.57 % at 20, 0.55 % at 30) is the yaw/wheel-spin coupling of
+    the two-track car; the bicycle model extended by it (``with_wheel_spin``) gives the
+    car's eigenvalues to 1e-6: roll, pitch and the lagged accelerations do not enter in
+    straight running (the tyres' side force does not depend on the load at zero slip)."""
+    lin = linearize_car(car_fmu, OperatingPoint(v), parameters=LINEAR_CAR)
+    car, bike = pair([m.eigenvalue for m in lin.yaw_sideslip]), pair(lin.bicycle_eigenvalues())
+    error = abs(car - bike) / abs(bike)
+    print(f"V = {v:g} m/s: car {car:.5f}, bicycle {bike:.5f}, |difference| {100 * error:.3f} %")
+    assert error < 0.01
+    assert len(lin.yaw_sideslip) == 1 and car.imag > 0
+    params = {**car_defaults, **LINEAR_CAR}
+    extended = np.linalg.eigvals(with_wheel_spin(lin.bicycle, v, lin.bicycle.a(v), params))
+    nearest = extended[np.argmin(abs(extended - car))]
+    assert abs(nearest - car) < 1e-6 * abs(car)
+
+
+def test_yaw_sideslip_modes_are_the_ones_of_vy_and_the_yaw_rate(car_fmu: Path) -> None:
+    lin = linearize_car(car_fmu, OperatingPoint(20.0, 3.0))
+    chosen = lin.yaw_sideslip
+    share = [m.participation_in(YAW_SIDESLIP) for m in chosen]
+    others = [m.participation_in(YAW_SIDESLIP) for m in lin.modes if m not in chosen]
+    assert min(share) > 0.5 and max(others) < min(share), (share, others)
+    assert all(set(m.participation) == set(lin.plant.states) - set(POSE) for m in lin.modes)
+    assert all(sum(m.participation.values()) == pytest.approx(1.0, rel=1e-12) for m in lin.modes)
+    # every eigenvalue of the full A is one of these modes' or an integrator's zero
+    full = np.linalg.eigvals(lin.plant.A)
+    kept = [m.eigenvalue for m in lin.modes] + [m.eigenvalue.conjugate() for m in lin.modes if m.eigenvalue.imag > 0]
+    assert np.sum(np.abs(full) < 1e-9) == len(POSE)
+    assert len(kept) == len(full) - len(POSE)
+
+
+@pytest.mark.parametrize("v", [10.0, 20.0, 30.0])
+def test_horiuchi_closed_loop_in_the_linear_range(car_fmu: Path, car_defaults: dict[str, float], v: float) -> None:
+    """Horiuchi's law as ``A + B_r K``: two real eigenvalues (no overshoot), as in the
+    bicycle model with the law, and within 1 % of the bicycle model extended by wheel spin
+    with the same feedback."""
+    lin = linearize_car(car_fmu, OperatingPoint(v, steering="Horiuchi"), parameters=LINEAR_CAR)
+    assert lin.law is not None and lin.feedback is not None
+    assert lin.feedback[lin.plant.states.index("yaw_rate")] == lin.law.k_omega_used(v)[0]
+    car = [m.eigenvalue for m in lin.yaw_sideslip for _ in range(2 if m.eigenvalue.imag else 1)]
+    bike = sorted(lin.bicycle_eigenvalues(), key=lambda z: z.real)
+    print(f"V = {v:g} m/s: car {car}, bicycle {bike}")
+    assert all(z.imag == 0.0 for z in car) and len(car) == 2
+    assert np.allclose(sorted(z.real for z in car), sorted(z.real for z in bike), rtol=0.05)
+    closed = lin.bicycle.closed_loop(v, lin.law.k_omega_used(v)[0])
+    extended = np.linalg.eigvals(with_wheel_spin(lin.bicycle, v, closed, {**car_defaults, **LINEAR_CAR}))
+    for z in car:
+        assert np.min(np.abs(extended - z)) < 1e-6 * abs(z)
+
+
+def test_cli_prints_the_operating_point_and_the_modes(dist_dir: Path) -> None:
+    run = [sys.executable, "-m", "sbw4ws_sim", "linearize", "--dist", str(dist_dir), "vehicle", "--speed", "20", "--ay", "3"]
+    done = subprocess.run([*run, "--steering", "horiuchi"], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith("Vehicle4WS, steady cornering at ay = 3 m/s2, 20 m/s, Horiuchi")
+    marked = [line for line in lines if line.endswith("*")]
+    assert len(marked) == 2 and {"vy", "yaw_rate"} <= {line.split()[-2] for line in marked}
+    assert lines[-1].startswith("bicycle model (Horiuchi):")
+
+
+# ---------------------------------------------------------------------------------------
 # Operating points that do not exist
 
 
@@ -175,6 +361,7 @@ def test_horiuchi_feedback_refuses_the_rear_limit(car_defaults: dict[str, float]
         (OperatingPoint(0.0), "at least 1 m/s"),
         (OperatingPoint(20.0, steering="Rear"), "steering 'Rear' is not one of"),
         (OperatingPoint(20.0, drive="middle"), "drive 'middle' is not one of"),
+        (OperatingPoint(20.0, ay=8.2), "no steady state for steady cornering at ay = 8.2 m/s2, 20 m/s"),
     ],
 )
 def test_impossible_points_are_one_line_errors(car_fmu: Path, point: OperatingPoint, message: str) -> None:
