@@ -8,8 +8,8 @@ The car is linearized twice: with its XML parameters (aligning moments, rolling 
 and drag on) and in the bicycle model's linear range (those three off), so the figure shows
 what the bicycle model leaves out.
 
-Writes ``eigenvalues_vs_speed.png`` (the eigenvalues in the complex plane, damping ratio and
-natural frequency against speed) and ``eigenvalues_vs_speed.csv`` (one row per speed,
+Writes ``eigenvalues_vs_speed.png`` (real and imaginary parts, damping ratio and natural
+frequency against speed) and ``eigenvalues_vs_speed.csv`` (one row per speed,
 model and eigenvalue) and prints the table of docs/results.md §10.
 
 Needs ``make fmus``. Usage: ``.venv/bin/python examples/linearize_car.py [--docs]``
@@ -100,31 +100,33 @@ def write_csv(rows: Sequence[Row], path: Path) -> None:
 
 
 def plot(rows: Sequence[Row], path: Path) -> None:
-    fig, (plane, zeta, freq) = plt.subplots(1, 3, figsize=(15, 4.8))
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8), sharex=True)
+    (real, imag), (zeta, freq) = axes
     for label, *_ in MODELS:
         mine = [r for r in rows if r.model == label]
         speeds = np.array([r.speed for r in mine])
         pairs = np.array([r.eigenvalues for r in mine])
         style = STYLE[label]
         for k in range(2):
-            plane.plot(pairs[:, k].real, pairs[:, k].imag, label=label if k == 0 else None, markersize=4, **style)
-            plane.plot(pairs[:, k].real, -pairs[:, k].imag, markersize=4, alpha=0.35, **style)
-            zeta.plot(speeds, [damping(z) for z in pairs[:, k]], label=label if k == 0 else None, markersize=4, **style)
-            freq.plot(speeds, np.abs(pairs[:, k]) / (2 * np.pi), label=label if k == 0 else None, markersize=4, **style)
-    plane.set_xlabel("Re λ [1/s]")
-    plane.set_ylabel("Im λ [rad/s]")
-    plane.set_title("yaw/sideslip eigenvalues, 10-50 m/s\n(speed grows towards the imaginary axis)")
-    plane.axvline(0.0, color="0.6", linewidth=0.8)
-    zeta.set_xlabel("speed [m/s]")
+            name = label if k == 0 else None
+            real.plot(speeds, pairs[:, k].real, label=name, markersize=4, **style)
+            imag.plot(speeds, np.abs(pairs[:, k].imag), label=name, markersize=4, **style)
+            zeta.plot(speeds, [damping(z) for z in pairs[:, k]], label=name, markersize=4, **style)
+            freq.plot(speeds, np.abs(pairs[:, k]) / (2 * np.pi), label=name, markersize=4, **style)
+    real.set_ylabel("Re λ [1/s]")
+    real.set_title("real parts (decay rates)")
+    imag.set_ylabel("|Im λ| [rad/s]")
+    imag.set_title("imaginary part (0: two real eigenvalues)")
     zeta.set_ylabel("damping ratio [1]")
     zeta.set_title("damping ratio (1: two real eigenvalues)")
-    freq.set_xlabel("speed [m/s]")
     freq.set_ylabel("|λ| / 2π [Hz]")
     freq.set_title("natural frequency (both, when real)")
-    for ax in (plane, zeta, freq):
+    for ax in axes.flat:
         ax.grid(True, alpha=0.3)
-    plane.legend(fontsize=8)
-    fig.suptitle("Vehicle4WS linearized from its directional derivatives: straight running")
+    for ax in axes[1]:
+        ax.set_xlabel("forward speed [m/s]")
+    real.legend(fontsize=8)
+    fig.suptitle("Yaw/sideslip eigenvalues of Vehicle4WS in straight running, from its directional derivatives")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

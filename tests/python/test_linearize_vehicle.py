@@ -23,6 +23,8 @@ Tolerances and why:
 
 from __future__ import annotations
 
+import csv
+import importlib.util
 import subprocess
 import sys
 import zipfile
@@ -381,3 +383,25 @@ def test_cli_refuses_a_mistake_in_one_line(dist_dir: Path) -> None:
         bad = subprocess.run([*run, *args], capture_output=True, text=True, check=False)
         assert bad.returncode == 2, bad.stderr
         assert len(bad.stderr.strip().splitlines()) == 1 and message in bad.stderr, bad.stderr
+
+
+def test_example_writes_the_figure_and_the_table(repo_root: Path, dist_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = repo_root / "examples" / "linearize_car.py"
+    spec = importlib.util.spec_from_file_location("example_linearize_car", path)
+    assert spec is not None and spec.loader is not None
+    example = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = example
+    spec.loader.exec_module(example)
+    assert example.main(["--dist", str(dist_dir), "--speeds", "10", "30", "--figures", str(tmp_path), "--data", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    assert "| 30 | car Horiuchi |" in printed and "| 10 | bicycle 2WS |" in printed
+    png = tmp_path / "eigenvalues_vs_speed.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+    with (tmp_path / "eigenvalues_vs_speed.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 2 * 2 * 5, "two speeds, five models, two eigenvalues each"
+    by = {(r["speed_mps"], r["model"], r["eigenvalue"]): r for r in rows}
+    horiuchi = by[("30", "car Horiuchi", "1")]
+    assert float(horiuchi["im_rad_per_s"]) == 0.0 and float(horiuchi["damping"]) == 1.0
+    two_ws = by[("30", "car 2WS", "1")]
+    assert float(two_ws["im_rad_per_s"]) > 0.0 and 0.5 < float(two_ws["damping"]) < 1.0
