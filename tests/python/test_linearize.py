@@ -1,10 +1,12 @@
 """``sbw4ws_sim.linearize`` and ``sbw4ws-sim linearize`` on SteerByWire.fmu: the matrices
-from the FMU's directional derivatives equal the independent reference model's, the trim
+from the FMU's directional derivatives equal the independent reference model's and the
+model the LqgController designs with (``lqg_design``'s report), the trim
 finds the static deflection, a stiff Model Exchange run with scipy's BDF and the FMU's
 Jacobian follows the run without it in fewer right-hand sides, and mistakes are one line."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -30,6 +32,28 @@ def test_matrices_equal_the_reference_model(sbw_fmu: Path, sbw_md: ModelDescript
     assert np.allclose(lin.B, b, rtol=1e-12, atol=0.0)
     assert lin.C.shape == (len(lin.outputs), 6) and lin.D.shape == (len(lin.outputs), 4)
     assert lin.C[lin.outputs.index("delta_f"), lin.states.index("theta2")] == 1.0 / 20.0
+
+
+@pytest.mark.parametrize(
+    "design", [{}, {"architecture": 1}, {"J1": 0.08, "K2": 3.0}, {"architecture": 1, "n": 16.0, "B_col": 0.5}], ids=str
+)
+def test_plant_is_the_model_the_lqg_controller_designs_with(sbw_fmu: Path, repo_root: Path, design: dict[str, float]) -> None:
+    """``A, B`` and the measured rows of ``C`` (theta1, theta2) from the FMU's directional
+    derivatives equal those of the LqgController's design (``design_report`` of
+    ``LqgDesign::new`` through ``examples/lqg_design.rs``) for the same plant parameters."""
+    example = repo_root / "target" / "release" / "examples" / "lqg_design"
+    if not example.is_file():
+        pytest.fail(f"{example} is missing: build it with `make fmus`", pytrace=False)
+    args = [f"{name}={value:g}" for name, value in design.items()]
+    done = subprocess.run([str(example), *args], capture_output=True, text=True, timeout=30, check=False)
+    assert done.returncode == 0, done.stderr
+    report = {k: np.array(v, dtype=float) for k, v in json.loads(done.stdout).items() if k in ("A", "B", "C")}
+    lin = linearize(sbw_fmu, design, trim=False)
+    assert lin.inputs == ("T_hum", "u1", "u2", "T_ext")
+    assert np.allclose(lin.A, report["A"], rtol=1e-12, atol=0.0)
+    assert np.allclose(lin.B, report["B"], rtol=1e-12, atol=0.0)
+    measured = lin.C[[lin.outputs.index("theta1"), lin.outputs.index("theta2")]]
+    assert np.array_equal(measured, report["C"])
 
 
 def test_trim_finds_the_static_deflection(sbw_fmu: Path) -> None:
