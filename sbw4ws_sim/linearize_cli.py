@@ -119,6 +119,10 @@ def report_car(car: CarLinearization, matrices: bool) -> str:
     lines.append(f"bicycle model ({p.steering}): " + ", ".join(f"{z.real:.5g} {z.imag:+.5g}j" for z in bicycle))
     if matrices:
         lines += _matrices(car.plant)
+        if car.feedback is not None:
+            with np.printoptions(precision=6, linewidth=160):
+                lines.append(f"K = d delta_r / d x (columns {', '.join(car.plant.states)}):\n{car.feedback}")
+                lines.append(f"A + B_r K (rows and columns {', '.join(car.plant.states)}):\n{car.a}")
     return "\n".join(lines)
 
 

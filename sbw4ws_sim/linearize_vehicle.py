@@ -55,8 +55,9 @@ DRIVES: dict[str, tuple[float, float, float, float]] = {
 POSE: tuple[str, ...] = ("x", "y", "psi")
 #: the states the yaw/sideslip modes are picked by
 YAW_SIDESLIP: tuple[str, ...] = ("vy", "yaw_rate")
-#: largest step of the lateral acceleration between two trims of the continuation [m/s2]
-AY_STEP = 1.0
+#: largest and smallest step of the lateral acceleration between two trims of the
+#: continuation [m/s2]
+AY_STEP, AY_STEP_MIN = 1.0, 0.05
 #: lowest forward speed of an operating point [m/s] (below it the slips' low-speed floors act)
 MIN_SPEED = 1.0
 
@@ -159,36 +160,50 @@ def _guess(session: Session, car: Mapping[str, float], bicycle: Bicycle, point: 
     return {name: value for name, value in guess.items() if name in session.states}
 
 
-def _trim(session: Session, point: OperatingPoint, car: Mapping[str, float], bicycle: Bicycle, law: HoriuchiLaw | None, inputs: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray, dict[str, float]]:
-    """The trim at ``point``, by continuation in ``ay`` from smaller lateral accelerations."""
+def _trim(
+    session: Session,
+    point: OperatingPoint,
+    car: Mapping[str, float],
+    bicycle: Bicycle,
+    law: HoriuchiLaw | None,
+    inputs: Mapping[str, float],
+) -> tuple[np.ndarray, np.ndarray, dict[str, float]]:
+    """The trim at ``point``, by continuation in ``ay`` from smaller lateral accelerations
+    (steps of :data:`AY_STEP`, halved down to :data:`AY_STEP_MIN` where a step fails); an
+    InputError says how far it got."""
     balanced = tuple(s for s in session.states if s not in POSE)
     free = tuple(s for s in balanced if s not in ("vx", "yaw_rate"))
     k_delta = law.k_delta if law else 0.0
+    k_omega = law.k_omega_used(point.speed)[0] if law else 0.0
     steer = {"delta_fl": 1.0, "delta_fr": 1.0, "delta_rl": k_delta, "delta_rr": k_delta}
     drive = {f"T_{w}": share for w, share in zip(WHEELS, DRIVES[point.drive], strict=True)}
     spec = TrimSpec(balanced, free, {"delta_f": steer, "torque": drive})
-    steps = max(1, int(np.ceil(abs(point.ay) / AY_STEP)))
-    x = u = np.empty(0)
-    k_omega = law.k_omega_used(point.speed)[0] if law else 0.0
-    first_steer, _ = bicycle.steady_turn(point.speed, point.ay / steps, k_delta, k_omega)
-    unknowns = {"delta_f": first_steer, "torque": 0.0}
-    for k in range(1, steps + 1):
-        ay = point.ay * k / steps
-        here = OperatingPoint(point.speed, ay, point.steering, point.drive)
+    reached, step, solved = 0.0, AY_STEP, None
+    while solved is None or reached != point.ay:
+        ay = point.ay if abs(point.ay - reached) <= step else reached + np.copysign(step, point.ay)
         r = ay / point.speed
-        rear = k_omega * r
-        start = {**inputs, "delta_rl": rear, "delta_rr": rear}
-        guess = _guess(session, car, bicycle, here, law)
-        x0, u0 = session.start_point(start, guess)
-        if k > 1:
-            x0 = x.copy()
+        if solved is None:
+            here = OperatingPoint(point.speed, ay, point.steering, point.drive)
+            x0, _ = session.start_point(None, _guess(session, car, bicycle, here, law))
+            unknowns = {"delta_f": bicycle.steady_turn(point.speed, ay, k_delta, k_omega)[0], "torque": 0.0}
+        else:
+            x0, unknowns = solved[0].copy(), solved[2]
             x0[session.states.index("yaw_rate")] = r
+        _, u0 = session.start_point({**inputs, "delta_rl": k_omega * r, "delta_rr": k_omega * r})
         for name, direction in spec.free_inputs.items():
             for input_name, weight in direction.items():
                 u0[session.inputs.index(input_name)] += weight * unknowns[name]
-        x, u, found = session.trim(spec, x0, u0)
-        unknowns = {name: unknowns[name] + found[name] for name in unknowns}
-    return x, u, unknowns
+        try:
+            x, u, found = session.trim(spec, x0, u0)
+        except (InputError, SimulationError) as e:
+            if step <= AY_STEP_MIN:
+                held = f"the car holds ay = {reached:.3g} m/s2 here, " if solved is not None else ""
+                raise InputError(f"{held}the trim at ay = {ay:.3g} m/s2 failed ({e})") from None
+            step *= 0.5
+            continue
+        solved = (x, u, {name: unknowns[name] + found[name] for name in unknowns})
+        reached = ay
+    return solved
 
 
 def linearize_car(
