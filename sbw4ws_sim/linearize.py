@@ -6,6 +6,12 @@ derivatives, with the FMU's Jacobian) for the given parameters and inputs, then 
 ``dx/dt = A dx + B du``, ``dy = C dx + D du`` about it, column by column (one call per
 state and input), and the modes of ``A``: eigenvalue, natural frequency, damping ratio and
 the states that take part most.
+
+The parts, for operating points of one's own (:mod:`sbw4ws_sim.linearize_vehicle` builds the
+car's on them): :class:`Session` (one instance: trim, linearize), :class:`TrimSpec` (which
+derivatives must vanish, over which states and input directions), :func:`modal_analysis`
+(modes with participation factors ``|v_i w_i|`` of the right and left eigenvectors, without
+the pure :func:`integrators`) and :func:`dominant_modes`.
 """
 
 from __future__ import annotations
