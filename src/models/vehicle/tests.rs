@@ -486,3 +486,73 @@ fn inputs_are_validated() {
     i.delta[0] = 3.0;
     assert!(i.validate().unwrap_err().contains("delta_fl"));
 }
+
+/// FNV-1a over the bits of `values`, continuing from `hash`.
+fn fnv(hash: u64, values: &[f64]) -> u64 {
+    values.iter().fold(hash, |h, v| {
+        v.to_bits()
+            .to_le_bytes()
+            .iter()
+            .fold(h, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3))
+    })
+}
+
+/// Every state, derivative and output bit of a 4 s manoeuvre (accelerate from walking
+/// pace through the slip floors, steer a sine to beyond the tyres' peak on split friction,
+/// brake), with the tyres `tyres` mounted.
+fn manoeuvre_bits(tyres: Option<[crate::models::tyre::AnyTyre; 4]>) -> u64 {
+    let mut run = Run::new(params_at(0.3, TyreModel::MagicFormula));
+    if let Some(t) = tyres {
+        run.car.set_tyres(t);
+    }
+    let mut hash = 0xcbf2_9ce4_8422_2325;
+    for k in 0..4000 {
+        let t = k as f64 * H;
+        let steer = 0.12 * (3.0 * t).sin();
+        run.car.inputs.delta = [steer, steer * 0.97, -0.3 * steer, -0.29 * steer];
+        run.car.inputs.torque = if t < 2.5 { [350.0; 4] } else { [-900.0; 4] };
+        run.car.inputs.mu = [0.9, 0.5, 0.9, 0.5];
+        run.step();
+        let mut dx = [0.0; N_STATES];
+        let o = run.car.outputs_and_derivatives(&run.x, &mut dx);
+        hash = fnv(hash, &run.x);
+        hash = fnv(hash, &dx);
+        let scalars = [o.vx, o.vy, o.yaw_rate, o.beta, o.ax, o.ay, o.x, o.y, o.psi];
+        hash = fnv(hash, &scalars);
+        hash = fnv(hash, &[o.roll, o.pitch, o.t_kingpin_f]);
+        for a in [o.fx, o.fy, o.fz, o.alpha, o.kappa, o.mz, o.omega, o.grip] {
+            hash = fnv(hash, &a);
+        }
+    }
+    hash
+}
+
+/// The f64 results, bit for bit, of the three tyre models, as they were before the
+/// equations became generic over the scalar (computed on x86_64 Linux with glibc's libm):
+/// a change of any equation's arithmetic, or of its order, changes these.
+#[test]
+fn f64_results_are_pinned_bit_for_bit() {
+    let files = |name: &str| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources/tyres");
+        crate::models::tyre::mf61::Mf61::read(&path.join(name)).unwrap()
+    };
+    let (front, rear) = (files("paper_front.tir"), files("paper_rear.tir"));
+    use crate::models::tyre::{AnyTyre, mf61::Side};
+    let mf61 = [
+        AnyTyre::Mf61(front.mounted(Side::Left)),
+        AnyTyre::Mf61(front.mounted(Side::Right)),
+        AnyTyre::Mf61(rear.mounted(Side::Left)),
+        AnyTyre::Mf61(rear.mounted(Side::Right)),
+    ];
+    let dugoff = params_at(0.3, TyreModel::Dugoff).wheel_tyres();
+    let got = [
+        manoeuvre_bits(None),
+        manoeuvre_bits(Some(dugoff)),
+        manoeuvre_bits(Some(mf61)),
+    ];
+    assert_eq!(
+        got,
+        [0x5d81_f4e3_b373_1f52, 0x6a97_4f3a_900d_35d1, 0x4b92_b163_ac7c_81e1],
+        "{got:#018x?}"
+    );
+}
