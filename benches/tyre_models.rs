@@ -25,7 +25,7 @@ fn inputs() -> Vec<TyreInput> {
     v
 }
 
-fn run(c: &mut Criterion, name: &str, tyre: &dyn Tyre) {
+fn run<T: Tyre>(c: &mut Criterion, name: &str, tyre: &T) {
     let inputs = inputs();
     c.bench_function(name, |b| {
         b.iter(|| {

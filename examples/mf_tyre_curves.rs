@@ -71,7 +71,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         let mf = Mf61::read(&path)?;
         let axle: AnyTyre = paper[usize::from(name.contains("rear"))];
         let fz0 = mf.nominal_load();
-        let models: [(&str, &dyn Tyre); 2] = [("mf", &mf), ("paper", &axle)];
+        let models: [(&str, AnyTyre); 2] = [("mf", AnyTyre::Mf61(mf)), ("paper", axle)];
         for (model, tyre) in models {
             for lf in [0.5, 1.0, 1.5] {
                 let fz = lf * fz0;

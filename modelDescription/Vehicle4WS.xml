@@ -15,7 +15,7 @@
     canGetAndSetFMUstate="true"
     canSerializeFMUstate="true"
     canNotUseMemoryManagementFunctions="true"
-    providesDirectionalDerivative="false"/>
+    providesDirectionalDerivative="true"/>
 
   <CoSimulation
     modelIdentifier="Vehicle4WS"
@@ -25,7 +25,7 @@
     canGetAndSetFMUstate="true"
     canSerializeFMUstate="true"
     canNotUseMemoryManagementFunctions="true"
-    providesDirectionalDerivative="false"/>
+    providesDirectionalDerivative="true"/>
 
   <UnitDefinitions>
     <Unit name="1"/>

@@ -8,12 +8,14 @@
 //! they are set. So a right-hand side of the RK4 step costs one evaluation of the equations,
 //! and the outputs after a step one more.
 
+use crate::fmi::derivatives::{Seed, Sensitivities};
 use crate::fmi::values::ValueStore;
 use crate::fmi::variables::Causality;
 use crate::fmi::{Model, StateVisitor};
+use crate::models::dual::Dual;
 use crate::models::tyre::TyreModel;
 use crate::models::vehicle::{
-    N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleParams, initial_state,
+    N_STATES, OMEGA, VX, Vehicle, VehicleInputs, VehicleOutputs, VehicleParams, initial_state,
 };
 use crate::solver::Ode;
 
@@ -30,6 +32,29 @@ const ALPHA: Wheels = [vr::ALPHA_FL, vr::ALPHA_FR, vr::ALPHA_RL, vr::ALPHA_RR];
 const KAPPA: Wheels = [vr::KAPPA_FL, vr::KAPPA_FR, vr::KAPPA_RL, vr::KAPPA_RR];
 const MZ: Wheels = [vr::MZ_FL, vr::MZ_FR, vr::MZ_RL, vr::MZ_RR];
 const GRIP: Wheels = [vr::GRIP_FL, vr::GRIP_FR, vr::GRIP_RL, vr::GRIP_RR];
+
+/// Every output that is not a state, by value reference: what `update` writes and what
+/// the directional derivative reports.
+fn each_output<S: Copy>(o: &VehicleOutputs<S>, mut put: impl FnMut(u32, S)) {
+    put(vr::BETA, o.beta);
+    put(vr::AX, o.ax);
+    put(vr::AY, o.ay);
+    put(vr::T_KINGPIN_F, o.t_kingpin_f);
+    let wheels = [
+        (FX, o.fx),
+        (FY, o.fy),
+        (FZ, o.fz),
+        (ALPHA, o.alpha),
+        (KAPPA, o.kappa),
+        (MZ, o.mz),
+        (GRIP, o.grip),
+    ];
+    for (vrs, values) in wheels {
+        for (vr, value) in vrs.into_iter().zip(values) {
+            put(vr, value);
+        }
+    }
+}
 
 /// The Vehicle4WS FMU.
 #[derive(Clone)]
@@ -147,10 +172,6 @@ impl Vehicle4WsFmu {
         x
     }
 
-    fn write_wheels(&mut self, vrs: Wheels, values: [f64; 4]) {
-        self.values.scatter(&vrs, &values);
-    }
-
     /// The states that follow `vx0` and `Rw` before the run: the speed and wheel spins.
     fn start_rolling(&mut self) {
         let start = initial_state(&self.params());
@@ -192,17 +213,36 @@ impl Model for Vehicle4WsFmu {
         let mut dx = [0.0; N_STATES];
         let out = self.vehicle.outputs_and_derivatives(&x, &mut dx);
         self.values.scatter(&md::DERIVATIVE_VRS, &dx);
-        self.values.set_real(vr::BETA, out.beta);
-        self.values.set_real(vr::AX, out.ax);
-        self.values.set_real(vr::AY, out.ay);
-        self.values.set_real(vr::T_KINGPIN_F, out.t_kingpin_f);
-        self.write_wheels(FX, out.fx);
-        self.write_wheels(FY, out.fy);
-        self.write_wheels(FZ, out.fz);
-        self.write_wheels(ALPHA, out.alpha);
-        self.write_wheels(KAPPA, out.kappa);
-        self.write_wheels(MZ, out.mz);
-        self.write_wheels(GRIP, out.grip);
+        each_output(&out, |vr, value| self.values.set_real(vr, value));
+    }
+
+    /// Forward-mode AD through the model's one implementation (`models::dual`): states
+    /// and inputs carry their seeds, every derivative and output its derivative.
+    fn directional_derivative(
+        &mut self,
+        _time: f64,
+        seed: &Seed,
+        out: &mut Sensitivities,
+    ) -> Result<(), String> {
+        let dual = |value: f64, vr: u32| Dual::new(value, seed.of(vr));
+        let x0 = self.states();
+        let x: [Dual; N_STATES] = std::array::from_fn(|k| dual(x0[k], md::STATE_VRS[k]));
+        let u = self.vehicle.inputs;
+        let wheels =
+            |values: [f64; 4], vrs: Wheels| std::array::from_fn(|j| dual(values[j], vrs[j]));
+        let inputs = VehicleInputs {
+            delta: wheels(u.delta, DELTA),
+            torque: wheels(u.torque, TORQUE),
+            mu: wheels(u.mu, MU),
+        };
+        let mut dx = [Dual::default(); N_STATES];
+        let outputs = self
+            .vehicle
+            .outputs_and_derivatives_at(&x, &inputs, &mut dx);
+        out.put_all(&md::STATE_VRS, x.map(|v| v.du));
+        out.put_all(&md::DERIVATIVE_VRS, dx.map(|v| v.du));
+        each_output(&outputs, |vr, value| out.put(vr, value.du));
+        Ok(())
     }
 
     fn validate(&self) -> Result<(), String> {

@@ -4,8 +4,21 @@
 //! monomorphizes to the same machine code as plain `f64` arithmetic) and on [`Dual`]
 //! (`a + b ε` with `ε² = 0`): evaluating `f(x + ε v)` gives `f(x) + ε J(x) v`, the
 //! directional derivative `J v` exactly (to rounding), in one pass and without a step size.
-//! The rules are the chain rule of each operation; a clamp that is active passes a zero
-//! derivative (the one-sided derivative of the saturated branch).
+//! The rules are the chain rule of each operation. Where an operation is not differentiable
+//! the derivative is defined (`docs/vehicle.md`, "Derivatives at the non-smooth points"):
+//!
+//! - a clamp, `max` or `min` against a constant passes the derivative of the branch whose
+//!   value it returns, the argument's where the argument wins or ties (the one-sided
+//!   derivative from inside the admitted range) and zero where the limit is active;
+//! - `abs` has the right derivative at zero (`d|x| = dx` at `x = 0`), as has `copysign`;
+//! - `sqrt` and `hypot` are the Euclidean norm in every use of the models (`sqrt` only of a
+//!   sum of squares); at the origin, where the norm has no derivative, it is zero (the one
+//!   derivative linear in the seed that the norm's directional derivatives `|v|` bound);
+//! - comparisons and branches look at the value only, so a model's branch at a point is
+//!   the same in both evaluations and the derivative is that of the branch taken.
+//!
+//! Each method of [`Scalar`] on `f64` is the `f64` method of the same name, so the generic
+//! code on `f64` is the plain arithmetic it replaced, bit for bit.
 
 use crate::models::numeric::ClampSafe;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -32,6 +45,33 @@ pub trait Scalar:
     /// `self` limited to `[lo, hi]` as [`ClampSafe::clamp_safe`]; the derivative is zero
     /// where the limit is active.
     fn clamp_safe(self, lo: f64, hi: f64) -> Self;
+    /// `self` limited to `[lo, hi]`, bounds that vary too, as [`ClampSafe::clamp_safe`];
+    /// the derivative is that of the bound where one is active, `self`'s where it ties.
+    fn clamp_safe_to(self, lo: Self, hi: Self) -> Self;
+    /// `max(self, lo)` as `f64::max`; the derivative is zero where `lo` is larger.
+    fn max(self, lo: f64) -> Self;
+    /// `min(self, hi)` as `f64::min`; the derivative is zero where `hi` is smaller.
+    fn min(self, hi: f64) -> Self;
+    /// `|self|`, with the right derivative at zero.
+    fn abs(self) -> Self;
+    /// `|self|` with the sign of `sign`; the derivative follows the sign flip.
+    fn copysign(self, sign: f64) -> Self;
+    /// `sqrt(self)`; the derivative is zero at zero (see the module documentation).
+    fn sqrt(self) -> Self;
+    /// `sqrt(self^2 + other^2)` without overflow; the derivative is zero at the origin.
+    fn hypot(self, other: Self) -> Self;
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+    fn sin_cos(self) -> (Self, Self);
+    /// `(sin self, cos self)` from `sin_cos`, the `f64::sin_cos` of `self.value()` known
+    /// already (a cache): only the derivative is computed.
+    fn sin_cos_known(self, sin_cos: (f64, f64)) -> (Self, Self);
+    fn tan(self) -> Self;
+    fn atan(self) -> Self;
+    fn tanh(self) -> Self;
+    fn exp(self) -> Self;
+    fn powi(self, n: i32) -> Self;
+    fn powf(self, p: f64) -> Self;
 }
 
 impl Scalar for f64 {
@@ -42,6 +82,74 @@ impl Scalar for f64 {
     #[inline(always)]
     fn clamp_safe(self, lo: f64, hi: f64) -> Self {
         ClampSafe::clamp_safe(self, lo, hi)
+    }
+    #[inline(always)]
+    fn clamp_safe_to(self, lo: Self, hi: Self) -> Self {
+        ClampSafe::clamp_safe(self, lo, hi)
+    }
+    #[inline(always)]
+    fn max(self, lo: f64) -> Self {
+        f64::max(self, lo)
+    }
+    #[inline(always)]
+    fn min(self, hi: f64) -> Self {
+        f64::min(self, hi)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn copysign(self, sign: f64) -> Self {
+        f64::copysign(self, sign)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn hypot(self, other: Self) -> Self {
+        f64::hypot(self, other)
+    }
+    #[inline(always)]
+    fn sin(self) -> Self {
+        f64::sin(self)
+    }
+    #[inline(always)]
+    fn cos(self) -> Self {
+        f64::cos(self)
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        f64::sin_cos(self)
+    }
+    #[inline(always)]
+    fn sin_cos_known(self, sin_cos: (f64, f64)) -> (Self, Self) {
+        sin_cos
+    }
+    #[inline(always)]
+    fn tan(self) -> Self {
+        f64::tan(self)
+    }
+    #[inline(always)]
+    fn atan(self) -> Self {
+        f64::atan(self)
+    }
+    #[inline(always)]
+    fn tanh(self) -> Self {
+        f64::tanh(self)
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        f64::exp(self)
+    }
+    #[inline(always)]
+    fn powi(self, n: i32) -> Self {
+        f64::powi(self, n)
+    }
+    #[inline(always)]
+    fn powf(self, p: f64) -> Self {
+        f64::powf(self, p)
     }
 }
 
@@ -78,6 +186,111 @@ impl Scalar for Dual {
             re,
             du: if re.is_nan() { f64::NAN } else { du },
         }
+    }
+    #[inline]
+    fn clamp_safe_to(self, lo: Self, hi: Self) -> Self {
+        let re = ClampSafe::clamp_safe(self.re, lo.re, hi.re);
+        let du = if re.is_nan() {
+            f64::NAN
+        } else if re == self.re {
+            self.du
+        } else if re == lo.re {
+            lo.du
+        } else {
+            hi.du
+        };
+        Self { re, du }
+    }
+    #[inline]
+    fn max(self, lo: f64) -> Self {
+        Self::new(self.re.max(lo), if self.re >= lo { self.du } else { 0.0 })
+    }
+    #[inline]
+    fn min(self, hi: f64) -> Self {
+        Self::new(self.re.min(hi), if self.re <= hi { self.du } else { 0.0 })
+    }
+    #[inline]
+    fn abs(self) -> Self {
+        Self::new(
+            self.re.abs(),
+            if self.re < 0.0 { -self.du } else { self.du },
+        )
+    }
+    #[inline]
+    fn copysign(self, sign: f64) -> Self {
+        let re = self.re.copysign(sign);
+        let flipped = re.is_sign_negative() != self.re.is_sign_negative();
+        Self::new(re, if flipped { -self.du } else { self.du })
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        let re = self.re.sqrt();
+        Self::new(re, if re == 0.0 { 0.0 } else { 0.5 * self.du / re })
+    }
+    #[inline]
+    fn hypot(self, other: Self) -> Self {
+        let re = self.re.hypot(other.re);
+        let du = if re == 0.0 {
+            0.0
+        } else {
+            (self.re / re) * self.du + (other.re / re) * other.du
+        };
+        Self::new(re, du)
+    }
+    #[inline]
+    fn sin(self) -> Self {
+        let (s, c) = self.re.sin_cos();
+        Self::new(s, c * self.du)
+    }
+    #[inline]
+    fn cos(self) -> Self {
+        let (s, c) = self.re.sin_cos();
+        Self::new(c, -s * self.du)
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        self.sin_cos_known(self.re.sin_cos())
+    }
+    #[inline]
+    fn sin_cos_known(self, (s, c): (f64, f64)) -> (Self, Self) {
+        (Self::new(s, c * self.du), Self::new(c, -s * self.du))
+    }
+    #[inline]
+    fn tan(self) -> Self {
+        let t = self.re.tan();
+        Self::new(t, (1.0 + t * t) * self.du)
+    }
+    #[inline]
+    fn atan(self) -> Self {
+        Self::new(self.re.atan(), self.du / (1.0 + self.re * self.re))
+    }
+    #[inline]
+    fn tanh(self) -> Self {
+        let t = self.re.tanh();
+        Self::new(t, (1.0 - t * t) * self.du)
+    }
+    #[inline]
+    fn exp(self) -> Self {
+        let e = self.re.exp();
+        Self::new(e, e * self.du)
+    }
+    #[inline]
+    fn powi(self, n: i32) -> Self {
+        let d = if n == 0 {
+            0.0
+        } else {
+            f64::from(n) * self.re.powi(n - 1)
+        };
+        Self::new(self.re.powi(n), d * self.du)
+    }
+    #[inline]
+    fn powf(self, p: f64) -> Self {
+        let d = if p == 0.0 {
+            0.0
+        } else {
+            p * self.re.powf(p - 1.0)
+        };
+        Self::new(self.re.powf(p), d * self.du)
     }
 }
 

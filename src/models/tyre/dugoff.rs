@@ -25,6 +25,7 @@
 //! where the pure lateral force reaches 90 % of `mu_eff Fz` (Dugoff's force has no peak).
 
 use super::{AligningMoment, Tyre, TyreForces, TyreInput, TyreStiffness, carries_load};
+use crate::models::dual::Scalar;
 
 /// A Dugoff tyre.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,7 +54,11 @@ impl Dugoff {
 }
 
 impl Tyre for Dugoff {
-    fn forces(&self, input: &TyreInput) -> TyreForces {
+    /// Non-smooth points (`docs/vehicle.md`, "Derivatives at the non-smooth points"): the
+    /// sliding speed's `|vx_wheel|` and `hypot` have the right derivative and zero at zero
+    /// slip; the clamps `kappa >= -1` and `mu_eff >= 0`, the switch at `lambda = 1` and the
+    /// `grip <= 1` limit pass the derivative of the branch taken.
+    fn forces<S: Scalar>(&self, input: &TyreInput<S>) -> TyreForces<S> {
         if !carries_load(input) {
             return TyreForces::default();
         }
@@ -63,24 +68,24 @@ impl Tyre for Dugoff {
         let kx = self.stiffness.longitudinal(fz);
         let ky = self.stiffness.cornering(fz);
         let sliding_speed = input.vx_wheel.abs() * kappa.hypot(tan_a);
-        let mu_eff = input.mu * (1.0 - self.adhesion_reduction * sliding_speed).max(0.0);
+        let mu_eff = input.mu * (S::from(1.0) - sliding_speed * self.adhesion_reduction).max(0.0);
         let available = mu_eff * fz;
-        if !available.is_finite() || available <= 0.0 {
+        if !available.value().is_finite() || available.value() <= 0.0 {
             return TyreForces::default();
         }
         let lin_x = kx * kappa;
         let lin_y = ky * tan_a;
         let s = lin_x.hypot(lin_y);
-        let half_load = 0.5 * available * (1.0 + kappa);
-        let factor = if half_load >= s {
-            1.0 / (1.0 + kappa)
+        let half_load = available * 0.5 * (kappa + 1.0);
+        let factor = if half_load.value() >= s.value() {
+            S::from(1.0) / (kappa + 1.0)
         } else {
             let lambda = half_load / s;
-            (2.0 - lambda) * 0.5 * available / s
+            (S::from(2.0) - lambda) * 0.5 * available / s
         };
         let fx = lin_x * factor;
         let fy = lin_y * factor;
-        let rho = s / (2.5 * available);
+        let rho = s / (available * 2.5);
         let trail = self.aligning.trail(rho, fz / self.stiffness.fz0);
         TyreForces {
             fx,

@@ -35,6 +35,7 @@
 //! ([`AligningMoment`]).
 
 use super::{AligningMoment, Tyre, TyreForces, TyreInput, TyreStiffness, carries_load};
+use crate::models::dual::Scalar;
 use std::f64::consts::FRAC_PI_2;
 
 /// Shape parameters of the Magic Formula.
@@ -79,10 +80,11 @@ impl Default for MfShape {
     }
 }
 
-/// `y(x) = D sin(C atan(B x - E (B x - atan(B x))))`, eq. 1.18.
-pub fn magic_formula(b: f64, c: f64, d: f64, e: f64, x: f64) -> f64 {
+/// `y(x) = D sin(C atan(B x - E (B x - atan(B x))))`, eq. 1.18, over any scalar (`B`,
+/// `D`, `E` may depend on the load).
+pub fn magic_formula<S: Scalar>(b: S, c: f64, d: S, e: S, x: S) -> S {
     let bx = b * x;
-    d * (c * (bx - e * (bx - bx.atan())).atan()).sin()
+    d * ((bx - e * (bx - bx.atan())).atan() * c).sin()
 }
 
 /// `u = B x` at the peak of eq. 1.18: the root of `(1 - E) u + E atan(u) = tan(pi / (2 C))`.
@@ -141,10 +143,11 @@ impl MagicFormula {
         }
     }
 
-    /// Pure-slip peak force `D` [N] at load `fz` and friction `mu`.
-    pub fn peak_force(&self, fz: f64, mu: f64) -> f64 {
+    /// Pure-slip peak force `D` [N] at load `fz` and friction `mu`; the floor of the load
+    /// factor at 0.1 passes the derivative of the branch taken.
+    pub fn peak_force<S: Scalar>(&self, fz: S, mu: S) -> S {
         let dfz = fz * self.inv_fz0 - 1.0;
-        mu * fz * (1.0 + self.shape.load_sensitivity * dfz).max(0.1)
+        mu * fz * (dfz * self.shape.load_sensitivity + 1.0).max(0.1)
     }
 
     /// Pure-slip peak slip angle `alpha_m` [rad] at load `fz > 0` and friction `mu > 0`.
@@ -164,7 +167,12 @@ impl Tyre for MagicFormula {
     /// The equations of the module documentation, arranged to divide little: with
     /// `B = K / (C D)` and the peak slip `u* / B`, the normalised slips are
     /// `rho = slip K / (C D u*)` and the curves are evaluated at `B x = rho u*`.
-    fn forces(&self, input: &TyreInput) -> TyreForces {
+    ///
+    /// Non-smooth points (`docs/vehicle.md`, "Derivatives at the non-smooth points"): below
+    /// `rho = 1e-9` the linear branch is taken in both evaluations (its derivative is the
+    /// slip stiffness, the limit of the curve's); the norm `rho` has derivative zero at zero
+    /// slip, where only the trail uses it; the `grip <= 1` limit passes the branch taken.
+    fn forces<S: Scalar>(&self, input: &TyreInput<S>) -> TyreForces<S> {
         if !carries_load(input) {
             return TyreForces::default();
         }
@@ -173,24 +181,25 @@ impl Tyre for MagicFormula {
         let load_ratio = fz * self.inv_fz0;
         let d = self.peak_force(fz, input.mu);
         let ky = self.stiffness.cornering_at_ratio(load_ratio);
-        let kx = self.stiffness.c_kappa * load_ratio;
-        let inv_d = 1.0 / d;
+        let kx = load_ratio * self.stiffness.c_kappa;
+        let inv_d = S::from(1.0) / d;
 
         let alpha = input.alpha + s.sh_y;
         let kappa = input.kappa + s.sh_x;
         let rho_x = kappa * kx * inv_d * self.inv_cu_x;
         let rho_y = alpha * ky * inv_d * self.inv_cu_y;
         let rho = (rho_x * rho_x + rho_y * rho_y).sqrt();
-        let (fx, fy) = if rho > 1e-9 {
-            let inv_rho = 1.0 / rho;
-            let fx0 = magic_formula(1.0, s.c_x, d, s.e_x, rho * self.u_peak_x);
-            let fy0 = magic_formula(1.0, s.c_y, d, s.e_y, rho * self.u_peak_y);
+        let (fx, fy) = if rho.value() > 1e-9 {
+            let inv_rho = S::from(1.0) / rho;
+            let one = S::from(1.0);
+            let fx0 = magic_formula(one, s.c_x, d, S::from(s.e_x), rho * self.u_peak_x);
+            let fy0 = magic_formula(one, s.c_y, d, S::from(s.e_y), rho * self.u_peak_y);
             (fx0 * (rho_x * inv_rho), fy0 * (rho_y * inv_rho))
         } else {
             (kx * kappa, ky * alpha)
         };
-        let fx = fx + s.sv_x * d;
-        let fy = fy + s.sv_y * d;
+        let fx = fx + d * s.sv_x;
+        let fy = fy + d * s.sv_y;
 
         let trail = self.aligning.trail(rho, load_ratio);
         TyreForces {

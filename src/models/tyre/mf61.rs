@@ -26,6 +26,7 @@
 use super::magic_formula::magic_formula;
 use super::tir::{MfVersion, TirError, TirFile};
 use super::{Tyre, TyreForces, TyreInput, carries_load};
+use crate::models::dual::Scalar;
 use std::f64::consts::FRAC_2_PI;
 
 /// Guards of the divisions `B = K / (C D + ε)` and `K'yα = Kyα + ε` (Pacejka's ε).
@@ -183,16 +184,16 @@ pub enum Side {
 
 /// Forces and moments in ISO-W axes, with the quantities the tests and the vehicle need.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct IsoForces {
+pub struct IsoForces<S = f64> {
     /// Longitudinal force [N].
-    pub fx: f64,
+    pub fx: S,
     /// Lateral force [N] (ISO-W: negative for a positive `α` with `PKY1 < 0`).
-    pub fy: f64,
+    pub fy: S,
     /// Aligning moment [N m].
-    pub mz: f64,
+    pub mz: S,
     /// Pure-slip peaks `Dx`, `Dy` at this load and friction [N].
-    pub dx: f64,
-    pub dy: f64,
+    pub dx: S,
+    pub dy: S,
 }
 
 /// A Magic Formula tyre read from a property file.
@@ -209,40 +210,41 @@ pub struct Mf61 {
 }
 
 /// Intermediate values of one evaluation, shared by the forces and the moments.
-struct Pure {
-    dfz: f64,
+struct Pure<S> {
+    dfz: S,
     fz0: f64,
-    dx: f64,
-    dy: f64,
-    muy: f64,
-    kxk: f64,
-    kya: f64,
-    by: f64,
+    dx: S,
+    dy: S,
+    muy: S,
+    kxk: S,
+    kya: S,
+    by: S,
     cy: f64,
-    shy: f64,
-    svy: f64,
-    fx0: f64,
-    fy0: f64,
+    shy: S,
+    svy: S,
+    fx0: S,
+    fy0: S,
 }
 
-fn sign(x: f64) -> f64 {
-    if x < 0.0 { -1.0 } else { 1.0 }
+/// The sign of the value, `+1` at zero: a constant of the branch, derivative zero.
+fn sign<S: Scalar>(x: S) -> f64 {
+    if x.value() < 0.0 { -1.0 } else { 1.0 }
 }
 
 /// `cos(C atan(B x - E (B x - atan(B x))))`, the cosine version (weighting functions, trail).
-fn comagic_formula(b: f64, c: f64, e: f64, x: f64) -> f64 {
+fn comagic_formula<S: Scalar>(b: S, c: f64, e: S, x: S) -> S {
     let bx = b * x;
-    (c * (bx - e * (bx - bx.atan())).atan()).cos()
+    ((bx - e * (bx - bx.atan())).atan() * c).cos()
 }
 
 /// `cos(atan(x))`, without the transcendental functions.
-fn cos_atan(x: f64) -> f64 {
-    1.0 / (1.0 + x * x).sqrt()
+fn cos_atan<S: Scalar>(x: S) -> S {
+    S::from(1.0) / (x * x + 1.0).sqrt()
 }
 
 /// MF 6.1's degressive friction scaling `λ'μ` (eq. 4.E8).
-fn degressive(lambda: f64) -> f64 {
-    A_MU * lambda / (1.0 + (A_MU - 1.0) * lambda)
+fn degressive<S: Scalar>(lambda: S) -> S {
+    lambda * A_MU / (lambda * (A_MU - 1.0) + 1.0)
 }
 
 impl Mf61 {
@@ -331,7 +333,7 @@ impl Mf61 {
     }
 
     /// `α*` from the slip angle `α` (ISO-W).
-    fn alpha_star(&self, alpha: f64) -> f64 {
+    fn alpha_star<S: Scalar>(&self, alpha: S) -> S {
         match self.version {
             MfVersion::Mf61 => alpha.tan(),
             MfVersion::Mf52 => alpha,
@@ -339,7 +341,7 @@ impl Mf61 {
     }
 
     /// Friction scaling of the shifts, `λ'μ` (6.1) or `λμ` (5.2).
-    fn shift_mu(&self, lambda: f64) -> f64 {
+    fn shift_mu<S: Scalar>(&self, lambda: S) -> S {
         match self.version {
             MfVersion::Mf61 => degressive(lambda),
             MfVersion::Mf52 => lambda,
@@ -347,59 +349,57 @@ impl Mf61 {
     }
 
     /// Longitudinal slip stiffness `Kxκ` (eq. 4.E15) at load `fz` [N].
-    pub fn longitudinal_stiffness(&self, fz: f64) -> f64 {
+    pub fn longitudinal_stiffness<S: Scalar>(&self, fz: S) -> S {
         let c = &self.c;
         let fz0 = self.nominal_load();
         let dfz = (fz - fz0) / fz0;
         let dpi = self.dpi();
-        fz * (c.pkx1 + c.pkx2 * dfz)
-            * (c.pkx3 * dfz).exp()
+        fz * (dfz * c.pkx2 + c.pkx1)
+            * (dfz * c.pkx3).exp()
             * (1.0 + c.ppx1 * dpi + c.ppx2 * dpi * dpi)
             * c.lkx
     }
 
     /// Cornering stiffness `Kyα` (eq. 4.E25, camber zero) at load `fz` [N/rad]; ISO-W
     /// sign (negative for `PKY1 < 0`).
-    pub fn cornering_stiffness(&self, fz: f64) -> f64 {
+    pub fn cornering_stiffness<S: Scalar>(&self, fz: S) -> S {
         let c = &self.c;
         let fz0 = self.nominal_load();
         let dpi = self.dpi();
-        c.pky1
-            * fz0
-            * (1.0 + c.ppy1 * dpi)
-            * (c.pky4 * (fz / (c.pky2 * (1.0 + c.ppy2 * dpi) * fz0)).atan()).sin()
-            * c.lky
+        let peak = c.pky1 * fz0 * (1.0 + c.ppy1 * dpi);
+        let load = c.pky2 * (1.0 + c.ppy2 * dpi) * fz0;
+        ((fz / load).atan() * c.pky4).sin() * peak * c.lky
     }
 
     /// Pure-slip evaluation (eqs. 4.E9–4.E30) at `α*`, `κ`, load and friction.
-    fn pure(&self, alpha_s: f64, kappa: f64, fz: f64, mu: f64) -> Pure {
+    fn pure<S: Scalar>(&self, alpha_s: S, kappa: S, fz: S, mu: S) -> Pure<S> {
         let c = &self.c;
         let fz0 = self.nominal_load();
         let dfz = (fz - fz0) / fz0;
         let dpi = self.dpi();
-        let (lmux, lmuy) = (c.lmux * mu, c.lmuy * mu);
+        let (lmux, lmuy) = (mu * c.lmux, mu * c.lmuy);
 
         let cx = c.pcx1 * c.lcx;
-        let mux = (c.pdx1 + c.pdx2 * dfz) * (1.0 + c.ppx3 * dpi + c.ppx4 * dpi * dpi) * lmux;
+        let mux = (dfz * c.pdx2 + c.pdx1) * (1.0 + c.ppx3 * dpi + c.ppx4 * dpi * dpi) * lmux;
         let dx = (mux * fz).max(0.0);
         let kxk = self.longitudinal_stiffness(fz);
-        let shx = (c.phx1 + c.phx2 * dfz) * c.lhx;
-        let svx = fz * (c.pvx1 + c.pvx2 * dfz) * c.lvx * self.shift_mu(lmux);
+        let shx = (dfz * c.phx2 + c.phx1) * c.lhx;
+        let svx = fz * (dfz * c.pvx2 + c.pvx1) * c.lvx * self.shift_mu(lmux);
         let kx = kappa + shx;
-        let ex = ((c.pex1 + c.pex2 * dfz + c.pex3 * dfz * dfz) * (1.0 - c.pex4 * sign(kx)) * c.lex)
+        let ex = ((dfz * c.pex2 + c.pex1 + dfz * c.pex3 * dfz) * (1.0 - c.pex4 * sign(kx)) * c.lex)
             .min(1.0);
-        let bx = kxk / (cx * dx + EPS);
+        let bx = kxk / (dx * cx + EPS);
         let fx0 = magic_formula(bx, cx, dx, ex, kx) + svx;
 
         let cy = c.pcy1 * c.lcy;
-        let muy = (c.pdy1 + c.pdy2 * dfz) * (1.0 + c.ppy3 * dpi + c.ppy4 * dpi * dpi) * lmuy;
+        let muy = (dfz * c.pdy2 + c.pdy1) * (1.0 + c.ppy3 * dpi + c.ppy4 * dpi * dpi) * lmuy;
         let dy = (muy * fz).max(0.0);
         let kya = self.cornering_stiffness(fz);
-        let shy = (c.phy1 + c.phy2 * dfz) * c.lhy;
-        let svy = fz * (c.pvy1 + c.pvy2 * dfz) * c.lvy * self.shift_mu(lmuy);
+        let shy = (dfz * c.phy2 + c.phy1) * c.lhy;
+        let svy = fz * (dfz * c.pvy2 + c.pvy1) * c.lvy * self.shift_mu(lmuy);
         let ay = alpha_s + shy;
-        let ey = ((c.pey1 + c.pey2 * dfz) * (1.0 - c.pey3 * sign(ay)) * c.ley).min(1.0);
-        let by = kya / (cy * dy + EPS);
+        let ey = ((dfz * c.pey2 + c.pey1) * (1.0 - c.pey3 * sign(ay)) * c.ley).min(1.0);
+        let by = kya / (dy * cy + EPS);
         let fy0 = magic_formula(by, cy, dy, ey, ay) + svy;
         Pure {
             dfz,
@@ -421,50 +421,56 @@ impl Mf61 {
     /// Forces and aligning moment in ISO-W axes for slip angle `alpha` [rad], longitudinal
     /// slip `kappa`, load `fz > 0` and road friction `mu > 0`, with combined slip
     /// (eqs. 4.E50–4.E78). Not mirrored: this is the tyre on its `TYRESIDE`.
-    pub fn iso_forces(&self, alpha: f64, kappa: f64, fz: f64, mu: f64) -> IsoForces {
+    ///
+    /// Non-smooth points (`docs/vehicle.md`, "Derivatives at the non-smooth points"): the
+    /// signs `sgn(κx)`, `sgn(αy)`, `sgn(Kyα)`, `sgn(α)` are constants of the branch; the
+    /// `min(1)` of the curvatures and the `max(0)` of the peaks and weights pass the
+    /// derivative of the branch taken; the norm of the equivalent slip has derivative zero
+    /// at zero, where the curves it enters (cosine versions) have zero slope anyway.
+    pub fn iso_forces<S: Scalar>(&self, alpha: S, kappa: S, fz: S, mu: S) -> IsoForces<S> {
         let c = &self.c;
         let alpha_s = self.alpha_star(alpha);
         let p = self.pure(alpha_s, kappa, fz, mu);
         let dfz = p.dfz;
-        let lmuy = c.lmuy * mu;
+        let lmuy = mu * c.lmuy;
 
         // Combined slip: weighting of Fx by alpha (4.E50-4.E57).
-        let bxa = (c.rbx1 * cos_atan(c.rbx2 * kappa) * c.lxal).max(0.0);
-        let exa = (c.rex1 + c.rex2 * dfz).min(1.0);
+        let bxa = (cos_atan(kappa * c.rbx2) * c.rbx1 * c.lxal).max(0.0);
+        let exa = (dfz * c.rex2 + c.rex1).min(1.0);
         let gxa = comagic_formula(bxa, c.rcx1, exa, alpha_s + c.rhx1)
-            / comagic_formula(bxa, c.rcx1, exa, c.rhx1);
+            / comagic_formula(bxa, c.rcx1, exa, S::from(c.rhx1));
         let fx = gxa * p.fx0;
 
         // Weighting of Fy by kappa and the kappa-induced side force (4.E58-4.E67).
-        let byk = (c.rby1 * cos_atan(c.rby2 * (alpha_s - c.rby3)) * c.lyka).max(0.0);
-        let eyk = (c.rey1 + c.rey2 * dfz).min(1.0);
-        let shyk = c.rhy1 + c.rhy2 * dfz;
+        let byk = (cos_atan((alpha_s - c.rby3) * c.rby2) * c.rby1 * c.lyka).max(0.0);
+        let eyk = (dfz * c.rey2 + c.rey1).min(1.0);
+        let shyk = dfz * c.rhy2 + c.rhy1;
         let gyk = comagic_formula(byk, c.rcy1, eyk, kappa + shyk)
             / comagic_formula(byk, c.rcy1, eyk, shyk);
-        let dvyk = p.muy * fz * (c.rvy1 + c.rvy2 * dfz) * cos_atan(c.rvy4 * alpha_s);
-        let svyk = if dvyk == 0.0 {
-            0.0
+        let dvyk = p.muy * fz * (dfz * c.rvy2 + c.rvy1) * cos_atan(alpha_s * c.rvy4);
+        let svyk = if dvyk.value() == 0.0 {
+            S::default()
         } else {
-            dvyk * (c.rvy5 * (c.rvy6 * kappa).atan()).sin() * c.lvyka
+            dvyk * ((kappa * c.rvy6).atan() * c.rvy5).sin() * c.lvyka
         };
         let fy = gyk * p.fy0 + svyk;
 
         // Aligning moment (4.E31-4.E49, 4.E71-4.E78), camber zero.
         let cos_a = alpha.cos();
         let kya_p = p.kya + EPS * sign(p.kya);
-        let at = alpha_s + c.qhz1 + c.qhz2 * dfz;
+        let at = alpha_s + c.qhz1 + dfz * c.qhz2;
         let ar = alpha_s + p.shy + p.svy / kya_p;
-        let bt = ((c.qbz1 + c.qbz2 * dfz + c.qbz3 * dfz * dfz) * c.lky / lmuy).max(0.0);
+        let bt = ((dfz * c.qbz2 + c.qbz1 + dfz * c.qbz3 * dfz) * c.lky / lmuy).max(0.0);
         let ct = c.qcz1;
         let dt =
-            fz * (c.r0 / p.fz0) * (c.qdz1 + c.qdz2 * dfz) * (1.0 - c.ppz1 * self.dpi()) * c.ltr;
-        let et = ((c.qez1 + c.qez2 * dfz + c.qez3 * dfz * dfz)
-            * (1.0 + c.qez4 * FRAC_2_PI * (bt * ct * at).atan()))
-        .min(1.0);
-        let br = c.qbz9 * c.lky / lmuy + c.qbz10 * p.by * p.cy;
-        let dr = fz * c.r0 * (c.qdz6 + c.qdz7 * dfz) * c.lres * lmuy * cos_a;
+            fz * (c.r0 / p.fz0) * (dfz * c.qdz2 + c.qdz1) * (1.0 - c.ppz1 * self.dpi()) * c.ltr;
+        let et = ((dfz * c.qez2 + c.qez1 + dfz * c.qez3 * dfz)
+            * ((bt * ct * at).atan() * (c.qez4 * FRAC_2_PI) + 1.0))
+            .min(1.0);
+        let br = S::from(c.qbz9 * c.lky) / lmuy + p.by * c.qbz10 * p.cy;
+        let dr = fz * c.r0 * (dfz * c.qdz7 + c.qdz6) * c.lres * lmuy * cos_a;
         let kk = p.kxk / kya_p * kappa;
-        let equivalent = |a: f64| match self.version {
+        let equivalent = |a: S| match self.version {
             MfVersion::Mf61 => {
                 let t = a.tan();
                 (t * t + kk * kk).sqrt().atan() * sign(a)
@@ -472,12 +478,12 @@ impl Mf61 {
             MfVersion::Mf52 => (a * a + kk * kk).sqrt() * sign(a),
         };
         let trail = dt * comagic_formula(bt, ct, et, equivalent(at)) * cos_a;
-        let mzr = if dr == 0.0 {
-            0.0
+        let mzr = if dr.value() == 0.0 {
+            S::default()
         } else {
             dr * cos_atan(br * equivalent(ar))
         };
-        let s = c.r0 * (c.ssz1 + c.ssz2 * fy / p.fz0) * c.ls;
+        let s = (fy * c.ssz2 / p.fz0 + c.ssz1) * c.r0 * c.ls;
         let mz = -trail * (fy - svyk) + mzr + s * fx;
         IsoForces {
             fx,
@@ -520,18 +526,24 @@ impl Mf61 {
 impl Tyre for Mf61 {
     /// The vehicle's slip angle is ISO-W's with the opposite sign; a mirrored tyre sees
     /// `-α` and returns `-Fy`, `-Mz`.
-    fn forces(&self, input: &TyreInput) -> TyreForces {
+    fn forces<S: Scalar>(&self, input: &TyreInput<S>) -> TyreForces<S> {
         if !carries_load(input) {
             return TyreForces::default();
         }
         let side = if self.mirrored { -1.0 } else { 1.0 };
-        let f = self.iso_forces(-side * input.alpha, input.kappa, input.fz, input.mu);
-        let share = |force: f64, peak: f64| if peak > 0.0 { force / peak } else { 0.0 };
+        let f = self.iso_forces(input.alpha * -side, input.kappa, input.fz, input.mu);
+        let share = |force: S, peak: S| {
+            if peak.value() > 0.0 {
+                force / peak
+            } else {
+                S::default()
+            }
+        };
         let grip = (share(f.fx, f.dx).powi(2) + share(f.fy, f.dy).powi(2)).sqrt();
         TyreForces {
             fx: f.fx,
-            fy: side * f.fy,
-            mz: side * f.mz,
+            fy: f.fy * side,
+            mz: f.mz * side,
             grip: grip.min(1.0),
         }
     }

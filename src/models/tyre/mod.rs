@@ -32,38 +32,41 @@ pub mod tir;
 pub use dugoff::Dugoff;
 pub use magic_formula::{MagicFormula, MfShape};
 
-/// The slip state of one wheel, in its own frame. See the module documentation for signs.
+use crate::models::dual::Scalar;
+
+/// The slip state of one wheel, in its own frame, over the scalar of the evaluation (`f64`,
+/// or a dual number for derivatives). See the module documentation for signs.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct TyreInput {
+pub struct TyreInput<S = f64> {
     /// Slip angle [rad].
-    pub alpha: f64,
+    pub alpha: S,
     /// Longitudinal slip [1].
-    pub kappa: f64,
+    pub kappa: S,
     /// Wheel load [N].
-    pub fz: f64,
+    pub fz: S,
     /// Road friction coefficient [1].
-    pub mu: f64,
+    pub mu: S,
     /// Wheel speed along its heading [m/s].
-    pub vx_wheel: f64,
+    pub vx_wheel: S,
 }
 
 /// Force and moment of the road on one tyre, in the tyre frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct TyreForces {
+pub struct TyreForces<S = f64> {
     /// Longitudinal force [N], forward positive.
-    pub fx: f64,
+    pub fx: S,
     /// Lateral force [N], leftward positive.
-    pub fy: f64,
+    pub fy: S,
     /// Aligning moment about the vertical axis [N m], counter-clockwise positive.
-    pub mz: f64,
+    pub mz: S,
     /// Share of the available friction in use, 0..1.
-    pub grip: f64,
+    pub grip: S,
 }
 
-/// A steady-state tyre model.
+/// A steady-state tyre model, its equations written once over the scalar.
 pub trait Tyre {
     /// Force and moment for the given slip state. Finite for every finite input.
-    fn forces(&self, input: &TyreInput) -> TyreForces;
+    fn forces<S: Scalar>(&self, input: &TyreInput<S>) -> TyreForces<S>;
 }
 
 /// Which tyre model the vehicle uses (the `tire_model` parameter).
@@ -97,19 +100,19 @@ pub struct TyreStiffness {
 
 impl TyreStiffness {
     /// Cornering stiffness at load `fz` [N/rad].
-    pub fn cornering(&self, fz: f64) -> f64 {
+    pub fn cornering<S: Scalar>(&self, fz: S) -> S {
         self.cornering_at_ratio(fz / self.fz0)
     }
 
     /// Cornering stiffness at the load ratio `f = Fz / Fz0` [N/rad].
-    pub fn cornering_at_ratio(&self, f: f64) -> f64 {
+    pub fn cornering_at_ratio<S: Scalar>(&self, f: S) -> S {
         let q2 = 1.0 / (self.kalpha_peak_load * self.kalpha_peak_load);
-        self.c_alpha * f * (1.0 + q2) / (1.0 + q2 * f * f)
+        f * self.c_alpha * (1.0 + q2) / (f * q2 * f + 1.0)
     }
 
     /// Longitudinal slip stiffness at load `fz` [N].
-    pub fn longitudinal(&self, fz: f64) -> f64 {
-        self.c_kappa * fz / self.fz0
+    pub fn longitudinal<S: Scalar>(&self, fz: S) -> S {
+        fz * self.c_kappa / self.fz0
     }
 }
 
@@ -134,16 +137,16 @@ pub struct AligningMoment {
 
 impl AligningMoment {
     /// Pneumatic trail [m] at normalised resultant slip `rho` and load ratio `Fz / Fz0`.
-    pub fn trail(&self, rho: f64, load_ratio: f64) -> f64 {
-        if rho >= 1.0 {
-            return 0.0;
+    pub fn trail<S: Scalar>(&self, rho: S, load_ratio: S) -> S {
+        if rho.value() >= 1.0 {
+            return S::default();
         }
-        let free = 1.0 - rho;
-        self.trail0 * load_ratio * free * free * free / (free + rho * rho / 3.0)
+        let free = S::from(1.0) - rho;
+        load_ratio * self.trail0 * free * free * free / (free + rho * rho / 3.0)
     }
 
     /// Aligning moment [N m] from the tyre forces and the trail.
-    pub fn moment(&self, fx: f64, fy: f64, trail: f64) -> f64 {
+    pub fn moment<S: Scalar>(&self, fx: S, fy: S, trail: S) -> S {
         -trail * fy - fy / self.lateral_stiffness * fx
     }
 }
@@ -165,7 +168,7 @@ pub enum AnyTyre {
 }
 
 impl Tyre for AnyTyre {
-    fn forces(&self, input: &TyreInput) -> TyreForces {
+    fn forces<S: Scalar>(&self, input: &TyreInput<S>) -> TyreForces<S> {
         match self {
             AnyTyre::MagicFormula(t) => t.forces(input),
             AnyTyre::Dugoff(t) => t.forces(input),
@@ -175,8 +178,8 @@ impl Tyre for AnyTyre {
 }
 
 /// `true` when the tyre can carry force at all.
-fn carries_load(input: &TyreInput) -> bool {
-    input.fz > 0.0 && input.mu > 0.0
+fn carries_load<S: Scalar>(input: &TyreInput<S>) -> bool {
+    input.fz.value() > 0.0 && input.mu.value() > 0.0
 }
 
 #[cfg(test)]

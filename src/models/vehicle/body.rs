@@ -31,44 +31,46 @@ use super::state::{
     AX_LAG, AY_LAG, N_STATES, OMEGA, PITCH, PITCH_RATE, PSI, R, ROLL, ROLL_RATE, VX, VY, X, Y,
 };
 use super::wheel::wheel_torque;
+use crate::models::dual::Scalar;
 use crate::models::tyre::{AnyTyre, Tyre, TyreForces, TyreInput};
 
 /// Everything computed from one state: slips, loads, tyre forces, accelerations.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Evaluation {
+pub struct Evaluation<S = f64> {
     /// Wheel velocities and slips.
-    pub slip: WheelSlip,
+    pub slip: WheelSlip<S>,
     /// Wheel loads.
-    pub loads: Loads,
+    pub loads: Loads<S>,
     /// Tyre forces in the tyre frames.
-    pub tyre: [TyreForces; 4],
+    pub tyre: [TyreForces<S>; 4],
     /// Longitudinal acceleration of the CG in the body frame [m/s2].
-    pub ax: f64,
+    pub ax: S,
     /// Lateral acceleration of the CG in the body frame [m/s2].
-    pub ay: f64,
+    pub ay: S,
     /// Yaw moment about the CG [N m].
-    pub yaw_moment: f64,
+    pub yaw_moment: S,
     /// Net torque on each wheel [N m].
-    pub wheel_torque: [f64; 4],
+    pub wheel_torque: [S; 4],
     /// Moment about the front kingpins [N m].
-    pub kingpin_torque: f64,
+    pub kingpin_torque: S,
 }
 
 /// `(a[0] + a[1]) + (a[2] + a[3])`: mirror-exact sum over the wheels.
-fn sum4(a: [f64; 4]) -> f64 {
+fn sum4<S: Scalar>(a: [S; 4]) -> S {
     (a[0] + a[1]) + (a[2] + a[3])
 }
 
 /// Evaluates slips, loads and forces for state `x` and `inputs`; `steer` holds
-/// `inputs.delta[j].sin_cos()`, computed once for the step by the caller.
-pub fn evaluate(
+/// `inputs.delta[j].sin_cos()`, computed once for the step by the caller. Over any
+/// scalar: the one implementation of the equations.
+pub fn evaluate<S: Scalar>(
     params: &VehicleParams,
     geometry: &Geometry,
     tyres: &[AnyTyre; 4],
-    inputs: &VehicleInputs,
-    steer: &[(f64, f64); 4],
-    x: &[f64],
-) -> Evaluation {
+    inputs: &VehicleInputs<S>,
+    steer: &[(S, S); 4],
+    x: &[S],
+) -> Evaluation<S> {
     let p = params;
     let g = geometry;
     let omega = [x[OMEGA[0]], x[OMEGA[1]], x[OMEGA[2]], x[OMEGA[3]]];
@@ -87,10 +89,10 @@ pub fn evaluate(
     );
 
     let mut tyre = [TyreForces::default(); 4];
-    let mut fxb = [0.0; 4];
-    let mut fyb = [0.0; 4];
-    let mut yaw = [0.0; 4];
-    let mut torque = [0.0; 4];
+    let mut fxb = [S::default(); 4];
+    let mut fyb = [S::default(); 4];
+    let mut yaw = [S::default(); 4];
+    let mut torque = [S::default(); 4];
     for j in 0..4 {
         let f = tyres[j].forces(&TyreInput {
             alpha: slip.alpha[j],
@@ -102,12 +104,12 @@ pub fn evaluate(
         let (sin_d, cos_d) = steer[j];
         fxb[j] = f.fx * cos_d - f.fy * sin_d;
         fyb[j] = f.fx * sin_d + f.fy * cos_d;
-        yaw[j] = (g.x[j] * fyb[j] - g.y[j] * fxb[j]) + f.mz;
-        torque[j] = wheel_torque(p, inputs.torque[j], omega[j], loads.fz[j]) - p.rw * f.fx;
+        yaw[j] = (fyb[j] * g.x[j] - fxb[j] * g.y[j]) + f.mz;
+        torque[j] = wheel_torque(p, inputs.torque[j], omega[j], loads.fz[j]) - f.fx * p.rw;
         tyre[j] = f;
     }
     let vx = x[VX];
-    let drag = 0.5 * p.rho_air * p.cd * p.frontal_area * vx * vx.abs();
+    let drag = vx * (0.5 * p.rho_air * p.cd * p.frontal_area) * vx.abs();
     let fx = [tyre[0].fx, tyre[1].fx, tyre[2].fx, tyre[3].fx];
     let fy = [tyre[0].fy, tyre[1].fy, tyre[2].fy, tyre[3].fy];
     let mz = [tyre[0].mz, tyre[1].mz, tyre[2].mz, tyre[3].mz];
@@ -124,12 +126,12 @@ pub fn evaluate(
 }
 
 /// Writes the state derivatives for state `x` and its evaluation `e` into `dx`.
-pub fn derivatives(
+pub fn derivatives<S: Scalar>(
     params: &VehicleParams,
     geometry: &Geometry,
-    e: &Evaluation,
-    x: &[f64],
-    dx: &mut [f64],
+    e: &Evaluation<S>,
+    x: &[S],
+    dx: &mut [S],
 ) {
     debug_assert_eq!(dx.len(), N_STATES);
     let p = params;
@@ -142,15 +144,15 @@ pub fn derivatives(
     dx[VY] = e.ay - vx * r;
     dx[R] = e.yaw_moment / p.iz;
 
-    let roll_moment = g.ms * g.h_r * (e.ay * roll.cos() + GRAVITY * roll.sin())
-        - (p.k_roll_f + p.k_roll_r) * roll
-        - (p.c_roll_f + p.c_roll_r) * x[ROLL_RATE];
+    let roll_moment = (e.ay * roll.cos() + roll.sin() * GRAVITY) * (g.ms * g.h_r)
+        - roll * (p.k_roll_f + p.k_roll_r)
+        - x[ROLL_RATE] * (p.c_roll_f + p.c_roll_r);
     dx[ROLL] = x[ROLL_RATE];
     dx[ROLL_RATE] = roll_moment / g.i_roll;
 
-    let pitch_moment = -g.ms * g.h_p * e.ax + g.ms * GRAVITY * g.h_p * pitch
-        - p.k_pitch * pitch
-        - p.c_pitch * x[PITCH_RATE];
+    let pitch_moment = e.ax * (-g.ms * g.h_p) + pitch * (g.ms * GRAVITY * g.h_p)
+        - pitch * p.k_pitch
+        - x[PITCH_RATE] * p.c_pitch;
     dx[PITCH] = x[PITCH_RATE];
     dx[PITCH_RATE] = pitch_moment / g.i_pitch;
 

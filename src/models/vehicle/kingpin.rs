@@ -23,20 +23,21 @@
 //! a half-shaft really acts at the wheel centre; the difference is not modelled).
 
 use super::params::VehicleParams;
+use crate::models::dual::Scalar;
 
 /// Moment of the road on the front wheels about their kingpins [N m], left positive.
-pub fn kingpin_torque_front(
+pub fn kingpin_torque_front<S: Scalar>(
     params: &VehicleParams,
-    sin_delta: &[f64; 4],
-    fx: &[f64; 4],
-    fy: &[f64; 4],
-    fz: &[f64; 4],
-    mz: &[f64; 4],
-) -> f64 {
+    sin_delta: &[S; 4],
+    fx: &[S; 4],
+    fy: &[S; 4],
+    fz: &[S; 4],
+    mz: &[S; 4],
+) -> S {
     let d = params.scrub_radius;
     let lift = d * params.kingpin_incl.sin();
     let wheel = |j: usize, side: f64| {
-        mz[j] - params.caster_trail * fy[j] - side * d * fx[j] - fz[j] * lift * sin_delta[j]
+        mz[j] - fy[j] * params.caster_trail - fx[j] * (side * d) - fz[j] * lift * sin_delta[j]
     };
     wheel(0, 1.0) + wheel(1, -1.0)
 }

@@ -36,74 +36,84 @@
 //! stiff in torsion), and a longitudinal transfer is capped at the whole weight on one
 //! axle. Heave is not modelled (no vertical acceleration of the CG), so on a flat road the
 //! loads always sum to the weight.
+//!
+//! Derivatives (`docs/vehicle.md`, "Derivatives at the non-smooth points"): a capped
+//! transfer has the derivative of its cap (a lifted wheel's load stays zero), the moment
+//! moved to the other axle that of the excess; at the cap itself the uncapped branch is
+//! taken.
 
 use super::params::{GRAVITY, Geometry, VehicleParams};
-use crate::models::numeric::ClampSafe;
+use crate::models::dual::Scalar;
 
 /// Vertical loads and the transfers that built them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Loads {
+pub struct Loads<S = f64> {
     /// Wheel loads, order fl, fr, rl, rr [N].
-    pub fz: [f64; 4],
+    pub fz: [S; 4],
     /// Load moved to the front axle [N] (after capping).
-    pub transfer_long: f64,
+    pub transfer_long: S,
     /// Load moved to the right wheel of the front and the rear axle [N] (after capping).
-    pub transfer_lat: [f64; 2],
+    pub transfer_lat: [S; 2],
 }
 
 /// The body states the loads depend on.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct BodyAttitude {
+pub struct BodyAttitude<S = f64> {
     /// Roll angle [rad].
-    pub roll: f64,
+    pub roll: S,
     /// Roll rate [rad/s].
-    pub roll_rate: f64,
+    pub roll_rate: S,
     /// Pitch angle [rad].
-    pub pitch: f64,
+    pub pitch: S,
     /// Pitch rate [rad/s].
-    pub pitch_rate: f64,
+    pub pitch_rate: S,
     /// Lagged longitudinal acceleration [m/s2].
-    pub ax_lag: f64,
+    pub ax_lag: S,
     /// Lagged lateral acceleration [m/s2].
-    pub ay_lag: f64,
+    pub ay_lag: S,
 }
 
 /// The four wheel loads for the given body attitude.
-pub fn vertical_loads(params: &VehicleParams, g: &Geometry, s: &BodyAttitude) -> Loads {
+pub fn vertical_loads<S: Scalar>(
+    params: &VehicleParams,
+    g: &Geometry,
+    s: &BodyAttitude<S>,
+) -> Loads<S> {
     let p = params;
     let m_us = p.m_us_f + p.m_us_r;
     let [static_f, static_r] = g.axle_static;
 
-    let long = (p.k_pitch * s.pitch + p.c_pitch * s.pitch_rate
-        - (g.ms * p.h_pc + m_us * p.rw) * s.ax_lag)
+    let long = (s.pitch * p.k_pitch + s.pitch_rate * p.c_pitch
+        - s.ax_lag * (g.ms * p.h_pc + m_us * p.rw))
         / g.l;
     let long = long.clamp_safe(-static_f, static_r);
-    let axle = [static_f + long, static_r - long];
+    let axle = [long + static_f, S::from(static_r) - long];
 
     let share_f = (g.l - g.a_s) / g.l;
     let share_r = g.a_s / g.l;
     let link_f = g.ms * share_f * p.h_rc_f + p.m_us_f * p.rw;
     let link_r = g.ms * share_r * p.h_rc_r + p.m_us_r * p.rw;
     let mut lat = [
-        (p.k_roll_f * s.roll + p.c_roll_f * s.roll_rate + link_f * s.ay_lag) / p.track_f,
-        (p.k_roll_r * s.roll + p.c_roll_r * s.roll_rate + link_r * s.ay_lag) / p.track_r,
+        (s.roll * p.k_roll_f + s.roll_rate * p.c_roll_f + s.ay_lag * link_f) / p.track_f,
+        (s.roll * p.k_roll_r + s.roll_rate * p.c_roll_r + s.ay_lag * link_r) / p.track_r,
     ];
     let track = [p.track_f, p.track_r];
 
     for (from, to) in [(0, 1), (1, 0)] {
-        let cap = 0.5 * axle[from];
+        let cap = axle[from] * 0.5;
         let excess = lat[from].abs() - cap;
-        if excess > 0.0 {
-            lat[to] += (excess * track[from] / track[to]).copysign(lat[from]);
-            lat[from] = cap.copysign(lat[from]);
+        if excess.value() > 0.0 {
+            let side = lat[from].value();
+            lat[to] = lat[to] + (excess * track[from] / track[to]).copysign(side);
+            lat[from] = cap.copysign(side);
         }
     }
     for k in 0..2 {
-        let cap = 0.5 * axle[k];
-        lat[k] = lat[k].clamp_safe(-cap, cap);
+        let cap = axle[k] * 0.5;
+        lat[k] = lat[k].clamp_safe_to(-cap, cap);
     }
 
-    let half = [0.5 * axle[0], 0.5 * axle[1]];
+    let half = [axle[0] * 0.5, axle[1] * 0.5];
     Loads {
         fz: [
             half[0] - lat[0],

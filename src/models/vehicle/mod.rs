@@ -40,18 +40,20 @@ pub use state::{
     PSI, R, ROLL, ROLL_RATE, STATE_NAMES, VX, VY, X, Y, initial_state,
 };
 
-use crate::models::tyre::AnyTyre;
+use crate::models::dual::Scalar;
+use crate::models::tyre::{AnyTyre, TyreForces};
 use crate::solver::Ode;
 
-/// Inputs of the vehicle, wheel order fl, fr, rl, rr.
+/// Inputs of the vehicle, wheel order fl, fr, rl, rr, over the scalar of the evaluation
+/// (`f64`, or a dual number for derivatives).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VehicleInputs {
+pub struct VehicleInputs<S = f64> {
     /// Steer angles [rad], positive to the left.
-    pub delta: [f64; 4],
+    pub delta: [S; 4],
     /// Drive (+) or brake (-) torque at each wheel [N m].
-    pub torque: [f64; 4],
+    pub torque: [S; 4],
     /// Road friction coefficient under each wheel [1].
-    pub mu: [f64; 4],
+    pub mu: [S; 4],
 }
 
 impl Default for VehicleInputs {
@@ -65,7 +67,7 @@ impl Default for VehicleInputs {
     }
 }
 
-impl VehicleInputs {
+impl VehicleInputs<f64> {
     /// Checks the inputs; the error names the first bad one and its value.
     pub fn validate(&self) -> Result<(), String> {
         const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
@@ -91,48 +93,48 @@ impl VehicleInputs {
 
 /// Every output of the Vehicle4WS interface; per-wheel arrays in order fl, fr, rl, rr.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct VehicleOutputs {
+pub struct VehicleOutputs<S = f64> {
     /// Forward speed, body frame [m/s].
-    pub vx: f64,
+    pub vx: S,
     /// Lateral speed, body frame [m/s].
-    pub vy: f64,
+    pub vy: S,
     /// Yaw rate [rad/s].
-    pub yaw_rate: f64,
+    pub yaw_rate: S,
     /// Sideslip angle of the CG [rad], `atan(vy / max(|vx|, v_eps_alpha))`.
-    pub beta: f64,
+    pub beta: S,
     /// Longitudinal acceleration of the CG, body frame, `dvx/dt - vy r` [m/s2].
-    pub ax: f64,
+    pub ax: S,
     /// Lateral acceleration of the CG, body frame, `dvy/dt + vx r` [m/s2].
-    pub ay: f64,
+    pub ay: S,
     /// Global position X [m].
-    pub x: f64,
+    pub x: S,
     /// Global position Y [m].
-    pub y: f64,
+    pub y: S,
     /// Heading [rad].
-    pub psi: f64,
+    pub psi: S,
     /// Roll angle, right side down positive [rad].
-    pub roll: f64,
+    pub roll: S,
     /// Pitch angle, nose down positive [rad].
-    pub pitch: f64,
+    pub pitch: S,
     /// Longitudinal tyre force, tyre frame [N].
-    pub fx: [f64; 4],
+    pub fx: [S; 4],
     /// Lateral tyre force, tyre frame [N].
-    pub fy: [f64; 4],
+    pub fy: [S; 4],
     /// Wheel load [N].
-    pub fz: [f64; 4],
+    pub fz: [S; 4],
     /// Slip angle [rad].
-    pub alpha: [f64; 4],
+    pub alpha: [S; 4],
     /// Longitudinal slip [1].
-    pub kappa: [f64; 4],
+    pub kappa: [S; 4],
     /// Aligning moment [N m].
-    pub mz: [f64; 4],
+    pub mz: [S; 4],
     /// Wheel spin speed [rad/s].
-    pub omega: [f64; 4],
+    pub omega: [S; 4],
     /// Share of the available friction in use, 0..1.
-    pub grip: [f64; 4],
+    pub grip: [S; 4],
     /// Moment of the road about the front kingpins [N m], positive turning the wheels left
     /// (negative in a steady left turn).
-    pub t_kingpin_f: f64,
+    pub t_kingpin_f: S,
 }
 
 /// The vehicle as an ODE: parameters, what follows from them alone (the geometry and the
@@ -195,13 +197,16 @@ impl Vehicle {
         self.tyres = tyres;
     }
 
-    /// `sin_cos` of the current steer angles.
-    fn steer(&self) -> [(f64, f64); 4] {
-        if self.inputs.delta == self.steer_delta {
-            self.steer
-        } else {
-            self.inputs.delta.map(f64::sin_cos)
-        }
+    /// `sin_cos` of the steer angles `delta`, from the kept values where they are the
+    /// angles kept.
+    fn steer_of<S: Scalar>(&self, delta: &[S; 4]) -> [(S, S); 4] {
+        std::array::from_fn(|j| {
+            if delta[j].value() == self.steer_delta[j] {
+                delta[j].sin_cos_known(self.steer[j])
+            } else {
+                delta[j].sin_cos()
+            }
+        })
     }
 
     /// Keeps `sin_cos` of the current steer angles for the evaluations that follow.
@@ -214,15 +219,17 @@ impl Vehicle {
 
     /// Slips, loads and forces for state `x` (length [`N_STATES`]).
     pub fn evaluate(&self, x: &[f64]) -> body::Evaluation {
-        let steer = self.steer();
-        body::evaluate(
-            &self.params,
-            &self.geometry,
-            &self.tyres,
-            &self.inputs,
-            &steer,
-            x,
-        )
+        self.evaluate_at(x, &self.inputs)
+    }
+
+    /// Slips, loads and forces for state `x` and inputs `inputs`, over any scalar.
+    pub fn evaluate_at<S: Scalar>(
+        &self,
+        x: &[S],
+        inputs: &VehicleInputs<S>,
+    ) -> body::Evaluation<S> {
+        let steer = self.steer_of(&inputs.delta);
+        body::evaluate(&self.params, &self.geometry, &self.tyres, inputs, &steer, x)
     }
 
     /// Every output of the interface for state `x` (length [`N_STATES`]).
@@ -232,14 +239,27 @@ impl Vehicle {
 
     /// The outputs and the state derivatives for state `x` from one evaluation.
     pub fn outputs_and_derivatives(&mut self, x: &[f64], dx: &mut [f64]) -> VehicleOutputs {
+        let inputs = self.inputs;
+        self.outputs_and_derivatives_at(x, &inputs, dx)
+    }
+
+    /// The outputs and the state derivatives for state `x` and inputs `inputs` from one
+    /// evaluation, over any scalar: with dual numbers whose values are the state and
+    /// [`Vehicle::inputs`], their derivatives along the seed the dual parts carry.
+    pub fn outputs_and_derivatives_at<S: Scalar>(
+        &mut self,
+        x: &[S],
+        inputs: &VehicleInputs<S>,
+        dx: &mut [S],
+    ) -> VehicleOutputs<S> {
         self.keep_steer();
-        let e = self.evaluate(x);
+        let e = self.evaluate_at(x, inputs);
         body::derivatives(&self.params, &self.geometry, &e, x, dx);
         self.outputs_of(&e, x)
     }
 
-    fn outputs_of(&self, e: &body::Evaluation, x: &[f64]) -> VehicleOutputs {
-        let per_wheel = |f: fn(&crate::models::tyre::TyreForces) -> f64| {
+    fn outputs_of<S: Scalar>(&self, e: &body::Evaluation<S>, x: &[S]) -> VehicleOutputs<S> {
+        let per_wheel = |f: fn(&TyreForces<S>) -> S| {
             [f(&e.tyre[0]), f(&e.tyre[1]), f(&e.tyre[2]), f(&e.tyre[3])]
         };
         VehicleOutputs {

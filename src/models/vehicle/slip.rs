@@ -25,40 +25,48 @@
 //! `Rw^2 K_kappa / (Jw v_eps_kappa)`, stays inside the stability region of RK4 at the
 //! 1 ms step of Co-Simulation (see `docs/vehicle.md`).
 
+//!
+//! Derivatives (`docs/vehicle.md`, "Derivatives at the non-smooth points"): the floor
+//! `max(|vx_w|, v_eps)` passes the derivative of `|vx_w|` where `|vx_w| >= v_eps` and zero
+//! below, where the floor is active (the viscous branch); `|vx_w|` there never reaches
+//! zero's kink, which the floor covers.
+
 use super::params::{Geometry, VehicleParams};
+use crate::models::dual::Scalar;
 
 /// Velocities and slips of the four wheels, order fl, fr, rl, rr.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct WheelSlip {
+pub struct WheelSlip<S = f64> {
     /// Contact-point speed along the wheel heading [m/s].
-    pub vx_w: [f64; 4],
+    pub vx_w: [S; 4],
     /// Contact-point speed across the wheel heading [m/s].
-    pub vy_w: [f64; 4],
+    pub vy_w: [S; 4],
     /// Slip angle [rad].
-    pub alpha: [f64; 4],
+    pub alpha: [S; 4],
     /// Longitudinal slip [1].
-    pub kappa: [f64; 4],
+    pub kappa: [S; 4],
 }
 
-/// The slips of all four wheels from the body motion, the steer angles and the spin speeds.
-pub fn wheel_slip(
+/// The slips of all four wheels from the body motion, the steer angles (`sin_cos` of
+/// each) and the spin speeds.
+pub fn wheel_slip<S: Scalar>(
     params: &VehicleParams,
     geometry: &Geometry,
-    (vx, vy, r): (f64, f64, f64),
-    steer: &[(f64, f64); 4],
-    omega: &[f64; 4],
-) -> WheelSlip {
+    (vx, vy, r): (S, S, S),
+    steer: &[(S, S); 4],
+    omega: &[S; 4],
+) -> WheelSlip<S> {
     let mut s = WheelSlip::default();
     for j in 0..4 {
-        let u = vx - geometry.y[j] * r;
-        let v = vy + geometry.x[j] * r;
+        let u = vx - r * geometry.y[j];
+        let v = vy + r * geometry.x[j];
         let (sin_d, cos_d) = steer[j];
         let vx_w = u * cos_d + v * sin_d;
         let vy_w = v * cos_d - u * sin_d;
         s.vx_w[j] = vx_w;
         s.vy_w[j] = vy_w;
         s.alpha[j] = -(vy_w / vx_w.abs().max(params.v_eps_alpha)).atan();
-        s.kappa[j] = (params.rw * omega[j] - vx_w) / vx_w.abs().max(params.v_eps_kappa);
+        s.kappa[j] = (omega[j] * params.rw - vx_w) / vx_w.abs().max(params.v_eps_kappa);
     }
     s
 }

@@ -552,7 +552,11 @@ fn f64_results_are_pinned_bit_for_bit() {
     ];
     assert_eq!(
         got,
-        [0x5d81_f4e3_b373_1f52, 0x6a97_4f3a_900d_35d1, 0x4b92_b163_ac7c_81e1],
+        [
+            0x5d81_f4e3_b373_1f52,
+            0x6a97_4f3a_900d_35d1,
+            0x4b92_b163_ac7c_81e1
+        ],
         "{got:#018x?}"
     );
 }

@@ -13,19 +13,24 @@
 //! friction below `omega_eps`; its slope `|T| / (Jw omega_eps)` is the fastest rate it adds,
 //! kept inside the stability region of RK4 at 1 ms for brake torques up to about
 //! 3000 N m per wheel (see `docs/vehicle.md`). Reverse driving is not modelled.
+//!
+//! Derivatives (`docs/vehicle.md`, "Derivatives at the non-smooth points"): at `T = 0` the
+//! drive branch is taken, so `d/dT` there is 1, the right derivative; `max(Fz, 0)` passes
+//! the load's derivative where the wheel touches the road (`Fz >= 0`).
 
 use super::params::VehicleParams;
+use crate::models::dual::Scalar;
 
 /// Net torque on one wheel [N m] other than the tyre's `-Rw Fx`: drive or brake torque
 /// `torque`, and rolling resistance at load `fz`, at spin speed `omega`.
-pub fn wheel_torque(params: &VehicleParams, torque: f64, omega: f64, fz: f64) -> f64 {
+pub fn wheel_torque<S: Scalar>(params: &VehicleParams, torque: S, omega: S, fz: S) -> S {
     let friction_sign = (omega / params.omega_eps).tanh();
-    let applied = if torque >= 0.0 {
+    let applied = if torque.value() >= 0.0 {
         torque
     } else {
         torque * friction_sign
     };
-    applied - params.f_roll * fz.max(0.0) * params.rw * friction_sign
+    applied - fz.max(0.0) * params.f_roll * params.rw * friction_sign
 }
 
 #[cfg(test)]
