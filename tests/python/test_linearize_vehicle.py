@@ -12,8 +12,12 @@ Tolerances and why:
   ``HoriuchiLaw.rear_steer`` to 1e-12 relative; the gains ``K`` (and ``k_delta``) against
   central differences of the FMU's outputs (steps 1e-5 of the input) to 1e-6 relative, the
   error of the differences being of order step^2 times the curvature of ``k_Omega``.
-* Trims: every balanced derivative below 1e-8 of its state's nominal (the trim's own stop is
-  1e-10); the lateral acceleration of the turn equals the target to 1e-9.
+* Trims, read back through a fresh instance's outputs and derivatives: every derivative but
+  those of x, y, psi below 1e-8 in SI units (the trim's own stop is 1e-10 of the states'
+  nominals); the turn's lateral acceleration equals the target to 1e-9; the torques balance
+  drag, rolling resistance and the tyres' Fx to 1e-9.
+* The delivered A, B against central differences at a 5 m/s2 turn: 1e-5 of each row's
+  largest entry (the differences' own error).
 * Linear range: the 2WS car's yaw/sideslip eigenvalues within 1 % (``|lambda_car -
   lambda_bicycle| / |lambda_bicycle|``) of the bicycle model's at 10, 20, 30 m/s with the
   aligning moments (``trail0 = 0``, carcass ``tyre_lat_stiffness`` 1e12), rolling
@@ -199,8 +203,7 @@ def test_straight_running_holds_the_speed_against_rolling_resistance_and_drag(
     v = 25.0
     lin = linearize_car(car_fmu, OperatingPoint(v))
     out, dx = evaluate_at(car_fmu, car_unzipped, lin, {})
-    nominal = {name: 1.0 for name in dx}
-    assert max(abs(dx[s]) / nominal[s] for s in dx if s not in POSE) < 1e-8, dx
+    assert max(abs(dx[s]) for s in dx if s not in POSE) < 1e-8, dx
     assert out["vx"] == v
     assert max(abs(out["vy"]), abs(out["yaw_rate"]), abs(lin.delta_f), abs(lin.delta_r)) < 1e-12
     p = car_defaults
