@@ -10,6 +10,10 @@ the same :class:`~sbw4ws_sim.results.Result` either way::
     print(result.summary())
 
 The command line is ``sbw4ws-sim --help`` (or ``python -m sbw4ws_sim --help``).
+
+Linearization from the FMUs' directional derivatives: :mod:`sbw4ws_sim.linearize` (any
+Model Exchange FMU), :mod:`sbw4ws_sim.linearize_vehicle` (the car at trimmed operating
+points, with :mod:`sbw4ws_sim.bicycle` and :mod:`sbw4ws_sim.horiuchi`).
 """
 
 from .errors import InputError, SimulationError
