@@ -194,7 +194,7 @@ class Session:
         fmu2 = self.inst.fmu
         self.call("fmi2SetupExperiment", lambda: fmu2.setupExperiment(startTime=0.0))
         for name, value in parameters.items():
-            self.call(f"setting {name}", partial(set_value, self.inst, name, value))
+            self.call(f"setting {name}", partial(set_value, self.inst, name, value), refused=InputError)
         self.call("fmi2EnterInitializationMode", fmu2.enterInitializationMode)
         self.call("fmi2ExitInitializationMode", fmu2.exitInitializationMode)
         self.call("fmi2EnterContinuousTimeMode", fmu2.enterContinuousTimeMode)
@@ -205,14 +205,15 @@ class Session:
     def __exit__(self, *_: object) -> None:
         self.close()
 
-    def call(self, what: str, body: Callable[[], T]) -> T:
-        """Runs ``body``; a refused call becomes a SimulationError with the FMU's last error."""
+    def call(self, what: str, body: Callable[[], T], refused: type[Exception] = SimulationError) -> T:
+        """Runs ``body``; a refused call becomes a ``refused`` (SimulationError, or
+        InputError where the caller's values were refused) with the FMU's last error."""
         try:
             return body()
         except FMICallException as e:
             errors = self.inst.errors()
             last = errors[-1] if errors else "(no log line)"
-            raise SimulationError(f"{self.md.modelName}: {what} failed ({e}): {last}") from None
+            raise refused(f"{self.md.modelName}: {what} failed ({e}): {last}") from None
 
     def start_point(self, inputs: Mapping[str, float] | None = None, states: Mapping[str, float] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """States and inputs at their start values, with ``states`` and ``inputs`` given by
@@ -225,11 +226,12 @@ class Session:
         u = np.array([float((inputs or {}).get(v.name, v.start or 0.0)) for v in self.input_vars])
         return x, u
 
-    def set_point(self, x: np.ndarray, u: np.ndarray) -> None:
+    def set_point(self, x: np.ndarray, u: np.ndarray, refused: type[Exception] = SimulationError) -> None:
+        """Sets the inputs and the states (``refused``: as in :meth:`call`)."""
         if self.input_vars:
             vrs = [v.valueReference for v in self.input_vars]
-            self.call("fmi2SetReal(inputs)", lambda: self.inst.fmu.setReal(vrs, list(u)))
-        self.call("fmi2SetContinuousStates", lambda: self.inst.set_states(list(x)))
+            self.call("fmi2SetReal(inputs)", lambda: self.inst.fmu.setReal(vrs, list(u)), refused)
+        self.call("fmi2SetContinuousStates", lambda: self.inst.set_states(list(x)), refused)
 
     def derivatives(self) -> np.ndarray:
         return self.call("fmi2GetDerivatives", self.inst.derivatives)
@@ -338,6 +340,7 @@ def linearize(
     (the others held), False linearizes where the states are."""
     with Session(Path(fmu), parameters or {}) as s:
         x, u = s.start_point(inputs, states)
+        s.set_point(x, u, refused=InputError)
         if trim:
             chosen = tuple(s.states) if trim is True else tuple(trim)
             x, u, _ = s.trim(TrimSpec(balanced=tuple(s.states), free_states=chosen), x, u)

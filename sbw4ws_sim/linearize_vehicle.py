@@ -51,6 +51,8 @@ DRIVES: dict[str, tuple[float, float, float, float]] = {
     "front": (0.5, 0.5, 0.0, 0.0),
     "rear": (0.0, 0.0, 0.5, 0.5),
 }
+#: the inputs an operating point takes as given (the steer angles and torques are trimmed)
+ROAD_INPUTS: tuple[str, ...] = tuple(f"mu_{w}" for w in WHEELS)
 #: the states whose derivatives stay free in a steady turn
 POSE: tuple[str, ...] = ("x", "y", "psi")
 #: the states the yaw/sideslip modes are picked by
@@ -230,6 +232,9 @@ def linearize_car(
         for name in inputs or {}:
             if name not in session.inputs:
                 raise InputError(f"{md.modelName} has no continuous input {name!r}")
+            if name not in ROAD_INPUTS:
+                raise InputError(f"{name} is solved by the trim; the inputs to give are the road's, {', '.join(ROAD_INPUTS)}")
+        session.set_point(*session.start_point(inputs), refused=InputError)
         try:
             x, u, unknowns = _trim(session, point, car, bicycle, law, inputs or {})
         except (InputError, SimulationError) as e:

@@ -382,6 +382,10 @@ def test_cli_refuses_a_mistake_in_one_line(dist_dir: Path) -> None:
         (["vehicle", "--speed", "20", "--ay", "12"], "beyond mu g"),
         (["vehicle", "--speed", "20", "--steering", "rear"], "unknown steering"),
         (["SteerByWire", "--speed", "20"], "options of the car"),
+        (["vehicle", "--speed", "20", "--set", "m=-5"], "m = -5 refused: below its minimum"),
+        (["vehicle", "--speed", "20", "--input", "mu_fl=3"], "mu_fl = 3 refused: above its maximum"),
+        (["vehicle", "--speed", "20", "--input", "T_fl=1"], "T_fl is solved by the trim"),
+        (["SteerByWire", "--input", "T_hum=nan"], "T_hum = NaN refused"),
     ):
         bad = subprocess.run([*run, *args], capture_output=True, text=True, check=False)
         assert bad.returncode == 2, bad.stderr
