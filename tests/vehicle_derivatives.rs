@@ -214,7 +214,7 @@ fn driving_point(
 /// central differences straddle the floor's corner.
 fn near_a_floor(car: &Vehicle, k: &[f64; N_KNOWNS], margin: f64) -> bool {
     let x: [f64; N_STATES] = std::array::from_fn(|i| k[i]);
-    let mut probe = car.clone();
+    let mut probe = *car;
     probe.inputs.delta = std::array::from_fn(|j| k[N_STATES + j]);
     let e = probe.evaluate(&x);
     let p = car.params();
@@ -227,7 +227,7 @@ fn near_a_floor(car: &Vehicle, k: &[f64; N_KNOWNS], margin: f64) -> bool {
 fn dual_numbers_equal_central_differences_while_driving() {
     for (name, params, tyres) in tyre_sets() {
         let mut car = car(params, tyres);
-        let mut rng = Rng(0x4_0e5_d1ff_0013);
+        let mut rng = Rng(0x40e5_d1ff_0013);
         let mut worst: f64 = 0.0;
         // Linear range, through the force peak, and beyond it.
         for (slip, spin) in [(0.02, 0.02), (0.12, 0.12), (0.3, 0.4)] {
