@@ -3,6 +3,14 @@ use crate::solver::{Ode, Rk4};
 
 const J1: f64 = 0.04;
 
+/// A centring spring on the hand wheel [N m/rad] for the plants that compute no kingpin
+/// torque (the single track, the bare hand wheel): it lumps the steering feel into one
+/// spring. 6 N m/rad was the lumped tyre-and-linkage `K2` of earlier SteerByWire defaults;
+/// it is kept because it is five times the SBW's steady `g K2 = 1.1 N m/rad` (the linkage
+/// alone), so the arm's shortfall against a spring is large enough to measure. The full
+/// vehicle (`Full`) feels the SBW's own steady feel instead.
+const CENTRING: f64 = 6.0;
+
 /// A plant the driver can drive in a test: hand wheel plus some vehicle.
 trait Plant: Ode {
     fn state(&self) -> &[f64];
@@ -59,7 +67,7 @@ impl Plant for Kinematic {
 }
 
 /// Linear single-track model at constant speed (Table 4.2, axle stiffness 2 C_alpha) with a
-/// hand wheel and a centring feel `k_feel`: states X, Y, psi, vy, r, theta1, omega1.
+/// hand wheel and a centring spring `k_feel` (default [`CENTRING`]): states X, Y, psi, vy, r, theta1, omega1.
 struct SingleTrack {
     v: f64,
     n: f64,
@@ -82,7 +90,7 @@ impl SingleTrack {
         Self {
             v,
             n: 20.0,
-            k_feel: 6.0,
+            k_feel: CENTRING,
             stiffness_scale: 1.0,
             t_hum: 0.0,
             x: [0.0; 7],
@@ -198,13 +206,16 @@ fn dlc_params(v: f64) -> DriverParams {
     }
 }
 
-/// The full Vehicle4WS (front steer only) with a hand wheel that feels the SBW's steady
-/// feedback `K2 theta1 - T_kingpin / Q` (what the LQG reflects) and an ideal road-wheel
-/// follower `delta_f = theta1 / n`: states the vehicle's 16, then theta1, omega1.
+/// The full Vehicle4WS (front steer only) with an ideal road-wheel follower
+/// `delta_f = theta1 / n` (so `theta2 = theta1`) and a hand wheel that feels what the
+/// LqgController reflects in a steady state (docs/lqg.md §2), `g K2 theta1 - T_kingpin / Q`
+/// with `g = n / (eta Q)`, all from the SteerByWire defaults: states the vehicle's 16, then
+/// theta1, omega1.
 struct Full {
     car: crate::models::vehicle::Vehicle,
     n: f64,
-    k2: f64,
+    /// `g K2` [N m/rad], the feedback motor's reflection of the linkage's centring.
+    feel_stiffness: f64,
     q: f64,
     t_hum: f64,
     x: Vec<f64>,
@@ -222,11 +233,12 @@ impl Full {
         };
         let mut x = initial_state(&params).to_vec();
         x.extend([0.0, 0.0]);
+        let lqg = crate::models::lqg::LqgParams::default();
         Self {
             car: Vehicle::new(params),
-            n: 20.0,
-            k2: 6.0,
-            q: 10.0,
+            n: lqg.plant.n,
+            feel_stiffness: lqg.feel_gain() * lqg.plant.k2,
+            q: lqg.plant.q,
             t_hum: 0.0,
             x,
             four_ws: None,
@@ -246,7 +258,7 @@ impl Ode for Full {
         self.car.derivatives(t, &x[..nv], &mut dx[..nv]);
         let t_kingpin = self.car.evaluate(&x[..nv]).kingpin_torque;
         dx[nv] = x[nv + 1];
-        dx[nv + 1] = (self.t_hum - self.k2 * x[nv] + t_kingpin / self.q) / J1;
+        dx[nv + 1] = (self.t_hum - self.feel_stiffness * x[nv] + t_kingpin / self.q) / J1;
     }
 }
 
@@ -651,7 +663,7 @@ fn lane_change_at_60_kmh_with_the_full_vehicle_and_the_steering_feel() {
         (car.x[0] - v).abs() < 0.01 * v,
         "speed held through the course"
     );
-    // The feel is real: the arm pushes tens of N m, more than its stiffness could hold at
+    // The feel is real: the arm pushes about 16 N m, more than its stiffness could hold at
     // its target without the reaction feed-forward ...
     assert!(s.max_abs_t_hum > 15.0);
     // ... and a pure impedance (the arm only, reaction_ff = 0) is pushed off the path.
@@ -1036,19 +1048,22 @@ fn the_hand_wheel_follows_within_a_tenth_of_a_second() {
     assert!(rise < 0.1 && within < 0.12, "{rise} {within}");
     assert!(peak < 1.03 * target);
 
-    // Against a centring feel of 6 N m/rad (the SBW's K2): the pure impedance settles
-    // K_arm/(K_arm + K2) short of the target, the reaction feed-forward reaches it.
+    // Against the centring spring (6 N m/rad): the pure impedance settles
+    // K_arm/(K_arm + CENTRING) short of the target, the reaction feed-forward reaches it.
     let soft = hand_wheel(
         DriverParams {
             reaction_ff: 0.0,
             ..step
         },
-        6.0,
+        CENTRING,
         2.0,
     );
     let end = soft.last().unwrap().1;
-    assert!((end - target * 40.0 / 46.0).abs() < 1e-4, "{end}");
-    let held = hand_wheel(step, 6.0, 2.0);
+    assert!(
+        (end - target * 40.0 / (40.0 + CENTRING)).abs() < 1e-4,
+        "{end}"
+    );
+    let held = hand_wheel(step, CENTRING, 2.0);
     let end = held.last().unwrap().1;
     assert!((end - target).abs() < 1e-4 * target, "{end}");
     let within = held
@@ -1067,7 +1082,7 @@ fn the_hand_wheel_follows_within_a_tenth_of_a_second() {
             ki_arm: 400.0,
             ..step
         },
-        6.0,
+        CENTRING,
         3.0,
     );
     assert!((robot.last().unwrap().1 - target).abs() < 1e-3 * target);
@@ -1085,7 +1100,7 @@ fn the_hand_wheel_tracks_the_sine_with_dwell() {
     let period = 1.0 / 0.7;
     // (worst |error|, first peak, mean angle over the second half of the dwell, end angle)
     let measure = |p: DriverParams| {
-        let trace = hand_wheel(p, 6.0, 4.0);
+        let trace = hand_wheel(p, CENTRING, 4.0);
         let worst = trace.iter().map(|e| (e.1 - e.2).abs()).fold(0.0, f64::max);
         let peak = trace.iter().map(|e| e.1).fold(0.0, f64::max);
         let dwell = 0.5 + 0.75 * period;
