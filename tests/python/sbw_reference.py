@@ -1,6 +1,6 @@
 """An independent Python statement of the SteerByWire equations, for checking the FMU.
 
-Written from the equations in the brief / docs/fmu/SteerByWire.html, not from the Rust:
+Written from the equations in docs/fmu/SteerByWire.html, not from the Rust:
 
 Mechanical::
 

@@ -771,11 +771,9 @@ def test_a_design_with_a_pole_on_the_unit_circle_is_refused(lqg: Importer, args:
     closed loop: |z| = 1 to 4e-16). ``LqgDesign::new`` promises ``rho < 1`` and refuses
     ``rho >= 1``, so whether such a design is accepted is decided by the last bit of the
     eigenvalue: the three variants here are structurally the same. The test asks that a
-    design is refused, or accepted only with ``rho <= 1 - 1e-9``.
-
-    FAILS on the current FMU for ``K2=0`` (rho = 1 - 7.3e-15) and ``K2=0 B2=0``
-    (rho = 1 - 5.8e-15): fmi2ExitInitializationMode accepts them; ``K2=0 B2=0 Ke2=1e-3``
-    (rho = 1 + 1.6e-14) is refused."""
+    design is refused, or accepted only with ``rho <= 1 - 1e-9``. The design refuses
+    ``rho >= 1 - 1e-9`` (``riccati::STABILITY_MARGIN``), so all three are refused (before that
+    margin, ``K2=0`` at rho = 1 - 7.3e-15 and ``K2=0 B2=0`` at 1 - 5.8e-15 were accepted)."""
     done = run_design(*args)
     inst = lqg.instantiate("CoSimulation", "marginal")
     for arg in args:
