@@ -7,18 +7,19 @@ Tolerances (all relative to the peak magnitude of each signal over the run):
   that tolerance is typically 10-100 times the tolerance; measured ~1e-8. Bound: 1e-6.
 * Co-Simulation, the FMU's own RK4 at h = 1 ms (``solver_step`` default, one sub-step per
   1 ms communication step). RK4's global error is O(h^4) relative to each mode's time scale:
-  for the slow mechanical modes (|lambda| ~ 12/s and 76/s, |h lambda| <= 0.08) it is below
-  1e-6, but the column's fast mode lambda ~ -1195/s has h lambda ~ -1.2, where RK4's
+  for the slow mechanical modes (|lambda| ~ 3.5/s and 73/s, |h lambda| <= 0.08) it is below
+  1e-6, but the column's fast mode lambda ~ -1198/s has h lambda ~ -1.2, where RK4's
   one-step amplification R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24 differs from e^z by ~0.016,
   i.e. ~1.6 % of that mode's amplitude while it lasts (a few ms). The fast mode carries much
   of the speeds' first peak and a 1/|lambda| smaller share of the angles. Measured: speeds
   ~2e-4 of peak, angles ~1e-6. Bounds: speeds 1e-3, angles 1e-5.
-* Steady states: after 8 s the slowest mechanical mode (Re lambda ~ -2.8/s) has decayed by
-  e^-22; the equilibria are then exact to ~1e-9. Bound: 1e-6 relative.
+* Steady states: after 8 s the slowest mechanical mode (Re lambda ~ -2.98/s) has decayed by
+  e^-23; the equilibria are then exact to ~1e-9. Bound: 1e-6 relative.
 * SteerByWire trajectories: see test_sbw_step_matches_analytic (armature mode at h lambda
   ~ -0.38: currents and speeds 5e-4, angles 1e-5).
-* SteerByWire currents: after 2 s the slowest mode (-13/s with the hand wheel held by
-  K1 = 50, B1 = 1) has decayed by e^-26. Bound: 1e-4 relative (the brief's figure).
+* SteerByWire currents: after 10 s the slowest mode (-1.78/s, the road side on the
+  linkage's soft K2, with the hand wheel held by K1 = 50, B1 = 1) has decayed by e^-17.8.
+  Bound: 1e-4 relative.
 """
 
 from __future__ import annotations
