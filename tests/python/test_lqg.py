@@ -722,7 +722,7 @@ def test_design_that_cannot_exist_is_refused_and_the_instance_recovers(lqg: Impo
 
 
 # ---------------------------------------------------------------------------------------
-# Findings: these tests fail on the current FMU (see docs/results-controllers.md)
+# Findings: these tests once failed and changed the controller (docs/results-controllers.md §7)
 
 
 def dare_residual(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray, X: np.ndarray) -> float:
