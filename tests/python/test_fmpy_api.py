@@ -251,7 +251,7 @@ def test_parameter_out_of_range_refused(importer: Importer, name: str, value: fl
 
 
 def test_j1_zero_refused_with_log_line(importer: Importer) -> None:
-    """The brief's case, spelled out: J1 = 0 -> FMICallException, a log line naming J1."""
+    """A zero inertia, spelled out: J1 = 0 -> FMICallException, a log line naming J1."""
     inst = importer.instantiate()
     inst.fmu.setupExperiment(startTime=0.0)
     inst.fmu.enterInitializationMode()

@@ -10,8 +10,8 @@ every macro step from the car's current ``vx``.
 Tolerances and why:
 
 * Gains: the FMU's ``k_delta``, ``k_Omega`` equal the formula of docs/four_ws.md on the
-  XML's parameters to 1e-12 relative (the same arithmetic), and the hand values of the
-  brief (four decimals) to 5e-5.
+  XML's parameters to 1e-12 relative (the same arithmetic), and the values worked out by
+  hand to four decimals (``HAND_K_OMEGA``) to 5e-5.
 * Linear range (20 m/s, 0.01 and 0.02 rad front step on mu 0.85, mean over 4-5 s):
   Horiuchi's steady sideslip below 10 % of FrontOnly's (measured ~1 %, the law makes it
   zero only for the linear single-track model); yaw-rate peak at most 1.01 x its steady
