@@ -138,8 +138,11 @@ def test_trajectories_are_kept_every_50_ms(tmp_path: Path) -> None:
 
 def test_a_case_past_its_timeout_fails_and_the_rest_complete(tmp_path: Path) -> None:
     probe = sweep.run([Case(maneuver="StepSteer", duration=0.5)], serial=True).rows[0]
-    timeout = 5 * float(probe["run_time_s"]) + 0.1  # type: ignore[arg-type]
-    too_long = round(0.5 / float(probe["run_time_s"]) * timeout * 4, 2)  # type: ignore[arg-type]
+    # Margins for a shared machine whose speed changes between the probe and the runs: the
+    # short case gets ten times its probed time, the long one would need forty timeouts
+    # (it is stopped at the first, so the test takes no longer for it).
+    timeout = 10 * float(probe["run_time_s"]) + 0.5  # type: ignore[arg-type]
+    too_long = round(0.5 / float(probe["run_time_s"]) * timeout * 40, 2)  # type: ignore[arg-type]
     cases = [Case(maneuver="StepSteer", duration=too_long), Case(maneuver="StepSteer", duration=0.5)]
     long, short = sweep.run(cases, tmp_path, serial=True, timeout=timeout).rows
     assert short["status"] == "ok"
