@@ -16,16 +16,22 @@ closes the loop: ``A + B[:, 1] [0, k_Omega]``.
 What the bicycle model leaves out of the car in straight running even in its linear range
 (no aligning moment, rolling resistance or drag) is the two-track car's coupling of yaw and
 wheel spin (:func:`with_wheel_spin`): a yaw rate makes the left and right contact points
-roll at ``V -+ (t/2) r``, so with the wheel speeds held the longitudinal slips differ,
-``kappa_j = (Rw omega_j - V + y_j r) / V``, and the forces ``C_s kappa_j`` give a yaw moment
-``-sum y_j Fx_j`` (a yaw damping of ``C_s sum y_j^2 / V``) until the wheels have spun up or
-down, ``Jw domega_j/dt = -Rw Fx_j``, within their time constant ``Jw V / (Rw^2 C_s)``.
+roll at ``V - y_j r`` (``y_j = +-track/2``, left positive), so the longitudinal slips differ,
+``kappa_j = (Rw omega_j - V + y_j r) / V``, the forces ``C_s kappa_j`` give a yaw moment
+``-sum y_j Fx_j``, and ``Jw domega_j/dt = -Rw Fx_j`` spins the wheels up or down within
+their time constant ``tau = Jw V / (Rw^2 C_s)`` (5 ms at 20 m/s). The yaw modes (5-25 1/s)
+are far slower than that: the wheels follow the yaw rate, ``Rw omega_j ~ V - y_j r``, and
+the force that turns them, ``Fx_j = Jw y_j / Rw^2 dr/dt``, is a yaw moment against the yaw
+acceleration: the wheels add the yaw inertia ``sum Jw y_j^2 / Rw^2``
+(:func:`with_spin_inertia`; 30 kg m2, 1.05 % of ``Iz``, with the car's defaults) and slow
+the yaw modes. Exactly, the moment is ``-sum Jw y_j^2 / Rw^2 s r / (1 + s tau)``, so the
+added inertia leaves an error of the order of ``|lambda| tau`` of its 1 %.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -101,6 +107,18 @@ def with_wheel_spin(bicycle: Bicycle, v: float, a: np.ndarray, car: Mapping[str,
         out[2 + j, 2 + j] = -rw * d_omega / jw
         out[2 + j, 1] = -rw * d_r / jw
     return out
+
+
+def spin_inertia(car: Mapping[str, float]) -> float:
+    """The yaw inertia the four spinning wheels add, ``sum Jw y_j^2 / Rw^2`` with
+    ``y_j = +-track / 2`` [kg m2] (``Jw``, ``Rw``, ``track_f``, ``track_r`` of the car)."""
+    return 2.0 * car["Jw"] * (0.25 * car["track_f"] ** 2 + 0.25 * car["track_r"] ** 2) / car["Rw"] ** 2
+
+
+def with_spin_inertia(bicycle: Bicycle, car: Mapping[str, float]) -> Bicycle:
+    """``bicycle`` with the yaw inertia of the wheels' spin, :func:`spin_inertia`, added to
+    ``Iz``: the car's linear-range yaw modes where they are slow against the wheels' spin."""
+    return replace(bicycle, iz=bicycle.iz + spin_inertia(car))
 
 
 def eigenvalues(a: np.ndarray) -> np.ndarray:

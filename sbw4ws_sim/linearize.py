@@ -251,7 +251,8 @@ class Session:
     def trim(self, spec: TrimSpec, x: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, dict[str, float]]:
         """Newton's method (least squares where singular, with step halving) on the
         derivatives of ``spec.balanced`` = 0 over its free states and input unknowns, from
-        ``(x, u)``; returns the states, the inputs and the unknowns' values. An InputError
+        ``(x, u)`` (a step to a point the FMU refuses is halved too); returns the states,
+        the inputs and the unknowns' values. An InputError
         when no steady state is reached."""
         index = {name: i for i, name in enumerate(self.states)}
         for name in (*spec.balanced, *spec.free_states):
@@ -287,8 +288,8 @@ class Session:
             for _ in range(TRIM_HALVINGS):
                 x_new, u_new = x.copy(), u + directions @ step[len(free) :]
                 x_new[free] += step[: len(free)]
-                f_new = residual(x_new, u_new)
-                if np.all(np.isfinite(f_new)) and np.linalg.norm(f_new) < np.linalg.norm(f):
+                f_new = self._residual_or_none(residual, x_new, u_new)
+                if f_new is not None and np.all(np.isfinite(f_new)) and np.linalg.norm(f_new) < np.linalg.norm(f):
                     break
                 step = 0.5 * step
             else:
@@ -298,6 +299,16 @@ class Session:
         raise InputError(
             f"{self.md.modelName}: no steady state for these inputs (|dx/dt| = {size:.3g} after {TRIM_ITERATIONS} Newton steps)"
         )
+
+    @staticmethod
+    def _residual_or_none(residual: Callable[[np.ndarray, np.ndarray], np.ndarray], x: np.ndarray, u: np.ndarray) -> np.ndarray | None:
+        """``residual(x, u)``, or None where the FMU refuses the point (a state or input
+        beyond its bounds): a Newton step that lands there is halved like one that does not
+        lower ``|dx/dt|``."""
+        try:
+            return residual(x, u)
+        except SimulationError:
+            return None
 
     def linearize(self, x: np.ndarray, u: np.ndarray) -> Linearization:
         """A, B, C, D at states ``x`` and inputs ``u``."""

@@ -22,7 +22,12 @@ Tolerances and why:
   lambda_bicycle| / |lambda_bicycle|``) of the bicycle model's at 10, 20, 30 m/s with the
   aligning moments (``trail0 = 0``, carcass ``tyre_lat_stiffness`` 1e12), rolling
   resistance and drag switched off; docs/results.md §10 says what remains (the coupling of
-  yaw and wheel spin through the left/right difference of the longitudinal slips).
+  yaw and wheel spin through the left/right difference of the longitudinal slips). The
+  bicycle model with the wheels' spin inertia added to Iz (``with_spin_inertia``) within
+  0.1 %, or 1.5 times its first-order error ``(J_spin / Iz) |lambda| tau`` where that is
+  larger (Horiuchi's yaw eigenvalue at 20 and 30 m/s). Horiuchi's closed loop within 1.5 %
+  of the bicycle's (measured up to 1.28 %), its yaw-rate gain equal to the
+  FourWsController FMU's central difference to 1e-6.
 """
 
 from __future__ import annotations
@@ -40,7 +45,8 @@ import pytest
 from fmi_importer import Importer, Instance
 from fmpy import read_model_description
 
-from sbw4ws_sim.bicycle import Bicycle, eigenvalues, with_wheel_spin
+from sbw4ws_sim import linearize
+from sbw4ws_sim.bicycle import Bicycle, eigenvalues, spin_inertia, with_spin_inertia, with_wheel_spin
 from sbw4ws_sim.errors import InputError
 from sbw4ws_sim.horiuchi import HoriuchiLaw
 from sbw4ws_sim.linearize_vehicle import POSE, YAW_SIDESLIP, CarLinearization, OperatingPoint, horiuchi_of_car, linearize_car
@@ -319,29 +325,91 @@ def test_yaw_sideslip_modes_are_the_ones_of_vy_and_the_yaw_rate(car_fmu: Path) -
     assert all(set(m.participation) == set(lin.plant.states) - set(POSE) for m in lin.modes)
     assert all(sum(m.participation.values()) == pytest.approx(1.0, rel=1e-12) for m in lin.modes)
     # every eigenvalue of the full A is one of these modes' or an integrator's zero
-    full = np.linalg.eigvals(lin.plant.A)
+    full = list(np.linalg.eigvals(lin.plant.A))
     kept = [m.eigenvalue for m in lin.modes] + [m.eigenvalue.conjugate() for m in lin.modes if m.eigenvalue.imag > 0]
     assert np.sum(np.abs(full) < 1e-9) == len(POSE)
     assert len(kept) == len(full) - len(POSE)
+    tolerance = 1e-9 * max(abs(z) for z in full)
+    for z in sorted(kept, key=lambda z: (z.real, z.imag)):
+        nearest = min(range(len(full)), key=lambda k: abs(full[k] - z))
+        assert abs(full.pop(nearest) - z) < tolerance, z
+    assert np.all(np.abs(full) < 1e-9), "what is left is the integrators' zeros"
 
 
 @pytest.mark.parametrize("v", [10.0, 20.0, 30.0])
-def test_horiuchi_closed_loop_in_the_linear_range(car_fmu: Path, car_defaults: dict[str, float], v: float) -> None:
+def test_horiuchi_closed_loop_in_the_linear_range(
+    car_fmu: Path, car_defaults: dict[str, float], controller: Importer, v: float
+) -> None:
     """Horiuchi's law as ``A + B_r K``: two real eigenvalues (no overshoot), as in the
-    bicycle model with the law, and within 1 % of the bicycle model extended by wheel spin
-    with the same feedback."""
+    bicycle model with the law, within 1.5 % of it (measured: the sideslip eigenvalue to
+    1e-14, the yaw eigenvalue 1.09 %, 1.16 %, 1.28 % slower, :func:`test_spin_inertia`),
+    and equal to the bicycle model extended by wheel spin with the same feedback to 1e-6.
+    The gain on the yaw rate is the FourWsController FMU's own response at its defaults."""
     lin = linearize_car(car_fmu, OperatingPoint(v, steering="Horiuchi"), parameters=LINEAR_CAR)
     assert lin.law is not None and lin.feedback is not None
-    assert lin.feedback[lin.plant.states.index("yaw_rate")] == lin.law.k_omega_used(v)[0]
+    inst = open_horiuchi(controller, {})
+    step = 1e-5
+    fmu_gain = (rear_angle(inst, 0.0, v, step) - rear_angle(inst, 0.0, v, -step)) / (2 * step)
+    controller.free(inst)
+    gains = dict(zip(lin.plant.states, lin.feedback.tolist(), strict=True))
+    assert gains.pop("yaw_rate") == pytest.approx(fmu_gain, rel=1e-6)
+    assert all(k == 0.0 for k in gains.values()), "straight running: no gain on vx or any other state"
     car = [m.eigenvalue for m in lin.yaw_sideslip for _ in range(2 if m.eigenvalue.imag else 1)]
     bike = sorted(lin.bicycle_eigenvalues(), key=lambda z: z.real)
     print(f"V = {v:g} m/s: car {car}, bicycle {bike}")
     assert all(z.imag == 0.0 for z in car) and len(car) == 2
-    assert np.allclose(sorted(z.real for z in car), sorted(z.real for z in bike), rtol=0.05)
+    assert np.allclose(sorted(z.real for z in car), sorted(z.real for z in bike), rtol=0.015, atol=0.0)
     closed = lin.bicycle.closed_loop(v, lin.law.k_omega_used(v)[0])
     extended = np.linalg.eigvals(with_wheel_spin(lin.bicycle, v, closed, {**car_defaults, **LINEAR_CAR}))
     for z in car:
         assert np.min(np.abs(extended - z)) < 1e-6 * abs(z)
+
+
+@pytest.mark.parametrize("steering", ["2WS", "Horiuchi"])
+@pytest.mark.parametrize("v", [10.0, 20.0, 30.0])
+def test_spin_inertia(car_fmu: Path, car_defaults: dict[str, float], steering: str, v: float) -> None:
+    """In its linear range the car is the bicycle model with the wheels' spin inertia
+    ``sum Jw y_j^2 / Rw^2`` (30 kg m2, +1.05 % of Iz) added to Iz: within 0.1 %, or where the
+    yaw eigenvalue is not slow against the wheels' spin time constant ``tau = Jw V /
+    (Rw^2 C_s)``, within 1.5 times the first-order error ``(J_spin / Iz) |lambda| tau`` of
+    that approximation (Horiuchi's yaw eigenvalue at 20 and 30 m/s: measured 0.11 % and
+    0.24 %, bound 0.15 % and 0.29 %). The plain bicycle misses it by 0.55-1.3 %."""
+    p = {**car_defaults, **LINEAR_CAR}
+    j_spin = spin_inertia(p)
+    assert j_spin == pytest.approx(4 * p["Jw"] * (p["track_f"] / 2) ** 2 / p["Rw"] ** 2, rel=1e-12)
+    lin = linearize_car(car_fmu, OperatingPoint(v, steering=steering), parameters=LINEAR_CAR)
+    k_omega = lin.law.k_omega_used(v)[0] if lin.law else 0.0
+    heavier = with_spin_inertia(lin.bicycle, p)
+    assert heavier.iz == lin.bicycle.iz + j_spin and heavier.m == lin.bicycle.m
+    model = np.linalg.eigvals(heavier.closed_loop(v, k_omega))
+    tau = p["Jw"] * v / (p["Rw"] ** 2 * p["C_s"])
+    for mode in lin.yaw_sideslip:
+        z = mode.eigenvalue
+        error = float(np.min(np.abs(model - z))) / abs(z)
+        allowed = max(1e-3, 1.5 * j_spin / lin.bicycle.iz * abs(z) * tau)
+        print(f"V = {v:g} m/s {steering}: car {z:.5f}, bicycle + J_spin {100 * error:.4f} % (allowed {100 * allowed:.3f} %)")
+        assert error < allowed
+
+
+def test_a_newton_step_to_a_refused_input_is_halved(car_fmu: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Past the tyres' limit (20 m/s: 7.559 m/s2) the Newton steps ask for front steer angles
+    the FMU refuses (beyond +-1 rad); the trim halves them like any step that does not
+    lower ``|dx/dt|`` and ends with its own error, not the FMU's refusal."""
+    refused = []
+    residual_or_none = linearize.Session._residual_or_none
+
+    def counting(*args: object) -> np.ndarray | None:
+        found = residual_or_none(*args)  # type: ignore[arg-type]
+        refused.append(found is None)
+        return found
+
+    monkeypatch.setattr(linearize.Session, "_residual_or_none", staticmethod(counting))
+    with pytest.raises(InputError) as error:
+        linearize_car(car_fmu, OperatingPoint(20.0, 7.56))
+    message = str(error.value)
+    assert any(refused), "some step was refused"
+    assert "the car holds ay = 7.53 m/s2" in message and "no steady state for these inputs" in message
+    assert "fmi2SetReal" not in message and "refused" not in message and "\n" not in message
 
 
 def test_cli_prints_the_operating_point_and_the_modes(dist_dir: Path) -> None:
