@@ -49,7 +49,7 @@ from sbw4ws_sim import linearize
 from sbw4ws_sim.bicycle import Bicycle, eigenvalues, spin_inertia, with_spin_inertia, with_wheel_spin
 from sbw4ws_sim.errors import InputError
 from sbw4ws_sim.horiuchi import HoriuchiLaw
-from sbw4ws_sim.linearize_vehicle import POSE, YAW_SIDESLIP, CarLinearization, OperatingPoint, horiuchi_of_car, linearize_car
+from sbw4ws_sim.linearize_vehicle import POSE, WHEELS, YAW_SIDESLIP, CarLinearization, OperatingPoint, horiuchi_of_car, linearize_car
 from sbw4ws_sim.runner import car_ties
 from sbw4ws_sim.vehicle import CarGeometry, bicycle_yaw_gain, start_values
 
@@ -389,6 +389,29 @@ def test_spin_inertia(car_fmu: Path, car_defaults: dict[str, float], steering: s
         allowed = max(1e-3, 1.5 * j_spin / lin.bicycle.iz * abs(z) * tau)
         print(f"V = {v:g} m/s {steering}: car {z:.5f}, bicycle + J_spin {100 * error:.4f} % (allowed {100 * allowed:.3f} %)")
         assert error < allowed
+
+
+def test_steady_turns_past_the_peak_and_the_branch_the_trim_returns(car_fmu: Path) -> None:
+    """At 20 m/s the steady turns, solved for the yaw rate at a held front steer, peak at
+    7.559 m/s2 near 7.7 deg: above the 7.53 m/s2 the continuation reports for 7.56 (its
+    last step), below 7.56. Past the peak a second branch turns at 7.50 m/s2 with 9.8 deg;
+    at 7.5 m/s2 the trim returns the lower branch (6.16 deg)."""
+    v = 20.0
+    lower = linearize_car(car_fmu, OperatingPoint(v, 7.5))
+    assert np.degrees(lower.delta_f) == pytest.approx(6.1637, abs=1e-3)
+    with linearize.Session(car_fmu, {}) as session:
+        balanced = tuple(s for s in session.states if s not in POSE)
+        spec = linearize.TrimSpec(balanced, tuple(s for s in balanced if s != "vx"), {"torque": {f"T_{w}": 0.25 for w in WHEELS}})
+        x, u = lower.plant.x0.copy(), lower.plant.u0.copy()
+        ay = {}
+        for degrees in (7.6, 7.7, 7.8, 9.8):
+            u[[session.inputs.index("delta_fl"), session.inputs.index("delta_fr")]] = np.radians(degrees)
+            x, u, _ = session.trim(spec, x, u)
+            ay[degrees] = v * x[session.states.index("yaw_rate")]
+    print(ay)
+    assert ay[7.6] < ay[7.7] > ay[7.8], "the peak lies between 7.6 and 7.8 deg"
+    assert 7.53 < ay[7.7] < 7.56 and ay[7.7] == pytest.approx(7.5594, abs=1e-4)
+    assert ay[9.8] == pytest.approx(7.501, abs=1e-3)
 
 
 def test_a_newton_step_to_a_refused_input_is_halved(car_fmu: Path, monkeypatch: pytest.MonkeyPatch) -> None:
