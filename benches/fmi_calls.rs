@@ -185,6 +185,20 @@ fn directional_derivatives(c: &mut Criterion) {
         let mut dx = vec![0.0; n];
         // SAFETY: a live ME instance in event mode.
         unsafe { fmi2EnterContinuousTimeMode(instance) };
+        // Off the start point (for the car: sliding, yawing, wheels slipping), so that no
+        // branch of zero slip is taken.
+        let mut x = vec![0.0; n];
+        let mut nominal = vec![0.0; n];
+        // SAFETY: arrays of n elements.
+        unsafe {
+            fmi2GetContinuousStates(instance, x.as_mut_ptr(), n);
+            fmi2GetNominalsOfContinuousStates(instance, nominal.as_mut_ptr(), n);
+        }
+        for (k, (v, nom)) in x.iter_mut().zip(&nominal).enumerate() {
+            *v += if k % 2 == 0 { 0.1 } else { -0.07 } * nom;
+        }
+        // SAFETY: an array of n elements.
+        unsafe { fmi2SetContinuousStates(instance, x.as_ptr(), n) };
         let column = |known: &u32, dx: &mut [f64]| {
             // SAFETY: arrays of the lengths given.
             unsafe {

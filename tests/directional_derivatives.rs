@@ -99,11 +99,13 @@ fn values(m: &mut dyn AnyModel, unknowns: &[u32]) -> Vec<f64> {
 fn jacobian(m: &mut dyn AnyModel, unknowns: &[u32], knowns: &[u32]) -> Vec<Vec<f64>> {
     let mut j = vec![vec![0.0; knowns.len()]; unknowns.len()];
     let mut column = vec![0.0; unknowns.len()];
+    let mut table = vec![0.0; m.description().variables.len()];
     for (k, &known) in knowns.iter().enumerate() {
         m.update(0.0);
-        let mut out = Sensitivities::new(unknowns, &mut column);
+        let mut out = Sensitivities::new(unknowns, &mut column, &mut table);
         m.directional_derivative(0.0, &Seed::new(&[known], &[1.0]), &mut out)
             .unwrap();
+        out.finish();
         for (row, d) in j.iter_mut().zip(&column) {
             row[k] = *d;
         }

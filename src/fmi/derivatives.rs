@@ -36,24 +36,40 @@ impl<'a> Seed<'a> {
 }
 
 /// The result `dv_unknown`, written by value reference.
+///
+/// The model records every derivative it computes into a table of one slot per value
+/// reference (constant time each, however many unknowns the importer asked for);
+/// [`Sensitivities::finish`] copies the asked ones into `dv_unknown`, in the importer's
+/// order, NaN for any the model did not record. The table is the caller's, allocated
+/// once per instance, so a call allocates nothing.
 #[derive(Debug)]
 pub struct Sensitivities<'a> {
     unknowns: &'a [u32],
     values: &'a mut [f64],
+    by_reference: &'a mut [f64],
 }
 
 impl<'a> Sensitivities<'a> {
-    /// Unknowns and the array for their derivatives, of equal length.
-    pub fn new(unknowns: &'a [u32], values: &'a mut [f64]) -> Self {
-        Self { unknowns, values }
+    /// Unknowns and the array for their derivatives, of equal length, and the table
+    /// (`by_reference`, one slot per variable of the model; its content is overwritten).
+    pub fn new(unknowns: &'a [u32], values: &'a mut [f64], by_reference: &'a mut [f64]) -> Self {
+        for &u in unknowns {
+            if let Some(slot) = by_reference.get_mut(u as usize) {
+                *slot = f64::NAN;
+            }
+        }
+        Self {
+            unknowns,
+            values,
+            by_reference,
+        }
     }
 
-    /// Records the derivative of the variable `vr` wherever the importer asked for it.
+    /// Records the derivative of the variable `vr`.
+    #[inline]
     pub fn put(&mut self, vr: u32, derivative: f64) {
-        for (u, out) in self.unknowns.iter().zip(self.values.iter_mut()) {
-            if *u == vr {
-                *out = derivative;
-            }
+        if let Some(slot) = self.by_reference.get_mut(vr as usize) {
+            *slot = derivative;
         }
     }
 
@@ -61,6 +77,17 @@ impl<'a> Sensitivities<'a> {
     pub fn put_all(&mut self, vrs: &[u32], derivatives: impl IntoIterator<Item = f64>) {
         for (&vr, d) in vrs.iter().zip(derivatives) {
             self.put(vr, d);
+        }
+    }
+
+    /// Writes the derivative of every unknown asked for into `dv_unknown`.
+    pub fn finish(self) {
+        for (&u, out) in self.unknowns.iter().zip(self.values.iter_mut()) {
+            *out = self
+                .by_reference
+                .get(u as usize)
+                .copied()
+                .unwrap_or(f64::NAN);
         }
     }
 }
@@ -136,11 +163,19 @@ mod tests {
 
     #[test]
     fn sensitivities_land_where_asked() {
-        let mut out = [0.0; 3];
-        let mut s = Sensitivities::new(&[7, 2, 7], &mut out);
+        let mut out = [0.0; 4];
+        let mut table = [0.0; 10];
+        let mut s = Sensitivities::new(&[7, 2, 7, 3], &mut out, &mut table);
         s.put(7, 4.0);
         s.put(9, 1.0);
         s.put_all(&[2, 8], [5.0, 6.0]);
-        assert_eq!(out, [4.0, 5.0, 4.0]);
+        s.put(42, 1.0);
+        s.finish();
+        assert_eq!(out[..3], [4.0, 5.0, 4.0]);
+        assert!(out[3].is_nan(), "not recorded: NaN");
+        // A later call does not see the earlier call's values.
+        let mut again = [0.0; 1];
+        Sensitivities::new(&[7], &mut again, &mut table).finish();
+        assert!(again[0].is_nan());
     }
 }

@@ -38,6 +38,8 @@ unsafe extern "C" {
     pub fn fmi2SetTime(c: Component, t: f64) -> c_int;
     pub fn fmi2SetContinuousStates(c: Component, x: *const f64, n: usize) -> c_int;
     pub fn fmi2GetDerivatives(c: Component, dx: *mut f64, n: usize) -> c_int;
+    pub fn fmi2GetContinuousStates(c: Component, x: *mut f64, n: usize) -> c_int;
+    pub fn fmi2GetNominalsOfContinuousStates(c: Component, x: *mut f64, n: usize) -> c_int;
     pub fn fmi2GetDirectionalDerivative(
         c: Component,
         unknowns: *const c_uint,

@@ -29,6 +29,9 @@ pub struct Instance<M: Model> {
     /// The model, its clock and solver: the version-neutral part.
     pub(super) sim: Simulation<M>,
     snapshots: SnapshotStore<M>,
+    /// One slot per variable, for the derivatives of `fmi2GetDirectionalDerivative`
+    /// ([`Sensitivities`]): allocated here so that the call allocates nothing.
+    sensitivities: Vec<f64>,
 }
 
 impl<M: Model> Instance<M> {
@@ -51,6 +54,7 @@ impl<M: Model> Instance<M> {
             state: ModelState::Instantiated,
             sim: Simulation::new(),
             snapshots: SnapshotStore::default(),
+            sensitivities: vec![f64::NAN; description.variables.len()],
         })
     }
 
@@ -544,13 +548,13 @@ impl<M: Model> Common for Instance<M> {
                 let out = out.ok_or("dvUnknown is NULL")?;
                 derivatives::check_arguments(M::DESCRIPTION, unknowns, knowns, seed)?;
                 s.sim.refresh();
-                out.fill(f64::NAN);
-                let mut sensitivities = Sensitivities::new(unknowns, out);
+                let mut sensitivities = Sensitivities::new(unknowns, out, &mut s.sensitivities);
                 s.sim.model.directional_derivative(
                     s.sim.clock.time,
                     &Seed::new(knowns, seed),
                     &mut sensitivities,
                 )?;
+                sensitivities.finish();
                 if let Some((&vr, value)) = unknowns
                     .iter()
                     .zip(out.iter())
