@@ -22,6 +22,10 @@ use sbw4ws::fmus::{REGISTRY, Registration};
 /// Agreement of the exact and the finite-difference Jacobian (scaled by the knowns'
 /// nominals), relative to the largest entry of the row.
 const RTOL: f64 = 1e-6;
+/// The rounding error of a central difference of step `1e-6` nominal, relative to the
+/// unknown's value: `4 eps / 1e-6` (it decides where a row is zero but for rounding, as
+/// for a saturated friction share).
+const DIFFERENCE_NOISE: f64 = 4.0 * f64::EPSILON / 1e-6;
 /// Random operating points per FMU.
 const POINTS: usize = 60;
 
@@ -57,11 +61,24 @@ fn nominals(m: &dyn AnyModel, knowns: &[u32]) -> Vec<f64> {
         .collect()
 }
 
-/// A model at a random point: every state `nominal * U(-1, 1) * scale`, every input
-/// uniform in its range cut to `± input_span(name)`.
+/// The Enumeration parameters (SteerByWire's architecture, Vehicle4WS's tyre model): the
+/// choices of structure a point is drawn for.
+fn choices(md: &ModelDescription) -> impl Iterator<Item = &sbw4ws::fmi::variables::VariableInfo> {
+    md.variables
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter && v.kind == Kind::Enumeration)
+}
+
+/// A model at a random point: a random item of every Enumeration parameter, every state
+/// `nominal * U(-1, 1) * scale`, every input uniform in its range cut to
+/// `± input_span(name)`.
 fn random_point(r: &Registration, rng: &mut Rng) -> Box<dyn AnyModel> {
     let md = r.description;
     let mut m = (r.new_model)();
+    for v in choices(md) {
+        let item = &v.items[rng.below(v.items.len() as u64)];
+        m.set_integer(v.value_reference, item.value);
+    }
     let (knowns, _) = roles(md);
     let nominal = nominals(m.as_ref(), &knowns);
     for (&vr, nom) in knowns.iter().zip(&nominal) {
@@ -128,6 +145,9 @@ fn finite_differences(
         let h = 1e-6 * nom;
         let at = |value: f64| {
             let mut probe = (r.new_model)();
+            for v in choices(md) {
+                probe.set_integer(v.value_reference, m.get_integer(v.value_reference));
+            }
             for v in md.variables.iter().filter(|v| v.kind == Kind::Real) {
                 if v.causality == Causality::Input || md.states.contains(&v.value_reference) {
                     probe.set_real(v.value_reference, m.get_real(v.value_reference));
@@ -162,16 +182,19 @@ fn directional_derivatives_equal_central_differences_at_random_points() {
             let nominal = nominals(m.as_ref(), &knowns);
             let exact = jacobian(m.as_mut(), &unknowns, &knowns);
             let fd = finite_differences(r, m.as_ref(), &unknowns, &knowns, &nominal);
+            let at = values(m.as_mut(), &unknowns);
             for (i, (row, fd_row)) in exact.iter().zip(&fd).enumerate() {
                 let scaled = |row: &[f64], k: usize| row[k] * nominal[k];
                 let scale = (0..knowns.len())
                     .map(|k| scaled(row, k).abs())
                     .fold(f64::MIN_POSITIVE, f64::max);
+                let noise = DIFFERENCE_NOISE * at[i].abs();
                 for k in 0..knowns.len() {
-                    let err = (scaled(row, k) - scaled(fd_row, k)).abs() / scale;
-                    worst = worst.max(err);
+                    let diff = (scaled(row, k) - scaled(fd_row, k)).abs();
+                    let err = diff / scale;
+                    worst = worst.max(if diff <= noise { 0.0 } else { err });
                     assert!(
-                        err <= RTOL,
+                        diff <= noise || err <= RTOL,
                         "{} point {point}: d {} / d {} = {} exact, {} by differences",
                         md.identifier,
                         md.variables[unknowns[i] as usize].name,
@@ -189,8 +212,11 @@ fn directional_derivatives_equal_central_differences_at_random_points() {
     }
 }
 
+/// Every (unknown, known) pair of the ModelStructure's `Outputs` and `Derivatives`: an
+/// undeclared one has a derivative of exactly zero at every random point, and a declared
+/// one is non-zero at one of them at least (the declaration is not looser than the model).
 #[test]
-fn undeclared_dependencies_have_exactly_zero_derivative() {
+fn the_model_structure_is_the_sparsity_of_the_derivatives() {
     for r in providers() {
         let md = r.description;
         let (knowns, _) = roles(md);
@@ -198,11 +224,13 @@ fn undeclared_dependencies_have_exactly_zero_derivative() {
         sections.extend(declared_dependencies(md.xml, "Derivatives"));
         let unknowns: Vec<u32> = sections.iter().map(|(i, _)| *i as u32 - 1).collect();
         let mut rng = Rng(0x5eed_0000_0013);
+        let mut seen = vec![vec![false; knowns.len()]; unknowns.len()];
         for _ in 0..POINTS {
             let mut m = random_point(r, &mut rng);
             let exact = jacobian(m.as_mut(), &unknowns, &knowns);
-            for ((index, deps), row) in sections.iter().zip(&exact) {
+            for (((index, deps), row), seen) in sections.iter().zip(&exact).zip(&mut seen) {
                 for (k, &known) in knowns.iter().enumerate() {
+                    seen[k] |= row[k] != 0.0;
                     if !deps.contains(&(known as usize + 1)) {
                         assert_eq!(
                             row[k],
@@ -218,6 +246,24 @@ fn undeclared_dependencies_have_exactly_zero_derivative() {
                 }
             }
         }
+        let mut loose = Vec::new();
+        for ((index, deps), seen) in sections.iter().zip(&seen) {
+            for (k, &known) in knowns.iter().enumerate() {
+                if !seen[k] && deps.contains(&(known as usize + 1)) {
+                    loose.push(format!(
+                        "{} on {}",
+                        md.variables[index - 1].name,
+                        md.variables[known as usize].name
+                    ));
+                }
+            }
+        }
+        assert!(
+            loose.is_empty(),
+            "{}: declared, but zero at every point: {}",
+            md.identifier,
+            loose.join(", ")
+        );
     }
 }
 
@@ -363,94 +409,149 @@ fn a_seed_combines_knowns_linearly() {
     }
 }
 
-/// Unknowns, knowns, seed, and a word the log line must contain.
-type Refusal = (
-    &'static [&'static str],
-    &'static [&'static str],
-    &'static [f64],
-    &'static str,
-);
+/// The names a refusal test of `md` uses: a state derivative, a state, a continuous
+/// input, a Real parameter and an Integer or Enumeration parameter.
+struct Names {
+    derivative: &'static str,
+    state: &'static str,
+    input: &'static str,
+    parameter: &'static str,
+    integer: &'static str,
+}
 
+fn names(md: &ModelDescription) -> Names {
+    let first = |pick: &dyn Fn(&sbw4ws::fmi::variables::VariableInfo) -> bool| {
+        md.variables
+            .iter()
+            .find(|v| pick(v))
+            .expect("a variable")
+            .name
+    };
+    let parameter = |kind: Kind| {
+        move |v: &sbw4ws::fmi::variables::VariableInfo| {
+            v.causality == Causality::Parameter && v.kind == kind
+        }
+    };
+    Names {
+        derivative: md.variables[md.derivatives[0] as usize].name,
+        state: md.variables[md.states[0] as usize].name,
+        input: first(&|v| is_known(md, v.value_reference) && v.causality == Causality::Input),
+        parameter: first(&parameter(Kind::Real)),
+        integer: first(&|v| {
+            v.causality == Causality::Parameter
+                && matches!(v.kind, Kind::Integer | Kind::Enumeration)
+        }),
+    }
+}
+
+/// For every FMU that provides them: parameters, inputs as unknowns, non-finite seeds,
+/// NULL arrays, value references past the last, and calls before initialization are
+/// refused with a log line naming the offender, and the instance goes on unchanged.
 #[test]
 fn bad_arguments_are_refused_with_a_log_line_and_change_nothing() {
-    let fmu = fmu("SteerByWire");
-    let i = Instance::initialized(fmu, MODEL_EXCHANGE);
-    assert_eq!(i.set_real("T_hum", 2.0), OK);
-    let before = directional(&i, &["der(omega1)"], &["T_hum"], &[1.0]);
-    let refusals: [Refusal; 5] = [
-        (&["der(omega1)"], &["J1"], &[1.0], "J1"),
-        (&["T_hum"], &["theta1"], &[1.0], "T_hum"),
-        (&["der(omega1)"], &["T_hum"], &[f64::NAN], "not finite"),
-        (&["J1"], &["theta1"], &[1.0], "J1"),
-        (&["der(omega1)"], &["architecture"], &[1.0], "architecture"),
-    ];
-    for (unknowns, knowns, seed, named) in refusals {
-        i.clear_log();
-        assert_eq!(directional(&i, unknowns, knowns, seed).0, ERROR);
-        let line = i.last_message();
-        assert!(
-            line.starts_with("fmi2GetDirectionalDerivative: ") && line.contains(named),
-            "{line}"
+    for r in providers() {
+        let md = r.description;
+        let fmu = fmu(md.identifier);
+        let n = names(md);
+        let i = Instance::initialized(fmu, MODEL_EXCHANGE);
+        let before = directional(&i, &[n.derivative], &[n.input], &[1.0]);
+        assert_eq!(before.0, OK, "{:?}", i.messages());
+        let refusals = [
+            (n.derivative, n.parameter, 1.0, n.parameter),
+            (n.input, n.state, 1.0, n.input),
+            (n.derivative, n.input, f64::NAN, "not finite"),
+            (n.derivative, n.input, f64::INFINITY, "not finite"),
+            (n.parameter, n.state, 1.0, n.parameter),
+            (n.derivative, n.integer, 1.0, n.integer),
+        ];
+        for (unknown, known, seed, named) in refusals {
+            i.clear_log();
+            assert_eq!(directional(&i, &[unknown], &[known], &[seed]).0, ERROR);
+            let line = i.last_message();
+            assert!(
+                line.starts_with("fmi2GetDirectionalDerivative: ") && line.contains(named),
+                "{}: {line}",
+                md.identifier
+            );
+        }
+        let null = std::ptr::null::<u32>();
+        let no_seed = std::ptr::null::<f64>();
+        let good = [vr(fmu, n.derivative)];
+        let known = [vr(fmu, n.input)];
+        let mut out = [0.0];
+        // SAFETY: NULL arrays with non-zero counts, and a value reference past the last.
+        unsafe {
+            let f = fmu.api.fmi2GetDirectionalDerivative;
+            let past = [md.variables.len() as u32 + 9999];
+            for (u, k, s, o, named) in [
+                (
+                    null,
+                    known.as_ptr(),
+                    [1.0].as_ptr(),
+                    out.as_mut_ptr(),
+                    "vUnknown_ref is NULL",
+                ),
+                (
+                    good.as_ptr(),
+                    null,
+                    [1.0].as_ptr(),
+                    out.as_mut_ptr(),
+                    "vKnown_ref is NULL",
+                ),
+                (
+                    good.as_ptr(),
+                    known.as_ptr(),
+                    no_seed,
+                    out.as_mut_ptr(),
+                    "dvKnown is NULL",
+                ),
+                (
+                    good.as_ptr(),
+                    known.as_ptr(),
+                    [1.0].as_ptr(),
+                    std::ptr::null_mut(),
+                    "dvUnknown is NULL",
+                ),
+                (
+                    past.as_ptr(),
+                    known.as_ptr(),
+                    [1.0].as_ptr(),
+                    out.as_mut_ptr(),
+                    "unknown value",
+                ),
+                (
+                    good.as_ptr(),
+                    past.as_ptr(),
+                    [1.0].as_ptr(),
+                    out.as_mut_ptr(),
+                    "unknown value",
+                ),
+            ] {
+                assert_eq!(f(i.c, u, 1, k, 1, s, o), ERROR);
+                assert!(i.last_message().contains(named), "{}", i.last_message());
+            }
+            // Nothing asked, nothing known: a valid empty call.
+            assert_eq!(f(i.c, null, 0, null, 0, no_seed, std::ptr::null_mut()), OK);
+        }
+        assert_eq!(
+            directional(&i, &[n.derivative], &[n.input], &[1.0]),
+            before,
+            "{}",
+            md.identifier
+        );
+        let fresh = Instance::new(fmu, MODEL_EXCHANGE);
+        assert_eq!(
+            directional(&fresh, &[n.derivative], &[n.input], &[1.0]).0,
+            ERROR
+        );
+        assert!(fresh.last_message().contains("illegal call sequence"));
+        let cs = Instance::new(fmu, CO_SIMULATION);
+        assert_eq!(cs.setup(), OK);
+        assert_eq!(
+            directional(&cs, &[n.derivative], &[n.input], &[1.0]).0,
+            ERROR
         );
     }
-    let null = std::ptr::null::<u32>();
-    let no_seed = std::ptr::null::<f64>();
-    let good = [vr(fmu, "der(omega1)")];
-    let mut out = [0.0];
-    // SAFETY: NULL arrays with non-zero counts, and a value reference past the last.
-    unsafe {
-        let f = fmu.api.fmi2GetDirectionalDerivative;
-        for (u, k, s, o, named) in [
-            (
-                null,
-                good.as_ptr(),
-                [1.0].as_ptr(),
-                out.as_mut_ptr(),
-                "vUnknown_ref is NULL",
-            ),
-            (
-                good.as_ptr(),
-                null,
-                [1.0].as_ptr(),
-                out.as_mut_ptr(),
-                "vKnown_ref is NULL",
-            ),
-            (
-                good.as_ptr(),
-                good.as_ptr(),
-                no_seed,
-                out.as_mut_ptr(),
-                "dvKnown is NULL",
-            ),
-            (
-                good.as_ptr(),
-                good.as_ptr(),
-                [1.0].as_ptr(),
-                std::ptr::null_mut(),
-                "dvUnknown is NULL",
-            ),
-            (
-                [9999].as_ptr(),
-                good.as_ptr(),
-                [1.0].as_ptr(),
-                out.as_mut_ptr(),
-                "9999",
-            ),
-        ] {
-            assert_eq!(f(i.c, u, 1, k, 1, s, o), ERROR);
-            assert!(i.last_message().contains(named), "{}", i.last_message());
-        }
-    }
-    assert_eq!(
-        directional(&i, &["der(omega1)"], &["T_hum"], &[1.0]),
-        before
-    );
-    let fresh = Instance::new(fmu, MODEL_EXCHANGE);
-    assert_eq!(
-        directional(&fresh, &["der(omega1)"], &["T_hum"], &[1.0]).0,
-        ERROR
-    );
-    assert!(fresh.last_message().contains("illegal call sequence"));
 }
 
 #[test]
