@@ -977,12 +977,23 @@ fn random_call(rng: &mut Rng, i: &Instance, states: &mut Vec<*mut c_void>) -> c_
                 (api.fmi2CompletedIntegratorStep)(i.c, 1, &mut a, &mut b)
             }
             28 => {
+                // Value references over the whole range of the larger models (Vehicle4WS's
+                // states, inputs and outputs lie past 45) and beyond.
+                let pick = |rng: &mut Rng, count: usize| -> Vec<u32> {
+                    (0..count).map(|_| rng.below(140) as u32).collect()
+                };
+                let unknowns = pick(rng, n);
                 let m = rng.below(5);
-                let knowns: Vec<u32> = (0..m).map(|_| rng.below(45) as u32).collect();
+                let knowns = pick(rng, m);
                 let seed: Vec<f64> = (0..m).map(|_| rng.real()).collect();
+                let up = if null {
+                    std::ptr::null()
+                } else {
+                    unknowns.as_ptr()
+                };
                 let status = (api.fmi2GetDirectionalDerivative)(
                     i.c,
-                    vp,
+                    up,
                     n,
                     knowns.as_ptr(),
                     m,
