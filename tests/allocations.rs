@@ -6,6 +6,7 @@
 mod linked;
 
 use linked::*;
+use sbw4ws::fmi::derivatives::{is_known, is_unknown};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -146,11 +147,13 @@ fn directional_derivatives_allocate_nothing() {
     }) {
         let md = r.description;
         let c = initialized(md.identifier, 0);
-        let unknowns = md.derivatives;
+        let every = || md.variables.iter().map(|v| v.value_reference);
+        let unknowns: Vec<u32> = every().filter(|&vr| is_unknown(md, vr)).collect();
+        let knowns: Vec<u32> = every().filter(|&vr| is_known(md, vr)).collect();
         let mut column = vec![0.0; unknowns.len()];
         let count = allocations(|| {
             for k in 0..1000 {
-                let known = md.states[k % md.states.len()];
+                let known = knowns[k % knowns.len()];
                 // SAFETY: arrays of the lengths given.
                 let status = unsafe {
                     fmi2GetDirectionalDerivative(
