@@ -100,7 +100,8 @@ pub struct VehicleOutputs<S = f64> {
     pub vy: S,
     /// Yaw rate [rad/s].
     pub yaw_rate: S,
-    /// Sideslip angle of the CG [rad], `atan(vy / max(|vx|, v_eps_alpha))`.
+    /// Sideslip angle of the CG [rad], `atan(vy / max(|vx|, v_eps_alpha))` (the floor's
+    /// derivative as the slips', [`slip`]).
     pub beta: S,
     /// Longitudinal acceleration of the CG, body frame, `dvx/dt - vy r` [m/s2].
     pub ax: S,

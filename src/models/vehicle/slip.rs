@@ -24,12 +24,12 @@
 //! that the fastest mode, a wheel's spin against its tyre at the floor speed,
 //! `Rw^2 K_kappa / (Jw v_eps_kappa)`, stays inside the stability region of RK4 at the
 //! 1 ms step of Co-Simulation (see `docs/vehicle.md`).
-
 //!
 //! Derivatives (`docs/vehicle.md`, "Derivatives at the non-smooth points"): the floor
-//! `max(|vx_w|, v_eps)` passes the derivative of `|vx_w|` where `|vx_w| >= v_eps` and zero
-//! below, where the floor is active (the viscous branch); `|vx_w|` there never reaches
-//! zero's kink, which the floor covers.
+//! `max(|vx_w|, v_eps)` passes the derivative of `|vx_w|` where `|vx_w| >= v_eps` (at the
+//! floor itself the one-sided derivative from above) and zero below, where the floor is
+//! active (the viscous branch); the kink of `|vx_w|` at zero lies below the floor, so its
+//! derivative there is never used.
 
 use super::params::{Geometry, VehicleParams};
 use crate::models::dual::Scalar;
