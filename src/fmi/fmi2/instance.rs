@@ -39,6 +39,9 @@ pub struct Instance<M: Model> {
     resources: Option<PathBuf>,
     /// The strings of the last `fmi2GetString`, which its returned pointers point into.
     strings_out: Vec<CString>,
+    /// One slot per variable, for the derivatives of `fmi2GetDirectionalDerivative`
+    /// ([`Sensitivities`]): allocated here so that the call allocates nothing.
+    sensitivities: Vec<f64>,
 }
 
 impl<M: Model> Instance<M> {
@@ -68,6 +71,7 @@ impl<M: Model> Instance<M> {
             snapshots: SnapshotStore::default(),
             resources,
             strings_out: Vec::new(),
+            sensitivities: vec![f64::NAN; description.variables.len()],
         };
         instance.fresh_simulation();
         Ok(instance)
@@ -610,13 +614,13 @@ impl<M: Model> Common for Instance<M> {
                 let out = out.ok_or("dvUnknown is NULL")?;
                 derivatives::check_arguments(M::DESCRIPTION, unknowns, knowns, seed)?;
                 s.sim.refresh();
-                out.fill(f64::NAN);
-                let mut sensitivities = Sensitivities::new(unknowns, out);
+                let mut sensitivities = Sensitivities::new(unknowns, out, &mut s.sensitivities);
                 s.sim.model.directional_derivative(
                     s.sim.clock.time,
                     &Seed::new(knowns, seed),
                     &mut sensitivities,
                 )?;
+                sensitivities.finish();
                 if let Some((&vr, value)) = unknowns
                     .iter()
                     .zip(out.iter())
