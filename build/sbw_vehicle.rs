@@ -5,7 +5,8 @@
 //! which). Writes
 //!
 //! - `$OUT_DIR/SbwVehicle.xml`, the composite's FMI 2.0 model description: every parameter of
-//!   every component as `component.parameter`, every output as `component.output`, the
+//!   every component as `component.parameter`, every output as `component.output` (an
+//!   `output`, or `local` for the internal signals of `LOCAL_SIGNALS`), the
 //!   components' unconnected inputs (the road friction) under their own names, and the
 //!   macro step; `build.rs` then checks it and generates `SbwVehicle.rs` like the others;
 //! - `$OUT_DIR/SbwVehicle_wiring.rs`, the coupling as Rust tables (parts, connections in
@@ -65,6 +66,41 @@ fn scenario_starts() -> Vec<(&'static str, String)> {
     }
     starts
 }
+
+/// The components' outputs the whole car declares `local` (FMI 2.0 section 2.2.7) instead of
+/// `output`: the signals inside the controllers (the LQG's noisy measurements and its
+/// estimates, the driver's road-wheel and speed references and wheel-torque commands, the 4WS
+/// law's rear angle before its guard) and the states of the steering chain and the wheels
+/// that no lane-change study plots (column and actuator speeds, motor currents, wheel spins).
+/// They keep their values and names, so fmpy's `output=` and any tool's variable browser
+/// read them; the outputs are what a user plots: the car's motion and tyres, the steering
+/// chain's angles, torques and voltages, the guard flags, the driver's lateral error and cone
+/// flag.
+const LOCAL_SIGNALS: [&str; 23] = [
+    "driver.T_fl",
+    "driver.T_fr",
+    "driver.T_rl",
+    "driver.T_rr",
+    "driver.delta_target",
+    "driver.v_ref",
+    "lqg.theta1_meas",
+    "lqg.theta2_meas",
+    "lqg.theta1_hat",
+    "lqg.omega1_hat",
+    "lqg.theta2_hat",
+    "lqg.omega2_hat",
+    "lqg.T_hum_hat",
+    "lqg.T_ext_hat",
+    "sbw.omega1",
+    "sbw.omega2",
+    "sbw.i1",
+    "sbw.i2",
+    "fourws.delta_r_cmd",
+    "vehicle.omega_fl",
+    "vehicle.omega_fr",
+    "vehicle.omega_rl",
+    "vehicle.omega_rr",
+];
 
 /// One component of the SSD and its model description.
 struct Component {
@@ -612,11 +648,18 @@ impl Wiring {
                 ),
             });
         }
+        let mut locals = BTreeSet::new();
         for (p, c) in components.iter().enumerate() {
             for (v, var) in c.md.variables.iter().enumerate() {
                 if var.causality == Causality::Output {
+                    let name = format!("{}.{}", c.name, var.name);
+                    let mut xml = renamed(&c.raw[v], &name);
+                    if LOCAL_SIGNALS.contains(&name.as_str()) {
+                        xml = with_attribute(&xml, "ScalarVariable", "causality", "local");
+                        locals.insert(name);
+                    }
                     variables.push(CompositeVariable {
-                        xml: renamed(&c.raw[v], &format!("{}.{}", c.name, var.name)),
+                        xml,
                         route: format!(
                             "Route::Output {{ part: {p}, vr: {} }}",
                             var.value_reference
@@ -624,6 +667,13 @@ impl Wiring {
                     });
                 }
             }
+        }
+        if let Some(unknown) = LOCAL_SIGNALS.iter().find(|n| !locals.contains(**n)) {
+            fail(
+                Path::new(file!()),
+                0,
+                &format!("LOCAL_SIGNALS names {unknown:?}, which is no component's output"),
+            );
         }
         for (k, v) in variables.iter_mut().enumerate() {
             v.xml = with_attribute(&v.xml, "ScalarVariable", "valueReference", &k.to_string());
@@ -714,7 +764,7 @@ impl Wiring {
         let _ = writeln!(x, "  <ModelStructure>");
         let _ = writeln!(x, "    <Outputs>");
         let outputs: Vec<usize> = (0..self.variables.len())
-            .filter(|&k| self.variables[k].route.starts_with("Route::Output"))
+            .filter(|&k| attribute(&self.variables[k].xml, "causality") == Some("output"))
             .collect();
         for k in &outputs {
             let _ = writeln!(x, "      <Unknown index=\"{}\" dependencies=\"\"/>", k + 1);

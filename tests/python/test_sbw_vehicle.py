@@ -82,7 +82,7 @@ def test_interface_is_every_component_under_structured_names(fmu: Path) -> None:
         for v in read_model_description(str(REPO_ROOT / "dist" / f"{identifier}.fmu")).modelVariables:
             name = f"{component}.{v.name}"
             if v.causality == "output":
-                assert ours[name].causality == "output" and ours[name].unit == v.unit, name
+                assert ours[name].causality in ("output", "local") and ours[name].unit == v.unit, name
             elif v.causality == "parameter" and name in followers and v.type != "Real":
                 assert name not in ours, f"{name} always follows its tie"
             elif v.causality == "parameter" and name in followers:
@@ -91,10 +91,15 @@ def test_interface_is_every_component_under_structured_names(fmu: Path) -> None:
             elif v.causality == "parameter":
                 mine = ours[name]
                 assert (mine.unit, mine.min, mine.max, mine.description) == (v.unit, v.min, v.max, v.description), name
-    for name in ["vehicle.m", "driver.maneuver", "driver.v_target", "sbw.architecture", "lqg.sigma_theta", "fourws.mode",
-                 "vehicle.beta", "vehicle.yaw_rate", "vehicle.ay", "vehicle.x", "vehicle.y", "driver.cone_hit",
-                 "driver.lateral_error", "fourws.guard_fl", "sbw.theta1"]:
+    for name in ["vehicle.m", "driver.maneuver", "driver.v_target", "sbw.architecture", "lqg.sigma_theta", "fourws.mode"]:
         assert name in ours, name
+    plotted = ["vehicle.beta", "vehicle.yaw_rate", "vehicle.ay", "vehicle.x", "vehicle.y", "vehicle.roll",
+               "vehicle.Fy_fl", "vehicle.alpha_rr", "vehicle.grip_rl", "vehicle.T_kingpin_f", "sbw.theta1", "sbw.theta2",
+               "sbw.delta_f", "sbw.T_m1", "lqg.u1", "lqg.u2", "driver.T_hum", "driver.theta1_target",
+               "fourws.delta_rl", "fourws.guard_fl", "driver.lateral_error", "driver.cone_hit"]
+    assert [n for n in plotted if ours[n].causality != "output"] == []
+    internal = ["lqg.theta1_hat", "lqg.theta1_meas", "driver.T_fl", "sbw.i1", "vehicle.omega_fl"]
+    assert [n for n in internal if ours[n].causality != "local"] == []
 
 
 def test_default_experiment_is_the_main_jobs_lane_change(fmu: Path) -> None:
