@@ -7,10 +7,12 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 LIB := target/release/libsbw4ws.so
+# The shipped binaries are built with Cargo.toml's profile `fmu` (release with fat LTO, one
+# codegen unit, no symbol tables); the tests use `release`.
 # The win64 binaries are built when the cross toolchain is there (rustup target
 # x86_64-pc-windows-gnu and gcc-mingw-w64-x86-64; .ci/run installs both).
 WIN_TARGET := x86_64-pc-windows-gnu
-WIN_DLL := target/$(WIN_TARGET)/release/sbw4ws.dll
+WIN_DLL := target/$(WIN_TARGET)/fmu/sbw4ws.dll
 HAVE_WIN := $(shell rustup target list --installed 2>/dev/null | grep -q $(WIN_TARGET) && command -v x86_64-w64-mingw32-gcc >/dev/null && echo yes)
 # linux64 is linked against glibc $(GLIBC) (the manylinux2014 baseline) and darwin64 is one
 # universal x86_64 + arm64 library, both with cargo-zigbuild and zig (the pip packages
@@ -20,9 +22,9 @@ HAVE_WIN := $(shell rustup target list --installed 2>/dev/null | grep -q $(WIN_T
 # The tests are looked for when the recipe runs, after the venv exists (hence `=`).
 GLIBC := 2.17
 LINUX_TARGET := x86_64-unknown-linux-gnu
-LINUX_LIB := target/$(LINUX_TARGET)/release/libsbw4ws.so
-MAC_LIB := target/universal2-apple-darwin/release/libsbw4ws.dylib
-ZIGBUILD = PATH="$(CURDIR)/$(VENV)/bin:$$PATH" cargo zigbuild --release --lib
+LINUX_LIB := target/$(LINUX_TARGET)/fmu/libsbw4ws.so
+MAC_LIB := target/universal2-apple-darwin/fmu/libsbw4ws.dylib
+ZIGBUILD = PATH="$(CURDIR)/$(VENV)/bin:$$PATH" cargo zigbuild --profile fmu --lib
 # The shipped binaries name no path of this machine, so any checkout builds the same bytes.
 SHIPPED_RUSTFLAGS := --remap-path-prefix=$(CURDIR)=/sbw4ws --remap-path-prefix=$(or $(CARGO_HOME),$(HOME)/.cargo)=/cargo
 MAC_RUSTFLAGS := $(SHIPPED_RUSTFLAGS) -C link-arg=-Wl,-install_name,@rpath/libsbw4ws.dylib
@@ -30,10 +32,10 @@ HAVE_ZIG = $(shell test -x $(VENV)/bin/cargo-zigbuild && $(PY) -m ziglang versio
 HAVE_MAC = $(shell [ "$$(rustup target list --installed 2>/dev/null | grep -cx -e x86_64-apple-darwin -e aarch64-apple-darwin)" = 2 ] && echo yes)
 RUSTC_VERSION = $(shell rustc --version)
 ZIG_TOOLS = $(shell $(VENV)/bin/cargo-zigbuild --version) with zig $(shell $(PY) -m ziglang version)
-LINUX_ZIG_ARGS = --linux64 $(LINUX_LIB) --built-with "linux64=$(ZIG_TOOLS), target $(LINUX_TARGET).$(GLIBC) (glibc $(GLIBC) symbols); $(RUSTC_VERSION)" --needs "linux64=x86_64 Linux with glibc $(GLIBC) or newer (libc, libm, libpthread, libdl)"
+LINUX_ZIG_ARGS = --linux64 $(LINUX_LIB) --built-with "linux64=$(ZIG_TOOLS), target $(LINUX_TARGET).$(GLIBC) (glibc $(GLIBC) symbols), Cargo profile fmu; $(RUSTC_VERSION)" --needs "linux64=x86_64 Linux with glibc $(GLIBC) or newer (libc, libm, libpthread, libdl)"
 LINUX_NATIVE_ARGS = --linux64 $(LIB) --built-with "linux64=cargo build (native, this machine's glibc); $(RUSTC_VERSION)"
-WIN_ARGS = --win64 $(WIN_DLL) --built-with "win64=cargo build --target $(WIN_TARGET) with MinGW gcc $(shell x86_64-w64-mingw32-gcc -dumpversion 2>/dev/null); $(RUSTC_VERSION)" --needs "win64=x86_64 Windows; system DLLs only"
-MAC_ARGS = --darwin64 $(MAC_LIB) --built-with "darwin64=$(ZIG_TOOLS), target universal2-apple-darwin (x86_64 + arm64, without Apple's SDK); $(RUSTC_VERSION)" --needs "darwin64=macOS 10.12 or newer on x86_64, macOS 11 or newer on arm64"
+WIN_ARGS = --win64 $(WIN_DLL) --built-with "win64=cargo build --profile fmu --target $(WIN_TARGET) with MinGW gcc $(shell x86_64-w64-mingw32-gcc -dumpversion 2>/dev/null); $(RUSTC_VERSION)" --needs "win64=x86_64 Windows; system DLLs only"
+MAC_ARGS = --darwin64 $(MAC_LIB) --built-with "darwin64=$(ZIG_TOOLS), target universal2-apple-darwin (x86_64 + arm64, without Apple's SDK), Cargo profile fmu; $(RUSTC_VERSION)" --needs "darwin64=macOS 10.12 or newer on x86_64, macOS 11 or newer on arm64"
 PACKAGE_ARGS = $(if $(HAVE_ZIG),$(LINUX_ZIG_ARGS),$(LINUX_NATIVE_ARGS)) $(if $(HAVE_WIN),$(WIN_ARGS)) $(if $(and $(HAVE_ZIG),$(HAVE_MAC)),$(MAC_ARGS))
 
 .PHONY: all run fmus test lint rust-test py-test bench clean
@@ -48,7 +50,8 @@ $(VENV)/.installed: requirements.txt pyproject.toml
 
 fmus: $(VENV)/.installed
 	cargo build --release --lib --bin package --examples
-	$(if $(HAVE_WIN),RUSTFLAGS="$(SHIPPED_RUSTFLAGS)" cargo build --release --lib --target $(WIN_TARGET),@echo "note: no Windows cross toolchain: no win64 binaries")
+	cargo build --profile fmu --example whole_car_native
+	$(if $(HAVE_WIN),RUSTFLAGS="$(SHIPPED_RUSTFLAGS)" cargo build --profile fmu --lib --target $(WIN_TARGET),@echo "note: no Windows cross toolchain: no win64 binaries")
 	$(if $(HAVE_ZIG),RUSTFLAGS="$(SHIPPED_RUSTFLAGS)" $(ZIGBUILD) --target $(LINUX_TARGET).$(GLIBC),@echo "note: no cargo-zigbuild/zig in $(VENV): linux64 is the native build and needs this machine's glibc")
 	$(if $(and $(HAVE_ZIG),$(HAVE_MAC)),RUSTFLAGS="$(MAC_RUSTFLAGS)" $(ZIGBUILD) --target universal2-apple-darwin,@echo "note: no zig or no rustup targets x86_64-apple-darwin/aarch64-apple-darwin: no darwin64 binaries")
 	./target/release/package $(PACKAGE_ARGS) --out dist

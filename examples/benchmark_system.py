@@ -37,8 +37,8 @@ from fmpy.ssp.ssd import read_ssd
 from sbw4ws_sim import Scenario, run, setup
 from sbw4ws_sim.paths import CHECKOUT, dist_dir
 
-#: The Rust loop over the exported functions (built by ``make fmus``).
-NATIVE = CHECKOUT / "target" / "release" / "examples" / "whole_car_native"
+#: The Rust loop over the exported functions, built like the shipped binaries (``make fmus``).
+NATIVE = CHECKOUT / "target" / "fmu" / "examples" / "whole_car_native"
 #: What simulate_fmu unpacks of an FMU (it reads modelDescription.xml from the archive).
 UNPACKED = ("resources", "binaries/")
 

@@ -5,7 +5,9 @@
 //! `--repeat` runs (instantiation and initialization included) and the real-time factor;
 //! `examples/benchmark_system.py` runs it beside the fmpy and master figures.
 //!
-//!     cargo run --release --example whole_car_native [-- --repeat 9]
+//!     cargo run --profile fmu --example whole_car_native [-- --repeat 9]
+//!
+//! (`fmu`: the profile of the shipped binaries, Cargo.toml.)
 
 #[path = "../tests/linked/mod.rs"]
 mod linked;
