@@ -80,12 +80,13 @@ def car_ties(dist: Path) -> list[Tie]:
     """The car's ties: from the SSP of ``dist``, else from the checkout's
     ``modelDescription``; none when neither has them."""
     ssp = dist / SSP_NAME
-    try:
-        with zipfile.ZipFile(ssp) as archive:
-            if TIES_IN_SSP in archive.namelist():
-                return parse_ties(archive.read(TIES_IN_SSP).decode(), f"{ssp}:{TIES_IN_SSP}")
-    except zipfile.BadZipFile:
-        raise InputError(f"{ssp} is not a complete SSP archive") from None
+    if ssp.is_file():
+        try:
+            with zipfile.ZipFile(ssp) as archive:
+                if TIES_IN_SSP in archive.namelist():
+                    return parse_ties(archive.read(TIES_IN_SSP).decode(), f"{ssp}:{TIES_IN_SSP}")
+        except zipfile.BadZipFile:
+            raise InputError(f"{ssp} is not a complete SSP archive") from None
     if TIES_IN_CHECKOUT.is_file():
         return read_ties(TIES_IN_CHECKOUT)
     return []

@@ -195,3 +195,8 @@ def test_the_ties_of_the_car_come_with_the_fmus() -> None:
     ties = car_ties(DIST)
     followers = {t.target for t in ties}
     assert {"fourws.m", "driver.wheelbase", "lqg.J1", "fourws.mu"} <= followers
+
+
+def test_a_folder_without_the_ssp_takes_the_checkouts_ties(tmp_path: Path) -> None:
+    """FMUs copied somewhere without SbwVehicle.ssp: the checkout's ties, not an exception."""
+    assert {t.target for t in car_ties(tmp_path)} == {t.target for t in car_ties(DIST)}
