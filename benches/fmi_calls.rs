@@ -5,6 +5,7 @@
 //! time per iteration); and for every FMU that provides directional derivatives, one
 //! right-hand side (`fmi2GetDerivatives`) beside one directional derivative (all state
 //! derivatives along one known) and the full Jacobian `[A B]` (one call per state and input).
+//! The step benches go back to their starting state every 10 simulated seconds.
 
 #[path = "../tests/linked/mod.rs"]
 mod linked;
@@ -20,12 +21,37 @@ fn fmus() -> impl Iterator<Item = &'static str> {
         .map(|r| r.description.identifier)
 }
 
+/// Simulated seconds after which a bench goes back to its starting state, so that it
+/// measures the FMU in the conditions it starts in (a coasting car stopped and parked for
+/// an hour of simulated time, its decaying speeds subnormal, runs many times slower).
+const REWIND_STEPS: u32 = 10_000;
+
+/// The FMU state of `instance` now, to rewind to.
+fn start_state(instance: Component) -> *mut std::ffi::c_void {
+    let mut state = std::ptr::null_mut();
+    // SAFETY: a live instance and a place for the state pointer.
+    assert_eq!(unsafe { fmi2GetFMUstate(instance, &mut state) }, 0);
+    state
+}
+
+/// Every [`REWIND_STEPS`] steps: `instance` back to `state` and the time to zero.
+fn rewind(instance: Component, state: *mut std::ffi::c_void, k: &mut u32, t: &mut f64) {
+    *k += 1;
+    if (*k).is_multiple_of(REWIND_STEPS) {
+        // SAFETY: a live instance and a state it gave.
+        unsafe { fmi2SetFMUstate(instance, state) };
+        *t = 0.0;
+    }
+}
+
 fn do_step(c: &mut Criterion) {
     for id in fmus() {
         let instance = initialized(id, 1);
-        let mut t = 0.0;
+        let state = start_state(instance);
+        let (mut t, mut k) = (0.0, 0);
         c.bench_function(&format!("{id}/fmi2DoStep 1 ms"), |b| {
             b.iter(|| {
+                rewind(instance, state, &mut k, &mut t);
                 // SAFETY: a live CS instance.
                 let status = unsafe { fmi2DoStep(instance, t, 1e-3, 1) };
                 t += 1e-3;
@@ -106,13 +132,14 @@ fn full_step(c: &mut Criterion) {
     let outputs = output_vrs(id);
     let inputs = input_vrs(id);
     let mut values = vec![0.0; outputs.len()];
+    let state = start_state(instance);
     let mut t = 0.0;
     let mut k = 0u32;
     c.bench_function(
         "Vehicle4WS/full step: SetReal inputs + DoStep 1 ms + GetReal all",
         |b| {
             b.iter(|| {
-                k += 1;
+                rewind(instance, state, &mut k, &mut t);
                 let steer = 0.02 * (f64::from(k % 2000) * 3.1416e-3).sin();
                 let u = [
                     steer, steer, 0.0, 0.0, 20.0, 20.0, 0.0, 0.0, 0.85, 0.85, 0.85, 0.85,
