@@ -4,6 +4,12 @@
 //! The classical fourth-order Runge–Kutta method (Hairer, Nørsett, Wanner, *Solving Ordinary
 //! Differential Equations I*, table 1.2) with all work vectors allocated once, so a step
 //! allocates nothing.
+//!
+//! A state whose magnitude falls below [`FLUSH_TO_ZERO`] at the end of a step becomes a zero
+//! of its sign: a decaying state (a car coasting to a stop and left parked) would otherwise
+//! reach the subnormal range after about an hour of simulated time, where every arithmetic
+//! operation on it is many times slower (measured: a Vehicle4WS step about 6x). No physical
+//! quantity of the models is meaningful at that size.
 
 /// A system of first-order ordinary differential equations `dx/dt = f(t, x)`.
 ///
@@ -15,6 +21,9 @@ pub trait Ode {
     /// Writes `f(t, x)` into `dx`; both slices have length `dimension()`.
     fn derivatives(&mut self, t: f64, x: &[f64], dx: &mut [f64]);
 }
+
+/// States smaller in magnitude than this at the end of a step are set to zero (of their sign).
+pub const FLUSH_TO_ZERO: f64 = 1e-200;
 
 /// Why a step could not be completed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,7 +83,13 @@ impl Rk4 {
         ode.derivatives(t + h, &self.stage, &mut self.k4);
         finite(&self.k4)?;
         for (i, s) in self.stage.iter_mut().enumerate() {
-            *s = x[i] + h / 6.0 * (self.k1[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
+            let next =
+                x[i] + h / 6.0 * (self.k1[i] + 2.0 * self.k2[i] + 2.0 * self.k3[i] + self.k4[i]);
+            *s = if next.abs() < FLUSH_TO_ZERO {
+                0.0_f64.copysign(next)
+            } else {
+                next
+            };
         }
         finite(&self.stage)?;
         x.copy_from_slice(&self.stage);
@@ -161,6 +176,28 @@ mod tests {
         };
         let ratio = error(0.02) / error(0.01);
         assert!((ratio - 16.0).abs() < 1.0, "error ratio {ratio}");
+    }
+
+    #[test]
+    fn a_decaying_state_reaches_zero_instead_of_the_subnormal_range() {
+        for start in [1.0, -1.0] {
+            let mut rk = Rk4::new(1);
+            let mut x = [start];
+            let mut smallest_nonzero = f64::INFINITY;
+            let mut first_zero = None;
+            for k in 0..2_000 {
+                rk.step(&mut Decay(-1.0), f64::from(k), 1.0, &mut x)
+                    .unwrap();
+                if x[0] != 0.0 {
+                    smallest_nonzero = smallest_nonzero.min(x[0].abs());
+                } else if first_zero.is_none() {
+                    first_zero = Some(x[0]);
+                }
+            }
+            assert_eq!(x[0], 0.0);
+            assert_eq!(first_zero.map(f64::is_sign_negative), Some(start < 0.0));
+            assert!(smallest_nonzero >= FLUSH_TO_ZERO, "{smallest_nonzero}");
+        }
     }
 
     #[test]
