@@ -325,25 +325,6 @@ fn instantiate_without_callbacks_or_logger_returns_null() {
 
 // ------------------------------------------------------------------ crafted state buffers
 
-/// A serialized FMU state of `i` taken now.
-fn state_bytes(i: &Instance) -> Vec<u8> {
-    let api = &i.fmu.api;
-    let mut state: *mut c_void = std::ptr::null_mut();
-    let mut size = 0;
-    // SAFETY: valid slots and a buffer of the reported size.
-    unsafe {
-        assert_eq!((api.fmi2GetFMUstate)(i.c, &mut state), OK);
-        assert_eq!((api.fmi2SerializedFMUstateSize)(i.c, state, &mut size), OK);
-        let mut bytes = vec![0u8; size];
-        assert_eq!(
-            (api.fmi2SerializeFMUstate)(i.c, state, bytes.as_mut_ptr().cast(), size),
-            OK
-        );
-        assert_eq!((api.fmi2FreeFMUstate)(i.c, &mut state), OK);
-        bytes
-    }
-}
-
 fn deserialize(i: &Instance, bytes: &[u8]) -> c_int {
     let mut state = std::ptr::null_mut();
     // SAFETY: a buffer of bytes.len() bytes and a valid state slot.
@@ -464,7 +445,7 @@ fn crafted_states_with_impossible_content_are_refused() {
         let f = fmu(id);
         let i = Instance::initialized(f, CO_SIMULATION);
         assert_eq!(i.step(0.0, 0.01), OK);
-        let bytes = state_bytes(&i);
+        let bytes = i.serialized_state();
         let offsets = Offsets::of(&bytes);
         let forged = forge(&bytes, field.offset(&offsets, f), &value);
         assert_eq!(deserialize(&i, &forged), ERROR, "{id}: {named} accepted");
@@ -481,7 +462,7 @@ fn crafted_states_with_impossible_content_are_refused() {
 fn crafted_states_failing_the_models_validation_are_refused() {
     let f = fmu("Vehicle4WS");
     let i = Instance::initialized(f, CO_SIMULATION);
-    let bytes = state_bytes(&i);
+    let bytes = i.serialized_state();
     let o = Offsets::of(&bytes);
     // C_alpha_f = 0 lies inside the XML range [0, inf) but no tyre can corner with it.
     let forged = forge(&bytes, o.real(vr(f, "C_alpha_f")), &0.0f64.to_le_bytes());
@@ -498,7 +479,7 @@ fn crafted_states_failing_the_models_validation_are_refused() {
 #[test]
 fn a_buffer_of_another_format_version_is_refused_by_its_version() {
     let i = Instance::initialized(fmu("SteerByWire"), CO_SIMULATION);
-    let bytes = state_bytes(&i);
+    let bytes = i.serialized_state();
     let old = forge(&bytes, 8, &2u16.to_le_bytes());
     assert_eq!(deserialize(&i, &old), ERROR);
     assert!(

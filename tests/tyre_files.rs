@@ -300,24 +300,6 @@ fn a_resource_location_that_is_not_a_file_uri_is_a_warning() {
     assert_eq!(i.step(0.0, 0.01), OK);
 }
 
-fn serialized(i: &Instance) -> Vec<u8> {
-    let api = &i.fmu.api;
-    let mut state = std::ptr::null_mut();
-    let mut size = 0;
-    // SAFETY: a live instance, a fresh token and a buffer of the size asked for.
-    unsafe {
-        assert_eq!((api.fmi2GetFMUstate)(i.c, &mut state), OK);
-        assert_eq!((api.fmi2SerializedFMUstateSize)(i.c, state, &mut size), OK);
-        let mut bytes = vec![0u8; size];
-        assert_eq!(
-            (api.fmi2SerializeFMUstate)(i.c, state, bytes.as_mut_ptr().cast(), size),
-            OK
-        );
-        assert_eq!((api.fmi2FreeFMUstate)(i.c, &mut state), OK);
-        bytes
-    }
-}
-
 fn restore(i: &Instance, bytes: &[u8]) -> c_int {
     let api = &i.fmu.api;
     let mut state = std::ptr::null_mut();
@@ -342,7 +324,7 @@ fn fmu_states_carry_the_tyre_files_and_their_tyres() {
     for k in 0..50 {
         assert_eq!(a.step(k as f64 * 0.01, 0.01), OK);
     }
-    let bytes = serialized(&a);
+    let bytes = a.serialized_state();
 
     // Into a fresh instance with the same resources folder: the names, and the same run.
     let b = vehicle_at(Some(&location));

@@ -460,6 +460,28 @@ impl Instance {
         unsafe { (self.fmu.api.fmi2DoStep)(self.c, t, h, 1) }
     }
 
+    /// The FMU state taken now, serialized.
+    pub fn serialized_state(&self) -> Vec<u8> {
+        let api = &self.fmu.api;
+        let mut state: *mut c_void = std::ptr::null_mut();
+        let mut size = 0;
+        // SAFETY: a live instance, a fresh token and a buffer of the size asked for.
+        unsafe {
+            assert_eq!((api.fmi2GetFMUstate)(self.c, &mut state), OK);
+            assert_eq!(
+                (api.fmi2SerializedFMUstateSize)(self.c, state, &mut size),
+                OK
+            );
+            let mut bytes = vec![0u8; size];
+            assert_eq!(
+                (api.fmi2SerializeFMUstate)(self.c, state, bytes.as_mut_ptr().cast(), size),
+                OK
+            );
+            assert_eq!((api.fmi2FreeFMUstate)(self.c, &mut state), OK);
+            bytes
+        }
+    }
+
     pub fn messages(&self) -> Vec<String> {
         self.log
             .lock()
