@@ -175,21 +175,7 @@ fn whole_car(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("10 s lane change, 10 ms communication steps", |b| {
         b.iter(|| {
-            let instance = initialized(id, 1);
-            for k in 0..1000 {
-                // SAFETY: a live CS instance and arrays of the given lengths.
-                unsafe {
-                    fmi2DoStep(instance, f64::from(k) * 1e-2, 1e-2, 1);
-                    fmi2GetReal(
-                        instance,
-                        outputs.as_ptr(),
-                        outputs.len(),
-                        values.as_mut_ptr(),
-                    );
-                }
-            }
-            // SAFETY: freed once.
-            unsafe { fmi2FreeInstance(instance) };
+            whole_car_lane_change(&outputs, &mut values);
             black_box(values[0])
         })
     });

@@ -16,31 +16,6 @@ use linked::*;
 use std::hint::black_box;
 use std::time::Instant;
 
-/// Simulated time of the default experiment [s] and the communication step [s].
-const STOP: f64 = 10.0;
-const STEP: f64 = 0.01;
-
-/// One run of the default experiment; returns the last value of the first output.
-fn run(outputs: &[u32], values: &mut [f64]) -> f64 {
-    let instance = initialized("SbwVehicle", 1);
-    let steps = (STOP / STEP).round() as u32;
-    for k in 0..steps {
-        // SAFETY: a live CS instance and arrays of the given lengths.
-        unsafe {
-            assert_eq!(fmi2DoStep(instance, f64::from(k) * STEP, STEP, 1), 0);
-            fmi2GetReal(
-                instance,
-                outputs.as_ptr(),
-                outputs.len(),
-                values.as_mut_ptr(),
-            );
-        }
-    }
-    // SAFETY: freed once.
-    unsafe { fmi2FreeInstance(instance) };
-    values[0]
-}
-
 fn repeat_argument() -> Result<usize, String> {
     let mut args = std::env::args().skip(1);
     match (args.next().as_deref(), args.next()) {
@@ -61,20 +36,20 @@ fn main() {
     });
     let outputs = output_vrs("SbwVehicle");
     let mut values = vec![0.0; outputs.len()];
-    black_box(run(&outputs, &mut values));
+    black_box(whole_car_lane_change(&outputs, &mut values));
     let mut walls: Vec<f64> = (0..repeat)
         .map(|_| {
             let start = Instant::now();
-            black_box(run(&outputs, &mut values));
+            black_box(whole_car_lane_change(&outputs, &mut values));
             start.elapsed().as_secs_f64()
         })
         .collect();
     walls.sort_by(f64::total_cmp);
     let median = walls[walls.len() / 2];
     println!(
-        "SbwVehicle natively, {STOP} s lane change, {STEP} s steps, {} Real outputs read: median of {repeat} {:.1} ms, {:.0}x real time",
+        "SbwVehicle natively, {WHOLE_CAR_STOP} s lane change, {WHOLE_CAR_STEP} s steps, {} Real outputs read: median of {repeat} {:.1} ms, {:.0}x real time",
         outputs.len(),
         median * 1e3,
-        STOP / median
+        WHOLE_CAR_STOP / median
     );
 }

@@ -101,6 +101,37 @@ pub fn initialized(identifier: &str, kind: c_int) -> Component {
     initialized_with(identifier, kind, &[])
 }
 
+/// Simulated time of SbwVehicle's default experiment [s] and fmpy's communication step in it [s].
+pub const WHOLE_CAR_STOP: f64 = 10.0;
+pub const WHOLE_CAR_STEP: f64 = 0.01;
+
+/// SbwVehicle's default experiment (the ISO 3888-1 lane change at 60 km/h over 10 s) the way
+/// `fmpy.simulate_fmu(..., output_interval=0.01)` drives it: `fmi2DoStep` of 10 ms, the Real
+/// variables `outputs` read into `values` after each step; instantiation and initialization
+/// included. Returns the last value of the first of them.
+pub fn whole_car_lane_change(outputs: &[c_uint], values: &mut [f64]) -> f64 {
+    let instance = initialized("SbwVehicle", 1);
+    let steps = (WHOLE_CAR_STOP / WHOLE_CAR_STEP).round() as u32;
+    for k in 0..steps {
+        // SAFETY: a live CS instance and arrays of the given lengths.
+        unsafe {
+            assert_eq!(
+                fmi2DoStep(instance, f64::from(k) * WHOLE_CAR_STEP, WHOLE_CAR_STEP, 1),
+                0
+            );
+            fmi2GetReal(
+                instance,
+                outputs.as_ptr(),
+                outputs.len(),
+                values.as_mut_ptr(),
+            );
+        }
+    }
+    // SAFETY: freed once.
+    unsafe { fmi2FreeInstance(instance) };
+    values[0]
+}
+
 /// The repository's copy of a shipped tyre file, by absolute path.
 pub fn shipped_tyre(file: &str) -> String {
     format!("{}/resources/tyres/{file}", env!("CARGO_MANIFEST_DIR"))
