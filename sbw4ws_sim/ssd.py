@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import InputError
+from .xmldoc import document_root
 
 NAMESPACES = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -78,15 +79,8 @@ def _attribute(element: ElementTree.Element, name: str, path: Path, what: str) -
 
 def read_ssd(path: Path) -> SystemDescription:
     """Parses ``path``; an InputError names the first defect found."""
-    text = ssd_text(path)
-    if not text.strip():
-        raise InputError(f"{path}: the system description is empty")
-    try:
-        root = ElementTree.fromstring(text)
-    except ElementTree.ParseError as error:
-        raise InputError(f"{path}: not a well-formed system description ({error})") from None
-    if root.tag != f"{{{NAMESPACES['ssd']}}}SystemStructureDescription":
-        raise InputError(f"{path}: the root element is {root.tag!r}, not ssd:SystemStructureDescription")
+    root = document_root(ssd_text(path), str(path), "system description",
+                         f"{{{NAMESPACES['ssd']}}}SystemStructureDescription", "ssd:SystemStructureDescription")
     system = root.find("ssd:System", NAMESPACES)
     if system is None:
         raise InputError(f"{path}: no ssd:System")

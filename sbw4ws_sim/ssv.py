@@ -9,13 +9,13 @@ line's ``--params FILE``.
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ElementTree
 import zipfile
 from collections.abc import Mapping
 from pathlib import Path
 from xml.sax.saxutils import escape
 
 from .errors import InputError
+from .xmldoc import document_root
 
 Value = float | int | bool | str
 #: ``{component: {parameter: value}}``
@@ -44,14 +44,7 @@ def _value(kind: str, text: str, where: str) -> Value:
 
 def parse_ssv(text: bytes, where: str) -> Parameters:
     """The parameters of an ``.ssv`` document; ``where`` names it in errors."""
-    if not text.strip():
-        raise InputError(f"{where}: the parameter file is empty")
-    try:
-        root = ElementTree.fromstring(text)
-    except ElementTree.ParseError as error:
-        raise InputError(f"{where}: not a well-formed parameter set ({error})") from None
-    if root.tag != f"{_TAG}ParameterSet":
-        raise InputError(f"{where}: the root element is {root.tag!r}, not ssv:ParameterSet")
+    root = document_root(text, where, "parameter set", f"{_TAG}ParameterSet", "ssv:ParameterSet")
     out: Parameters = {}
     for parameter in root.iter(f"{_TAG}Parameter"):
         name = parameter.attrib.get("name", "")
