@@ -13,7 +13,11 @@ LIB := target/release/libsbw4ws.so
 # x86_64-pc-windows-gnu and gcc-mingw-w64-x86-64; .ci/run installs both).
 WIN_TARGET := x86_64-pc-windows-gnu
 WIN_DLL := target/$(WIN_TARGET)/fmu/sbw4ws.dll
-HAVE_WIN := $(shell rustup target list --installed 2>/dev/null | grep -q $(WIN_TARGET) && command -v x86_64-w64-mingw32-gcc >/dev/null && echo yes)
+HAVE_WIN_TARGET := $(shell rustup target list --installed 2>/dev/null | grep -qx $(WIN_TARGET) && echo yes)
+HAVE_MINGW := $(shell command -v x86_64-w64-mingw32-gcc >/dev/null && echo yes)
+HAVE_WIN := $(and $(HAVE_WIN_TARGET),$(HAVE_MINGW))
+# What is missing for the win64 binaries, said exactly in the build's note.
+WIN_MISSING = $(strip $(if $(HAVE_WIN_TARGET),,the rustup target $(WIN_TARGET) (rustup target add $(WIN_TARGET))) $(if $(HAVE_MINGW),,$(if $(HAVE_WIN_TARGET),,and )MinGW's x86_64-w64-mingw32-gcc (Debian package gcc-mingw-w64-x86-64)))
 # linux64 is linked against glibc $(GLIBC) (the manylinux2014 baseline) and darwin64 is one
 # universal x86_64 + arm64 library, both with cargo-zigbuild and zig (the pip packages
 # cargo-zigbuild and ziglang of requirements.txt, in the venv) and, for darwin64, the rustup
@@ -29,7 +33,11 @@ ZIGBUILD = PATH="$(CURDIR)/$(VENV)/bin:$$PATH" cargo zigbuild --profile fmu --li
 SHIPPED_RUSTFLAGS := --remap-path-prefix=$(CURDIR)=/sbw4ws --remap-path-prefix=$(or $(CARGO_HOME),$(HOME)/.cargo)=/cargo
 MAC_RUSTFLAGS := $(SHIPPED_RUSTFLAGS) -C link-arg=-Wl,-install_name,@rpath/libsbw4ws.dylib
 HAVE_ZIG = $(shell test -x $(VENV)/bin/cargo-zigbuild && $(PY) -m ziglang version >/dev/null 2>&1 && echo yes)
-HAVE_MAC = $(shell [ "$$(rustup target list --installed 2>/dev/null | grep -cx -e x86_64-apple-darwin -e aarch64-apple-darwin)" = 2 ] && echo yes)
+MAC_TARGETS := x86_64-apple-darwin aarch64-apple-darwin
+MISSING_MAC_TARGETS := $(strip $(shell installed="$$(rustup target list --installed 2>/dev/null)"; for t in $(MAC_TARGETS); do echo "$$installed" | grep -qx $$t || echo $$t; done))
+HAVE_MAC = $(if $(MISSING_MAC_TARGETS),,yes)
+# What is missing for the darwin64 binaries, said exactly in the build's note.
+MAC_MISSING = $(strip $(if $(HAVE_ZIG),,cargo-zigbuild and zig in $(VENV) (pip packages cargo-zigbuild and ziglang of requirements.txt)) $(if $(MISSING_MAC_TARGETS),$(if $(HAVE_ZIG),,and )the rustup targets $(MISSING_MAC_TARGETS) (rustup target add $(MISSING_MAC_TARGETS))))
 RUSTC_VERSION = $(shell rustc --version)
 ZIG_TOOLS = $(shell $(VENV)/bin/cargo-zigbuild --version) with zig $(shell $(PY) -m ziglang version)
 LINUX_ZIG_ARGS = --linux64 $(LINUX_LIB) --built-with "linux64=$(ZIG_TOOLS), target $(LINUX_TARGET).$(GLIBC) (glibc $(GLIBC) symbols), Cargo profile fmu; $(RUSTC_VERSION)" --needs "linux64=x86_64 Linux with glibc $(GLIBC) or newer (libc, libm, libpthread, libdl)"
@@ -50,10 +58,9 @@ $(VENV)/.installed: requirements.txt pyproject.toml
 
 fmus: $(VENV)/.installed
 	cargo build --release --lib --bin package --examples
-	cargo build --profile fmu --example whole_car_native
-	$(if $(HAVE_WIN),RUSTFLAGS="$(SHIPPED_RUSTFLAGS)" cargo build --profile fmu --lib --target $(WIN_TARGET),@echo "note: no Windows cross toolchain: no win64 binaries")
-	$(if $(HAVE_ZIG),RUSTFLAGS="$(SHIPPED_RUSTFLAGS)" $(ZIGBUILD) --target $(LINUX_TARGET).$(GLIBC),@echo "note: no cargo-zigbuild/zig in $(VENV): linux64 is the native build and needs this machine's glibc")
-	$(if $(and $(HAVE_ZIG),$(HAVE_MAC)),RUSTFLAGS="$(MAC_RUSTFLAGS)" $(ZIGBUILD) --target universal2-apple-darwin,@echo "note: no zig or no rustup targets x86_64-apple-darwin/aarch64-apple-darwin: no darwin64 binaries")
+	$(if $(HAVE_WIN),RUSTFLAGS="$(SHIPPED_RUSTFLAGS)" cargo build --profile fmu --lib --target $(WIN_TARGET),@echo "note: no win64 binaries: missing $(WIN_MISSING)")
+	$(if $(HAVE_ZIG),RUSTFLAGS="$(SHIPPED_RUSTFLAGS)" $(ZIGBUILD) --target $(LINUX_TARGET).$(GLIBC),@echo "note: linux64 is the native build and needs this machine's glibc: missing cargo-zigbuild and zig in $(VENV) (pip packages cargo-zigbuild and ziglang of requirements.txt)")
+	$(if $(and $(HAVE_ZIG),$(HAVE_MAC)),RUSTFLAGS="$(MAC_RUSTFLAGS)" $(ZIGBUILD) --target universal2-apple-darwin,@echo "note: no darwin64 binaries: missing $(MAC_MISSING)")
 	./target/release/package $(PACKAGE_ARGS) --out dist
 
 run: fmus $(VENV)/.installed
@@ -74,6 +81,7 @@ py-test: fmus $(VENV)/.installed
 test: lint rust-test py-test
 
 bench: fmus $(VENV)/.installed
+	cargo build --profile fmu --example whole_car_native
 	cargo bench --bench fmi_calls
 	$(PY) examples/benchmark.py
 	$(PY) examples/benchmark_system.py

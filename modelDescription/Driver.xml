@@ -58,6 +58,13 @@
         <Item name="AllWheel" value="3" description="all-wheel drive"/>
       </Enumeration>
     </SimpleType>
+    <SimpleType name="LaneOffsetReading">
+      <Enumeration>
+        <Item name="CentreToNearEdge" value="1" description="lane_offset from section 1's centre line to section 3's near (right-hand) boundary (Project Chrono's ISO 3888-1 cone layout)"/>
+        <Item name="CentreLines" value="2" description="lane_offset between the centre lines of sections 1 and 3 (MathWorks' ISO 3888 trajectory)"/>
+        <Item name="RightBoundaries" value="3" description="lane_offset between the right-hand boundaries of sections 1 and 3"/>
+      </Enumeration>
+    </SimpleType>
   </TypeDefinitions>
 
   <LogCategories>
@@ -109,7 +116,7 @@
     <!-- 37 --><ScalarVariable name="course_y0" valueReference="36" causality="parameter" variability="fixed" description="global Y of the entry line"><Real unit="m" start="0"/></ScalarVariable>
     <!-- 38 --><ScalarVariable name="vehicle_width" valueReference="37" causality="parameter" variability="fixed" description="vehicle width: ISO 3888-1 lane widths and the body for the cone check"><Real unit="m" start="1.8" min="0.1"/></ScalarVariable>
     <!-- 39 --><ScalarVariable name="vehicle_length" valueReference="38" causality="parameter" variability="fixed" description="vehicle length, the body for the cone check"><Real unit="m" start="4.6" min="0.1"/></ScalarVariable>
-    <!-- 40 --><ScalarVariable name="lane_offset" valueReference="39" causality="parameter" variability="fixed" description="ISO 3888-1 lateral offset of the second lane"><Real unit="m" start="3.5"/></ScalarVariable>
+    <!-- 40 --><ScalarVariable name="lane_offset" valueReference="39" causality="parameter" variability="fixed" description="ISO 3888-1 lateral offset of section 3 from section 1, measured as lane_offset_reading says"><Real unit="m" start="3.5"/></ScalarVariable>
     <!-- 41 --><ScalarVariable name="Ts" valueReference="40" causality="parameter" variability="fixed" description="sample period"><Real unit="s" start="0.001" min="1e-5" max="0.1"/></ScalarVariable>
     <!-- 42 --><ScalarVariable name="x" valueReference="41" causality="input" variability="continuous" description="global x of the vehicle CG"><Real unit="m" start="0" min="-1e7" max="1e7"/></ScalarVariable>
     <!-- 43 --><ScalarVariable name="y" valueReference="42" causality="input" variability="continuous" description="global y of the vehicle CG"><Real unit="m" start="0" min="-1e7" max="1e7"/></ScalarVariable>
@@ -126,9 +133,12 @@
     <!-- 54 --><ScalarVariable name="theta1_target" valueReference="53" causality="output" variability="discrete" initial="calculated" description="hand-wheel target angle"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
     <!-- 55 --><ScalarVariable name="delta_target" valueReference="54" causality="output" variability="discrete" initial="calculated" description="road-wheel target angle"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
     <!-- 56 --><ScalarVariable name="lateral_error" valueReference="55" causality="output" variability="discrete" initial="calculated" description="distance of the CG from the lane centre (DoubleLaneChange) or the circle (ConstantRadius)"><Real unit="m"/></ScalarVariable>
-    <!-- 57 --><ScalarVariable name="cone_hit" valueReference="56" causality="output" variability="discrete" initial="calculated" description="the body has crossed a lane boundary of the ISO 3888-1 course (latched)"><Boolean/></ScalarVariable>
+    <!-- 57 --><ScalarVariable name="cone_hit" valueReference="56" causality="output" variability="discrete" initial="calculated" description="the body has touched a lane boundary of the ISO 3888-1 course (latched)"><Boolean/></ScalarVariable>
     <!-- 58 --><ScalarVariable name="v_ref" valueReference="57" causality="output" variability="discrete" initial="calculated" description="speed reference of the speed controller"><Real unit="m/s" displayUnit="km/h"/></ScalarVariable>
     <!-- 59 --><ScalarVariable name="max_substeps" valueReference="58" causality="parameter" variability="tunable" description="largest number of solver sub-steps plus samples that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)"><Integer start="100000" min="1"/></ScalarVariable>
+    <!-- 60 --><ScalarVariable name="lane_offset_reading" valueReference="59" causality="parameter" variability="fixed" description="where the ISO 3888-1 lane_offset is measured from and to"><Enumeration declaredType="LaneOffsetReading" start="1"/></ScalarVariable>
+    <!-- 61 --><ScalarVariable name="gate_missed" valueReference="60" causality="output" variability="discrete" initial="calculated" description="ISO 3888-1: the section (1, 3 or 5) of the first gate the car missed (its CG left the section without the whole body having been between that section's cones), 0 while none is (latched)"><Integer/></ScalarVariable>
+    <!-- 62 --><ScalarVariable name="gates_passed" valueReference="61" causality="output" variability="discrete" initial="calculated" description="ISO 3888-1: how many of the three gates (sections 1, 3, 5) the whole body has been between the cones of while the CG was in the section"><Integer/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -143,6 +153,8 @@
       <Unknown index="56" dependencies="42 43 44 45 46 47 48"/>
       <Unknown index="57" dependencies="42 43 44 45 46 47 48"/>
       <Unknown index="58" dependencies="42 43 44 45 46 47 48"/>
+      <Unknown index="61" dependencies="42 43 44 45 46 47 48"/>
+      <Unknown index="62" dependencies="42 43 44 45 46 47 48"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="49"/>
@@ -155,6 +167,8 @@
       <Unknown index="56"/>
       <Unknown index="57"/>
       <Unknown index="58"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

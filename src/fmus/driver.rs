@@ -1,12 +1,14 @@
 //! Binds the driver (`models::driver`) to `modelDescription/Driver.xml`: a sampled
 //! Co-Simulation FMU that every `Ts` reads the vehicle's position, heading and speed and the
 //! hand-wheel angle and speed, and puts out the arm torque on the hand wheel, the four wheel
-//! torques, its targets, the lateral error and the cone-hit flag.
+//! torques, its targets, the lateral error, the cone-hit flag and the ISO 3888-1 gates.
 
 use super::MemoryAdapter;
 use crate::fmi::values::ValueStore;
 use crate::fmi::{Model, StateVisitor};
-use crate::models::driver::{DriveLayout, Driver, DriverInputs, DriverParams, Maneuver};
+use crate::models::driver::{
+    DriveLayout, Driver, DriverInputs, DriverParams, LaneOffsetReading, Maneuver,
+};
 
 const TORQUE: [u32; 4] = [vr::T_FL, vr::T_FR, vr::T_RL, vr::T_RR];
 
@@ -29,6 +31,16 @@ fn maneuver(value: i32) -> Maneuver {
         DOUBLE_LANE_CHANGE => Maneuver::DoubleLaneChange,
         CONSTANT_RADIUS => Maneuver::ConstantRadius,
         _ => Maneuver::Straight,
+    }
+}
+
+/// The reading of the lane offset for the XML's enumeration value.
+fn lane_offset_reading(value: i32) -> LaneOffsetReading {
+    use items::lane_offset_reading::*;
+    match value {
+        CENTRE_LINES => LaneOffsetReading::CentreLines,
+        RIGHT_BOUNDARIES => LaneOffsetReading::RightBoundaries,
+        _ => LaneOffsetReading::CentreToNearEdge,
     }
 }
 
@@ -86,6 +98,7 @@ impl DriverFmu {
             vehicle_width: v(vr::VEHICLE_WIDTH),
             vehicle_length: v(vr::VEHICLE_LENGTH),
             lane_offset: v(vr::LANE_OFFSET),
+            lane_offset_reading: lane_offset_reading(self.values.integer(vr::LANE_OFFSET_READING)),
             ts: v(vr::TS),
         }
     }
@@ -137,6 +150,8 @@ impl Model for DriverFmu {
         self.values.set_real(vr::DELTA_TARGET, out.delta_target);
         self.values.set_real(vr::LATERAL_ERROR, out.lateral_error);
         self.values.set_boolean(vr::CONE_HIT, out.cone_hit);
+        self.values.set_integer(vr::GATE_MISSED, out.gate_missed);
+        self.values.set_integer(vr::GATES_PASSED, out.gates_passed);
         self.values.set_real(vr::V_REF, out.v_ref);
     }
 
@@ -172,6 +187,9 @@ mod tests {
         }
         for item in items("drive_layout") {
             assert_eq!(format!("{:?}", drive_layout(item.value)), item.name);
+        }
+        for item in items("lane_offset_reading") {
+            assert_eq!(format!("{:?}", lane_offset_reading(item.value)), item.name);
         }
     }
 }

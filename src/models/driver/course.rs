@@ -1,21 +1,27 @@
-//! The paths the driver follows and the ISO 3888-1 cone check, in course coordinates: `s`
-//! along the entry line from the course start (`s = X - course_x0`), `eta` to its left
-//! (`eta = Y - course_y0`, negated when the manoeuvre is mirrored).
+//! The paths the driver follows, the ISO 3888-1 cone check and its gates, in course
+//! coordinates: `s` along the entry line from the course start (`s = X - course_x0`), `eta`
+//! to its left (`eta = Y - course_y0`, negated when the manoeuvre is mirrored).
 //!
-//! ISO 3888-1 double lane change (as recalled, not checked against the printed standard;
-//! `docs/driver.md`), vehicle width `b`:
+//! ISO 3888-1 double lane change, vehicle width `b` (`docs/driver.md`, "The ISO 3888-1
+//! course", gives the source of every number):
 //!
 //! | section | length | lane width | lane |
 //! |---|---|---|---|
 //! | 1 | 15 m | `1.1 b + 0.25` | entry, centred on the entry line |
 //! | 2 | 30 m | — | lane change, no cones |
-//! | 3 | 25 m | `b + 1` | side lane, its right boundary `lane_offset` = 3.5 m left of section 1's |
+//! | 3 | 25 m | `1.2 b + 0.25` | side lane, `lane_offset` = 3.5 m to the left, read by [`LaneOffsetReading`] |
 //! | 4 | 25 m | — | lane change back, no cones |
 //! | 5 | 15 m | `1.3 b + 0.25` | exit, its right boundary on section 1's |
 //! | 6 | 15 m | `1.3 b + 0.25` | exit continued |
 //!
 //! The lane-centre path is straight in sections 1, 3, 5–6 and a half cosine in 2 and 4
 //! (continuous value and slope; the curvature jumps at the section ends).
+//!
+//! A gate (the coned lane of section 1, 3 or 5–6) is driven through when, at some sample
+//! while the CG is in the lane's stretch of the course, the whole body lies between the
+//! lane's boundaries ([`LaneChangeCourse::body_inside`]); a car whose CG leaves the stretch
+//! without that has missed the gate, which ISO 3888-1 counts as a failed run whether or not
+//! a cone was touched.
 
 /// Section lengths of ISO 3888-1 [m], sections 1 to 6.
 pub const SECTION_LENGTHS: [f64; 6] = [15.0, 30.0, 25.0, 25.0, 15.0, 15.0];
@@ -44,6 +50,43 @@ impl Lane {
     }
 }
 
+/// The section number of each gate (the coned lanes of [`LaneChangeCourse::lanes`]).
+pub const GATE_SECTIONS: [i32; 3] = [1, 3, 5];
+
+/// Where the lateral offset of section 3 (3.5 m in ISO 3888-1) is measured from and to.
+/// The published implementations differ (`docs/driver.md`); FMI enumeration codes are
+/// 1-based in this order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LaneOffsetReading {
+    /// From section 1's centre line to section 3's near (right-hand) boundary, as Project
+    /// Chrono's ISO 3888-1 helper lays the cones: the widest of the three lane changes.
+    #[default]
+    CentreToNearEdge,
+    /// Between the centre lines of sections 1 and 3, as MathWorks' ISO 3888 trajectory.
+    CentreLines,
+    /// Between the right-hand boundaries of sections 1 and 3 (this project before 2026-12).
+    RightBoundaries,
+}
+
+impl LaneOffsetReading {
+    /// Every reading in code order.
+    pub const ALL: [LaneOffsetReading; 3] = [
+        LaneOffsetReading::CentreToNearEdge,
+        LaneOffsetReading::CentreLines,
+        LaneOffsetReading::RightBoundaries,
+    ];
+
+    /// The right-hand boundary of section 3 for the lane widths `w1` (section 1, centred
+    /// on the entry line) and `w3`, and the offset.
+    pub fn section_3_right(self, w1: f64, w3: f64, lane_offset: f64) -> f64 {
+        match self {
+            LaneOffsetReading::CentreToNearEdge => lane_offset,
+            LaneOffsetReading::CentreLines => lane_offset - 0.5 * w3,
+            LaneOffsetReading::RightBoundaries => lane_offset - 0.5 * w1,
+        }
+    }
+}
+
 /// The ISO 3888-1 course for a vehicle of a given width.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LaneChangeCourse {
@@ -52,13 +95,14 @@ pub struct LaneChangeCourse {
 }
 
 impl LaneChangeCourse {
-    /// The course for vehicle width `b` and the offset of section 3 (3.5 m in the standard).
-    pub fn new(b: f64, lane_offset: f64) -> Self {
+    /// The course for vehicle width `b` and the offset of section 3 (3.5 m in the standard)
+    /// in the given reading.
+    pub fn new(b: f64, lane_offset: f64, reading: LaneOffsetReading) -> Self {
         let w1 = 1.1 * b + 0.25;
-        let w3 = b + 1.0;
+        let w3 = 1.2 * b + 0.25;
         let w5 = 1.3 * b + 0.25;
         let right1 = -0.5 * w1;
-        let right3 = right1 + lane_offset;
+        let right3 = reading.section_3_right(w1, w3, lane_offset);
         let s = SECTION_STARTS;
         Self {
             lanes: [
@@ -154,6 +198,19 @@ impl LaneChangeCourse {
             body.touches(l.s_start, l.s_end, l.eta_right)
                 || body.touches(l.s_start, l.s_end, l.eta_left)
         })
+    }
+
+    /// Whether a rectangle of `half_length` x `half_width` centred at `(s, eta)` with
+    /// heading `psi` lies wholly between the boundaries of `lane`, touching neither.
+    pub fn body_inside(
+        lane: &Lane,
+        eta: f64,
+        psi: f64,
+        half_length: f64,
+        half_width: f64,
+    ) -> bool {
+        let half_eta = half_length * psi.sin().abs() + half_width * psi.cos().abs();
+        eta - half_eta > lane.eta_right && eta + half_eta < lane.eta_left
     }
 }
 

@@ -33,8 +33,10 @@
 //! 3. **Speed**: a PI on `v_ref - vx` gives a total wheel torque, clipped to
 //!    `[-brake_torque_max, drive_torque_max]`, with conditional integration; positive goes to
 //!    the driven wheels (`drive_layout`), negative brakes all four (`brake_front_share`).
-//! 4. **Cones** (`DoubleLaneChange`): the body rectangle against the lane boundaries,
-//!    latched.
+//! 4. **Cones and gates** (`DoubleLaneChange`): the body rectangle against the lane
+//!    boundaries, latched; and for each coned section whether the whole body was between
+//!    its cones while the CG was in it (driven through) or the CG left it without that
+//!    (missed, latched).
 //!
 //! `docs/driver.md` gives the manoeuvres' definitions, the standards' numbers used and the
 //! assumptions.
@@ -45,7 +47,10 @@ pub mod params;
 #[cfg(test)]
 mod tests;
 
-pub use course::{Circle, Lane, LaneChangeCourse, SECTION_LENGTHS, SECTION_STARTS};
+pub use course::{
+    Circle, GATE_SECTIONS, Lane, LaneChangeCourse, LaneOffsetReading, SECTION_LENGTHS,
+    SECTION_STARTS,
+};
 pub use params::{DriveLayout, DriverParams, Maneuver};
 
 use crate::models::memory::MemoryVisitor;
@@ -86,6 +91,10 @@ pub struct DriverOutput {
     pub lateral_error: f64,
     /// Whether the body has touched a lane boundary of the ISO 3888-1 course (latched).
     pub cone_hit: bool,
+    /// The section (1, 3 or 5) of the first gate the car has missed, 0 while none is.
+    pub gate_missed: i32,
+    /// How many of the three gates the car has driven through so far.
+    pub gates_passed: i32,
     /// Speed reference of the speed controller [m/s].
     pub v_ref: f64,
 }
@@ -180,6 +189,10 @@ pub struct Driver {
     on_circle: bool,
     /// A cone has been hit.
     cone_hit: bool,
+    /// Each gate (sections 1, 3, 5) has been driven through.
+    gate_through: [bool; 3],
+    /// The CG has left each gate's stretch without driving through it.
+    gate_missed: [bool; 3],
 }
 
 impl Driver {
@@ -198,6 +211,8 @@ impl Driver {
             has_prev: false,
             on_circle: false,
             cone_hit: false,
+            gate_through: [false; 3],
+            gate_missed: [false; 3],
         }
     }
 
@@ -208,8 +223,8 @@ impl Driver {
 
     /// Visits the memory in a fixed order: eight reals (speed integral, arm integral, path
     /// integral, previous hand-wheel target, filtered target rate, previous hand-wheel speed,
-    /// previous arm torque, reaction-torque estimate), then three flags (`has_prev`,
-    /// `on_circle`, `cone_hit`).
+    /// previous arm torque, reaction-torque estimate), then nine flags (`has_prev`,
+    /// `on_circle`, `cone_hit`, the three gates driven through, the three gates missed).
     pub fn visit_memory(&mut self, visitor: &mut dyn MemoryVisitor) {
         visitor.real(&mut self.speed_integral);
         visitor.real(&mut self.arm_integral);
@@ -222,6 +237,9 @@ impl Driver {
         visitor.flag(&mut self.has_prev);
         visitor.flag(&mut self.on_circle);
         visitor.flag(&mut self.cone_hit);
+        for flag in self.gate_through.iter_mut().chain(self.gate_missed.iter_mut()) {
+            visitor.flag(flag);
+        }
     }
 
     /// Whether a cone has been hit since the last reset.
@@ -229,9 +247,43 @@ impl Driver {
         self.cone_hit
     }
 
+    /// The section (1, 3 or 5) of the first gate missed since the last reset, 0 if none.
+    pub fn gate_missed(&self) -> i32 {
+        GATE_SECTIONS
+            .iter()
+            .zip(self.gate_missed)
+            .find_map(|(&section, missed)| missed.then_some(section))
+            .unwrap_or(0)
+    }
+
+    /// How many gates have been driven through since the last reset.
+    pub fn gates_passed(&self) -> i32 {
+        self.gate_through.iter().filter(|&&through| through).count() as i32
+    }
+
     /// The lane-change course of these parameters (course coordinates).
     pub fn course(&self) -> LaneChangeCourse {
-        LaneChangeCourse::new(self.params.vehicle_width, self.params.lane_offset)
+        LaneChangeCourse::new(
+            self.params.vehicle_width,
+            self.params.lane_offset,
+            self.params.lane_offset_reading,
+        )
+    }
+
+    /// Updates the gates for the CG at `(s, eta)` with heading `psi`.
+    fn judge_gates(&mut self, s: f64, eta: f64, psi: f64) {
+        let p = self.params;
+        let (a, b) = (0.5 * p.vehicle_length, 0.5 * p.vehicle_width);
+        for (k, lane) in self.course().lanes.iter().enumerate() {
+            if self.gate_through[k] || self.gate_missed[k] {
+                continue;
+            }
+            if s > lane.s_end {
+                self.gate_missed[k] = true;
+            } else if s >= lane.s_start && LaneChangeCourse::body_inside(lane, eta, psi, a, b) {
+                self.gate_through[k] = true;
+            }
+        }
     }
 
     /// Preview distance at forward speed `vx` [m].
@@ -302,11 +354,18 @@ impl Driver {
             }
         }
 
-        // 3. Cones.
-        if p.maneuver == Maneuver::DoubleLaneChange && !self.cone_hit {
-            self.cone_hit =
-                self.course()
-                    .body_hits(s, eta, psi, 0.5 * p.vehicle_length, 0.5 * p.vehicle_width);
+        // 3. Cones and gates.
+        if p.maneuver == Maneuver::DoubleLaneChange {
+            if !self.cone_hit {
+                self.cone_hit = self.course().body_hits(
+                    s,
+                    eta,
+                    psi,
+                    0.5 * p.vehicle_length,
+                    0.5 * p.vehicle_width,
+                );
+            }
+            self.judge_gates(s, eta, psi);
         }
 
         // 4. Speed.
@@ -319,6 +378,8 @@ impl Driver {
             delta_target: sign * delta_t,
             lateral_error: sign * lateral_error,
             cone_hit: self.cone_hit,
+            gate_missed: self.gate_missed(),
+            gates_passed: self.gates_passed(),
             v_ref,
         }
     }

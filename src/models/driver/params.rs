@@ -1,6 +1,7 @@
 //! Parameters of the driver: the manoeuvre, its timing and size, the arm, the speed
 //! controller, the path follower and the course geometry; their defaults and validation.
 
+use super::course::LaneOffsetReading;
 use crate::models::checks::{all_non_negative, all_positive};
 
 /// The manoeuvre the driver flies. FMI enumeration codes (`code`) are 1-based in this order.
@@ -182,8 +183,11 @@ pub struct DriverParams {
     pub vehicle_width: f64,
     /// Vehicle length, the body for the cone check, centred on the CG [m].
     pub vehicle_length: f64,
-    /// ISO 3888-1 lateral offset of section 3's right boundary from section 1's [m].
+    /// ISO 3888-1 lateral offset of section 3 from section 1 [m], measured as
+    /// `lane_offset_reading` says.
     pub lane_offset: f64,
+    /// Where `lane_offset` is measured from and to.
+    pub lane_offset_reading: LaneOffsetReading,
 
     /// Sample time [s].
     pub ts: f64,
@@ -236,6 +240,7 @@ impl Default for DriverParams {
             vehicle_width: 1.8,
             vehicle_length: 4.6,
             lane_offset: 3.5,
+            lane_offset_reading: LaneOffsetReading::CentreToNearEdge,
 
             ts: 1e-3,
         }

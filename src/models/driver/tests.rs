@@ -486,7 +486,7 @@ fn mirrored_lane_change_gives_exactly_mirrored_outputs() {
         highest = highest.max(x[1]);
     }
     assert!(
-        highest > 3.5 && x[0] > 130.0,
+        highest > 4.5 && x[0] > 130.0,
         "the car drove through the course"
     );
 }
@@ -502,18 +502,20 @@ fn lane_change_course_has_the_iso_3888_1_geometry() {
             SECTION_LENGTHS[i]
         );
     }
-    let c = LaneChangeCourse::new(1.8, 3.5);
+    let c = LaneChangeCourse::new(1.8, 3.5, LaneOffsetReading::CentreToNearEdge);
     let [l1, l3, l5] = c.lanes;
+    // 1.1 b + 0.25, 1.2 b + 0.25, 1.3 b + 0.25 for b = 1.8 m.
     assert!((l1.width() - 2.23).abs() < 1e-12);
-    assert!((l3.width() - 2.8).abs() < 1e-12);
+    assert!((l3.width() - 2.41).abs() < 1e-12);
     assert!((l5.width() - 2.59).abs() < 1e-12);
     assert_eq!((l1.s_start, l1.s_end), (0.0, 15.0));
     assert_eq!((l3.s_start, l3.s_end), (45.0, 70.0));
     assert_eq!((l5.s_start, l5.s_end), (95.0, 125.0));
     assert_eq!(l1.centre(), 0.0);
-    assert!((l3.eta_right - l1.eta_right - 3.5).abs() < 1e-12);
+    // Section 3's near edge 3.5 m left of section 1's centre line.
+    assert_eq!(l3.eta_right, 3.5);
     assert_eq!(l5.eta_right, l1.eta_right);
-    assert!((l3.centre() - 3.785).abs() < 1e-12);
+    assert!((l3.centre() - 4.705).abs() < 1e-12);
     assert!((l5.centre() - 0.18).abs() < 1e-12);
     // The centre path is continuous with a continuous slope at every section end.
     for s in [15.0, 45.0, 70.0, 95.0] {
@@ -536,21 +538,41 @@ fn lane_change_course_has_the_iso_3888_1_geometry() {
             assert_eq!(c.centre(s), (lane.centre(), 0.0));
         }
     }
-    // Steepest point of the first change: pi/2 * 3.785 / 30.
+    // Steepest point of the first change: pi/2 * 4.705 / 30.
     let (_, slope) = c.centre(30.0);
-    assert!((slope - std::f64::consts::FRAC_PI_2 * 3.785 / 30.0).abs() < 1e-12);
-    // Curvature peaks at the section ends: pi^2/2 * 3.785 / 30^2.
+    assert!((slope - std::f64::consts::FRAC_PI_2 * 4.705 / 30.0).abs() < 1e-12);
+    // Curvature peaks at the section ends: pi^2/2 * 4.705 / 30^2.
     let k = c.curvature(15.0 + 1e-9);
-    assert!((k - std::f64::consts::PI.powi(2) / 2.0 * 3.785 / 900.0).abs() < 1e-9);
+    assert!((k - std::f64::consts::PI.powi(2) / 2.0 * 4.705 / 900.0).abs() < 1e-9);
+}
+
+#[test]
+fn the_three_readings_of_the_lane_offset_place_section_3() {
+    let lane3 = |reading| LaneChangeCourse::new(1.8, 3.5, reading).lanes[1];
+    // Chrono: section 1's centre line to section 3's near edge.
+    let chrono = lane3(LaneOffsetReading::CentreToNearEdge);
+    assert_eq!(chrono.eta_right, 3.5);
+    // MathWorks: centre line to centre line.
+    let mathworks = lane3(LaneOffsetReading::CentreLines);
+    assert!((mathworks.centre() - 3.5).abs() < 1e-12);
+    // Right-hand boundary to right-hand boundary (1.115 m right of the entry line).
+    let boundaries = lane3(LaneOffsetReading::RightBoundaries);
+    assert!((boundaries.eta_right - (3.5 - 1.115)).abs() < 1e-12);
+    for lane in [chrono, mathworks, boundaries] {
+        assert!((lane.width() - 2.41).abs() < 1e-12);
+    }
+    // Chrono's is the widest lane change, the other two within 0.1 m of each other.
+    assert!(chrono.centre() > boundaries.centre() + 1.0);
+    assert!((boundaries.centre() - mathworks.centre() - 0.09).abs() < 1e-12);
 }
 
 #[test]
 fn the_body_rectangle_touches_the_boundaries_where_it_should() {
-    let c = LaneChangeCourse::new(1.8, 3.5);
+    let c = LaneChangeCourse::new(1.8, 3.5, LaneOffsetReading::CentreToNearEdge);
     let (a, b) = (2.3, 0.9);
     // Centred in each lane: free (0.215 m of margin in section 1).
     assert!(!c.body_hits(7.5, 0.0, 0.0, a, b));
-    assert!(!c.body_hits(57.5, 3.785, 0.0, a, b));
+    assert!(!c.body_hits(57.5, 4.705, 0.0, a, b));
     assert!(!c.body_hits(110.0, 0.18, 0.0, a, b));
     // Shifted to the boundary of section 1 (right side at -1.115).
     assert!(!c.body_hits(7.5, -0.21, 0.0, a, b));
@@ -1254,4 +1276,92 @@ fn reset_returns_to_a_new_driver() {
     assert_ne!(d, Driver::new(p));
     d.reset();
     assert_eq!(d, Driver::new(p));
+}
+
+// ---------------------------------------------------------------- ISO 3888-1 gates
+
+/// The driver's gate outputs after feeding it CG positions `(s, eta)` along the course,
+/// heading straight ahead.
+fn gates_after(points: &[(f64, f64)]) -> (i32, i32) {
+    let p = dlc_params(20.0);
+    let mut d = Driver::new(p);
+    let mut out = DriverOutput::default();
+    for (k, &(s, eta)) in points.iter().enumerate() {
+        let m = DriverInputs {
+            x: p.course_x0 + s,
+            y: eta,
+            vx: 20.0,
+            ..Default::default()
+        };
+        out = d.step(k as f64 * p.ts, &m);
+    }
+    assert_eq!((out.gate_missed, out.gates_passed), (d.gate_missed(), d.gates_passed()));
+    (out.gate_missed, out.gates_passed)
+}
+
+/// CG positions every 0.5 m from s = -5 to 135 m on the lane-centre path, shifted by `f(s)`.
+fn along_course(shift: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+    let c = LaneChangeCourse::new(1.8, 3.5, LaneOffsetReading::CentreToNearEdge);
+    (0..=280)
+        .map(|k| {
+            let s = -5.0 + 0.5 * k as f64;
+            (s, c.centre(s).0 + shift(s))
+        })
+        .collect()
+}
+
+#[test]
+fn a_car_on_the_lane_centres_drives_through_every_gate() {
+    assert_eq!(gates_after(&along_course(|_| 0.0)), (0, 3));
+}
+
+#[test]
+fn a_car_that_goes_straight_on_misses_the_second_gate_without_touching_a_cone() {
+    // Straight along the entry line: it never touches section 3's cones (they lie wholly to
+    // its left) but is never between them either.
+    let straight: Vec<(f64, f64)> = (0..=280).map(|k| (-5.0 + 0.5 * k as f64, 0.0)).collect();
+    let p = dlc_params(20.0);
+    let mut d = Driver::new(p);
+    for (k, &(s, eta)) in straight.iter().enumerate() {
+        let m = DriverInputs {
+            x: p.course_x0 + s,
+            y: eta,
+            vx: 20.0,
+            ..Default::default()
+        };
+        d.step(k as f64 * p.ts, &m);
+    }
+    assert!(!d.cone_hit(), "no cone line is crossed");
+    assert_eq!((d.gate_missed(), d.gates_passed()), (3, 2));
+}
+
+#[test]
+fn a_gate_is_missed_only_once_the_cg_has_left_its_section() {
+    // Wide of section 3 by 2 m, back on the path after it: missed once past s = 70 m.
+    let wide = |s: f64| if (40.0..=72.0).contains(&s) { 2.0 } else { 0.0 };
+    let points = along_course(wide);
+    let before_end: Vec<_> = points.iter().copied().take_while(|&(s, _)| s <= 70.0).collect();
+    assert_eq!(gates_after(&before_end), (0, 1));
+    assert_eq!(gates_after(&points), (3, 2));
+    // Missing the first gate is reported even if a later one is missed too.
+    let off = |s: f64| if s < 20.0 || s > 90.0 { 1.5 } else { 0.0 };
+    assert_eq!(gates_after(&along_course(off)), (1, 1));
+}
+
+#[test]
+fn the_gates_are_part_of_the_memory_and_cleared_by_reset() {
+    let p = dlc_params(20.0);
+    let mut d = Driver::new(p);
+    for (k, &(s, eta)) in along_course(|_| 0.0).iter().take(60).enumerate() {
+        let m = DriverInputs {
+            x: p.course_x0 + s,
+            y: eta,
+            vx: 20.0,
+            ..Default::default()
+        };
+        d.step(k as f64 * p.ts, &m);
+    }
+    assert_eq!(d.gates_passed(), 1);
+    d.reset();
+    assert_eq!((d.gate_missed(), d.gates_passed()), (0, 0));
 }
