@@ -20,11 +20,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import NoReturn
 
-import numpy as np
-
 from .errors import InputError, SimulationError
 from .outputs import OutputFolder
-from .results import Result, table
+from .results import Result, table, twins
 from .roads import ROADS
 from .runner import BACKENDS, run, setup
 from .scenarios import ARCHITECTURES, MANEUVERS, MODES, Scenario
@@ -229,10 +227,8 @@ def _run_all(args: argparse.Namespace) -> int:
     unfinished = [r for r in results if not r.finished]
     for r in unfinished:
         print(f"{r.scenario.mode}: {r.note}")
-    for i, r in enumerate(results):
-        twin = next((o for o in results[:i] if np.array_equal(o.data, r.data)), None)
-        if twin is not None:
-            print(f"{r.scenario.mode} coincides with {twin.scenario.mode}: every recorded signal is equal")
+    for i, j in twins(results).items():
+        print(f"{results[i].scenario.mode} coincides with {results[j].scenario.mode}: every recorded signal is equal")
     print(f"\nwritten to {args.out}/:")
     for name in out.committed:
         print(f"  {name}")

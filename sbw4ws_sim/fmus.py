@@ -43,6 +43,16 @@ class Model:
                 return unit or ""
         return ""
 
+    def column_unit(self, name: str) -> str:
+        """The unit a recorded column of the variable is headed with: its unit, else
+        ``bool`` for a Boolean (recorded as 0 or 1), else ``1`` (dimensionless, as the FMUs
+        write the friction coefficients' unit)."""
+        unit = self.unit(name)
+        if unit:
+            return unit
+        kind = self.variables.get(name, (0, ""))[1]
+        return "bool" if kind == "Boolean" else "1"
+
     def starts(self) -> dict[str, float]:
         """Start values of the parameters, as numbers."""
         out: dict[str, float] = {}

@@ -292,8 +292,9 @@ class Master:
         self._call(f"setting {path}", lambda: set_value(part.instance, variable, value, part.name), part.name)
 
     def unit(self, path: str) -> str:
+        """The unit of a recorded ``component.variable`` column (:meth:`Model.column_unit`)."""
         part, variable = self._split(path)
-        return self.models[part.name].unit(variable)
+        return self.models[part.name].column_unit(variable)
 
     def advance(self) -> None:
         """One macro step of every component, in signal-flow order."""

@@ -65,7 +65,9 @@ class Result:
         }
 
     def header(self) -> list[str]:
-        """CSV column names with units: ``time [s]``, ``vehicle.x [m]``, ..."""
+        """CSV column names with units: ``time [s]``, ``vehicle.x [m]``, ``vehicle.mu_fl [1]``
+        (dimensionless), ``fourws.guard_fl [bool]`` (a flag, 0 or 1); the runner gives every
+        recorded column a unit (:meth:`sbw4ws_sim.fmus.Model.column_unit`)."""
         names = self.data.dtype.names or ()
         return [f"{n} [{self.units[n]}]" if self.units.get(n) else n for n in names]
 
@@ -75,6 +77,18 @@ class Result:
             writer = csv.writer(f)
             writer.writerow(self.header())
             writer.writerows(self.data.tolist())
+
+
+def twins(results: list[Result]) -> dict[int, int]:
+    """Runs that coincide with an earlier one (every recorded signal equal): the index of
+    each such run -> the index of the first run it equals. The command prints them under
+    its table, the figure says them in its legend."""
+    out: dict[int, int] = {}
+    for i, r in enumerate(results):
+        twin = next((j for j, o in enumerate(results[:i]) if j not in out and np.array_equal(o.data, r.data)), None)
+        if twin is not None:
+            out[i] = twin
+    return out
 
 
 #: The table's columns: heading, unit line, width.

@@ -138,7 +138,7 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
     if where.backend == "composite":
         composite = open_model(where.dist / COMPOSITE_NAME, "SbwVehicle")
         data = run_composite(composite, explicit, stop, record, where.every * where.step, events, progress)
-        units = {p: composite.unit(composite_name(p, composite.variables)) for p in record}
+        units = {p: composite.column_unit(composite_name(p, composite.variables)) for p in record}
     else:
         paths = {n: m.path for n, m in models.items()}
 
