@@ -55,9 +55,10 @@ class _Calls:
         self.component = ctypes.c_void_p(instance.fmu.component)
         self.get_real = library.fmi2GetReal
         self.set_real = library.fmi2SetReal
+        self.get_integer = library.fmi2GetInteger
         self.get_boolean = library.fmi2GetBoolean
         self.do_step = library.fmi2DoStep
-        for function in (self.get_real, self.set_real, self.get_boolean, self.do_step):
+        for function in (self.get_real, self.set_real, self.get_integer, self.get_boolean, self.do_step):
             function.restype = ctypes.c_int
 
 
@@ -360,8 +361,8 @@ class Recorder:
         groups: dict[tuple[str, str], tuple[Part, list[int], list[int]]] = {}
         for column, (part, variable) in enumerate(columns):
             vr, kind = part.variables[variable]
-            if kind not in ("Real", "Boolean"):
-                raise InputError(f"{part.name}.{variable}: only Real and Boolean variables can be recorded")
+            if kind not in ("Real", "Integer", "Boolean"):
+                raise InputError(f"{part.name}.{variable}: only Real, Integer and Boolean variables can be recorded")
             _, vrs, where = groups.setdefault((part.name, kind), (part, [], []))
             vrs.append(vr)
             where.append(column)
@@ -372,7 +373,7 @@ class Recorder:
         for part, kind, vrs, where in self.plan:
             calls, n = part.calls, len(vrs)
             values: ctypes.Array = (ctypes.c_double * n)() if kind == "Real" else (ctypes.c_int * n)()
-            getter = calls.get_real if kind == "Real" else calls.get_boolean
+            getter = {"Real": calls.get_real, "Integer": calls.get_integer, "Boolean": calls.get_boolean}[kind]
             status = getter(calls.component, vrs, ctypes.c_size_t(n), values)
             if status > _STATUS_WARNING:
                 part.fail(f"fmi2Get{kind}", status, time)

@@ -44,16 +44,20 @@ from .scenarios import WHEELS  # noqa: E402
 COINCIDE = 1e-6
 #: Figure size [in] and the share of its height each row of panels takes.
 FIGSIZE = (15.0, 18.0)
-ROWS = (1.2, 0.8, 1.0, 1.0, 1.0)
+ROWS = (1.15, 1.0, 1.0, 1.0, 1.0)
 #: Space around the grid of panels [in]: left, right, top (title and legend), bottom. A
 #: fixed layout: the panels are the same for every run, and a layout engine would double
 #: the time the figure takes.
-MARGINS = (0.95, 0.2, 1.05, 0.5)
+MARGINS = (0.95, 0.2, 0.85, 0.5)
 DASHED: LineStyleType = (0.0, (4.0, 3.0))
+#: Line width of the first run's curves and how much thinner each next run's are [pt].
+WIDEST, WIDTH_STEP = 2.4, 0.6
 CONE_COLOUR, EDGE_COLOUR, MISSED_COLOUR = "tab:orange", "0.6", "red"
 #: A gate's stretches: approaches within GROUP body lengths share one, which reaches MARGIN
 #: body lengths beyond them; a line of its text takes TEXT_LINE [in].
 GROUP, MARGIN, TEXT_LINE = 1.2, 0.8, 0.16
+#: How far beyond a lane's edges a gate panel shows the bodies at most [m].
+REACH = 2.5
 
 
 @dataclass(frozen=True)
@@ -68,19 +72,17 @@ class Panel:
 
 @dataclass(frozen=True)
 class Style:
-    """How one run is drawn: its colour, line style and legend label."""
+    """How one run is drawn: its colour, line style, line width and legend label. Each run
+    is drawn thinner than the one before, so curves that lie on each other all show."""
 
     colour: str
     dashed: bool
     label: str
+    linewidth: float
 
     @property
     def linestyle(self) -> LineStyleType:
         return DASHED if self.dashed else "-"
-
-    @property
-    def linewidth(self) -> float:
-        return 1.6 if self.dashed else 1.2
 
 
 _PANELS = [
@@ -103,7 +105,7 @@ def styles(results: list[Result]) -> list[Style]:
     for i, r in enumerate(results):
         twin = same.get(i)
         label = r.scenario.mode if twin is None else f"{r.scenario.mode} (= {results[twin].scenario.mode})"
-        out.append(Style(f"C{i % 10}", twin is not None, label))
+        out.append(Style(f"C{i % 10}", twin is not None, label, max(WIDEST - WIDTH_STEP * i, 1.0)))
     return out
 
 
@@ -150,7 +152,7 @@ def _draw(ax: Axes, curves: list[tuple[np.ndarray, np.ndarray]], looks: list[Sty
     notes = []
     for i, ((x, y), look) in enumerate(zip(curves, looks)):
         same = [j for j, (_, other) in enumerate(curves[:i]) if _coincides(y, other)]
-        ax.plot(x, y, color=look.colour, linestyle=DASHED if same else "-", linewidth=1.6 if same else 1.2)
+        ax.plot(x, y, color=look.colour, linestyle=DASHED if same else "-", linewidth=look.linewidth)
         if same and not look.dashed:
             notes.append(f"{results[i].scenario.mode} = {results[same[0]].scenario.mode}")
     return notes
@@ -179,13 +181,13 @@ def _path(ax: Axes, results: list[Result], looks: list[Style], courses: list[Lan
     x = np.concatenate([r.data["vehicle.x"] for r in results] + [[lane.x_start, lane.x_end] for lane in courses])
     y = np.concatenate([r.data["vehicle.y"] for r in results] + [[lane.y_right, lane.y_left] for lane in courses])
     x, y = x[np.isfinite(x)], y[np.isfinite(y)]
-    low, high = float(np.min(y)) - 0.8, float(np.max(y)) + 1.2
+    low, high = float(np.min(y)) - 0.6, float(np.max(y)) + 0.9
     for name, lane in zip(GATE_NAMES, courses):
         ax.text(0.5 * (lane.x_start + lane.x_end), lane.y_left + 0.25, f"gate {name}", ha="center", va="bottom", fontsize=8)
     k = stretch_factor(float(np.ptp(x)) + 4.0, high - low, box)
     ax.set_xlim(float(np.min(x)) - 2.0, float(np.max(x)) + 2.0)
-    ax.set_ylim(low, high)
-    ax.set_aspect(k, adjustable="box")
+    ax.update_datalim([(float(np.min(x)), low), (float(np.max(x)), high)])
+    ax.set_aspect(k, adjustable="datalim")  # the Y range grows to fill the box
     stretched = "true scale" if k == 1 else f"lateral scale ×{k}"
     ax.set(xlabel="X [m]", ylabel=f"Y of the centre of gravity [m]\n({stretched})")
 
@@ -219,7 +221,7 @@ def _body(ax: Axes, result: Result, at: Approach, look: Style, lane: Lane) -> No
     """The body outline at the closest approach, and its gap to the cone line."""
     length, width = float(result.values["driver.vehicle_length"]), float(result.values["driver.vehicle_width"])
     cx, cy = outline(np.array([at.x]), np.array([at.y]), np.array([at.psi]), length, width)
-    ax.fill(cx[0], cy[0], facecolor=look.colour, alpha=0.12, edgecolor=look.colour, linestyle=look.linestyle, linewidth=look.linewidth)
+    ax.fill(cx[0], cy[0], facecolor=look.colour, alpha=0.12, edgecolor=look.colour, linestyle=look.linestyle, linewidth=0.6 * look.linewidth)
     line = lane.y_left if at.side == "left" else lane.y_right
     ax.plot([at.point[0]] * 2, [at.point[1], line], color=look.colour, linewidth=2.0, marker="_", markersize=5)
 
@@ -238,6 +240,19 @@ def gate_text(result: Result, at: Approach | None, section: int) -> tuple[str, b
     return f"{mode}: {cm:.0f} cm ({at.side})", False
 
 
+def _gate_span(lane: Lane, results: list[Result], near: list[Approach | None]) -> tuple[float, float]:
+    """The Y range a gate panel shows [m]: the lane and the bodies drawn in it, at most
+    :data:`REACH` beyond the lane (a body farther off is out of view, its text says where)."""
+    low, high = lane.y_right - 0.6, lane.y_left + 0.3
+    for r, at in zip(results, near):
+        if at is not None:
+            _, cy = outline(np.array([at.x]), np.array([at.y]), np.array([at.psi]),
+                            float(r.values["driver.vehicle_length"]), float(r.values["driver.vehicle_width"]))
+            low = min(low, max(float(np.min(cy)) - 0.3, lane.y_right - REACH))
+            high = max(high, min(float(np.max(cy)) + 0.3, lane.y_left + REACH))
+    return low, high
+
+
 def _gate(fig: Figure, cell: SubplotSpec, n: int, lane: Lane, results: list[Result], looks: list[Style], near: list[Approach | None],
           box: tuple[float, float]) -> list[Axes]:
     """One gate at true scale: its cones, every run's body at its closest approach with the
@@ -248,10 +263,10 @@ def _gate(fig: Figure, cell: SubplotSpec, n: int, lane: Lane, results: list[Resu
     texts = [gate_text(r, at, section) for r, at in zip(results, near)]
     listed = [tuple(i for i, at in enumerate(near) if at is None) + w.runs if k == 0 else w.runs for k, w in enumerate(parts)]
     lines = max(len(runs) for runs in listed)
-    below, above = 0.6, 0.3
+    low, high = _gate_span(lane, results, near)
     # in per m: the box fills the cell's width, or its height with the text's lines on top
-    scale = min(box[0] / sum(w.x1 - w.x0 for w in parts), (box[1] - lines * TEXT_LINE) / (lane.y_left - lane.y_right + below + above))
-    top = lane.y_left + above + lines * TEXT_LINE / scale
+    scale = min(box[0] / sum(w.x1 - w.x0 for w in parts), (box[1] - lines * TEXT_LINE) / (high - low))
+    top = high + lines * TEXT_LINE / scale
     grid = cell.subgridspec(1, len(parts), width_ratios=[w.x1 - w.x0 for w in parts], wspace=0.05)
     axes: list[Axes] = []
     missed = any(missed_gate(r.data) == section for r in results)
@@ -262,7 +277,7 @@ def _gate(fig: Figure, cell: SubplotSpec, n: int, lane: Lane, results: list[Resu
         for r, look in zip(results, looks):
             x = r.data["vehicle.x"]
             keep = (x >= w.x0) & (x <= w.x1)
-            ax.plot(x[keep], r.data["vehicle.y"][keep], color=look.colour, linestyle=look.linestyle, linewidth=0.8, alpha=0.8)
+            ax.plot(x[keep], r.data["vehicle.y"][keep], color=look.colour, linestyle=look.linestyle, linewidth=0.5 * look.linewidth, alpha=0.8)
         for i in w.runs:
             at = near[i]
             if at is not None:
@@ -282,7 +297,7 @@ def _gate(fig: Figure, cell: SubplotSpec, n: int, lane: Lane, results: list[Resu
             ax.tick_params(labelleft=False)
         ax.grid(True, alpha=0.3)
         axes.append(ax)
-    axes[0].set_ylim(lane.y_right - below, top)
+    axes[0].set_ylim(low, top)
     axes[0].set_ylabel("Y [m]")
     gap = f" ({len(parts)} stretches)" if len(parts) > 1 else ""
     axes[0].set_title(f"gate {name}: {lane.y_left - lane.y_right:.2f} m wide, true scale{gap};\nbody at its closest approach, clearance to the cone line",
@@ -310,7 +325,7 @@ def figure(results: list[Result]) -> Figure:
     fig = plt.figure(figsize=size)
     left, right, top, bottom = MARGINS
     grid = fig.add_gridspec(len(rows), 3, height_ratios=list(rows), left=left / size[0], right=1 - right / size[0],
-                            top=1 - top / size[1], bottom=bottom / size[1], hspace=0.55, wspace=0.22)
+                            top=1 - top / size[1], bottom=bottom / size[1], hspace=0.42, wspace=0.22)
     path = fig.add_subplot(grid[0, :])
     courses = lanes(results[0].values) if course else []
     _path(path, results, looks, courses, _inches(fig, grid[0, :]))

@@ -41,6 +41,9 @@ EXTRA = [
     "driver.theta1_target", "driver.lateral_error", "driver.cone_hit",
     "sbw.T_m1", "sbw.T_m2",
 ] + [f"fourws.guard_{w}" for w in WHEELS]  # fmt: skip
+#: Signals recorded when the component's FMU has them (a Driver built before the gates were
+#: judged has no ``gate_missed``).
+OPTIONAL = ["driver.gate_missed"]
 
 
 @dataclass(frozen=True)
@@ -111,6 +114,12 @@ def integer_parameters(models: dict[str, Model]) -> frozenset[str]:
     return frozenset(f"{n}.{v}" for n, m in models.items() for v, (_, kind) in m.variables.items() if kind == "Integer")
 
 
+def _declares(models: dict[str, Model], path: str) -> bool:
+    """Whether the component of ``component.variable`` has the variable."""
+    component, _, name = path.partition(".")
+    return component in models and name in models[component].variables
+
+
 def models_of(system: SystemDescription, dist: Path) -> dict[str, Model]:
     return {name: open_model(dist / f"{identifier}.fmu", identifier) for name, identifier in system.components.items()}
 
@@ -130,7 +139,7 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
     values = dict(defaults)
     values.update({f"{c}.{p}": float(v) for c, group in resolved.items() for p, v in group.items() if not isinstance(v, str)})
     stop = scenario.stop_time(values)
-    record = list(dict.fromkeys(connected_signals(system) + EXTRA))
+    record = list(dict.fromkeys(connected_signals(system) + EXTRA + [p for p in OPTIONAL if _declares(models, p)]))
     events: list[Event] = []
     if scenario.mu_change is not None:
         at, mu = scenario.mu_change
