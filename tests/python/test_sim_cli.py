@@ -5,6 +5,7 @@ mean", the defaults in --help, the subcommand dispatch."""
 from __future__ import annotations
 
 import csv
+import re
 import shutil
 from pathlib import Path
 
@@ -150,12 +151,19 @@ def test_out_and_plots(tmp_path: Path) -> None:
     assert [p.suffix for p in out.iterdir()] == [".csv"]
 
 
-def test_csv_headers_carry_units(tmp_path: Path) -> None:
+@pytest.mark.parametrize("backend", ["composite", "fmus"])
+def test_csv_headers_carry_units(tmp_path: Path, backend: str) -> None:
+    """Every column ``name [unit]``: the FMU's unit, ``[bool]`` for a flag, ``[1]`` for
+    any other variable without a unit (README, "The whole car")."""
     out = tmp_path / "units"
-    assert cli.main([*BASE, "--out", str(out)]) == 0
+    assert cli.main([*BASE, "--backend", backend, "--out", str(out)]) == 0
     header = next(csv.reader((next(out.glob("*.csv"))).open()))
     assert header[0] == "time [s]"
     assert "vehicle.x [m]" in header and "vehicle.yaw_rate [rad/s]" in header and "driver.T_hum [N.m]" in header
+    without = [h for h in header if not re.fullmatch(r"[\w.()]+ \[[^\[\]]+\]", h)]
+    assert not without, f"columns without a unit: {without}"
+    assert {f"fourws.guard_{w} [bool]" for w in ("fl", "fr", "rl", "rr")} <= set(header)
+    assert "driver.cone_hit [bool]" in header and "vehicle.mu_fl [1]" in header
 
 
 def test_list_roads(capsys: pytest.CaptureFixture[str]) -> None:
