@@ -50,8 +50,8 @@ ROWS = (1.15, 1.0, 1.0, 1.0, 1.0)
 #: the time the figure takes.
 MARGINS = (0.95, 0.2, 0.85, 0.5)
 DASHED: LineStyleType = (0.0, (4.0, 3.0))
-#: Line width of the first run's curves and how much thinner each next run's are [pt].
-WIDEST, WIDTH_STEP = 2.4, 0.6
+#: Line width of the last run's curves and how much wider each run before it draws [pt].
+THINNEST, WIDTH_STEP = 1.2, 0.6
 CONE_COLOUR, EDGE_COLOUR, MISSED_COLOUR = "tab:orange", "0.6", "red"
 #: A gate's stretches: approaches within GROUP body lengths share one, which reaches MARGIN
 #: body lengths beyond them; a line of its text takes TEXT_LINE [in].
@@ -105,7 +105,7 @@ def styles(results: list[Result]) -> list[Style]:
     for i, r in enumerate(results):
         twin = same.get(i)
         label = r.scenario.mode if twin is None else f"{r.scenario.mode} (= {results[twin].scenario.mode})"
-        out.append(Style(f"C{i % 10}", twin is not None, label, max(WIDEST - WIDTH_STEP * i, 1.0)))
+        out.append(Style(f"C{i % 10}", twin is not None, label, THINNEST + WIDTH_STEP * max(len(results) - 1 - i, 0)))
     return out
 
 

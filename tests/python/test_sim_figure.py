@@ -103,8 +103,12 @@ def test_the_legend_is_off_the_path_and_states_a_coincidence(figure: Figure, mai
     assert box.y0 >= axes_box.y1 - 1.0
 
 
-def test_the_title_names_the_road_and_the_changed_friction(tmp_path: Path) -> None:
-    args = ["--mode", "FrontOnly", "--duration", "1.5", "--road", "wet_asphalt", "--mu-change", "1.0:0.2", "--set", "vehicle.mu_rl=0.3"]
+@pytest.mark.parametrize("backend", ["composite", "fmus"])
+def test_the_title_names_the_road_and_the_changed_friction(tmp_path: Path, backend: str) -> None:
+    """The friction the run started with and its change, whichever way the car ran (the
+    five-FMU master keeps the changed friction in the run's values)."""
+    args = ["--mode", "FrontOnly", "--duration", "1.5", "--road", "wet_asphalt", "--mu-change", "1.0:0.2",
+            "--set", "vehicle.mu_rl=0.3", "--backend", backend]
     _, results = _run_cli(args, tmp_path)
     title = plots.title(results)
     assert "wet_asphalt (mu fl 0.525, fr 0.525, rl 0.3, rr 0.525), mu 0.2 from 1 s" in title, title
