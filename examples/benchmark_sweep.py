@@ -30,39 +30,38 @@ sys.path.insert(0, str(REPO))
 
 from fmpy import extract, simulate_fmu  # noqa: E402
 
-from sbw4ws_sim import sweep  # noqa: E402
-from sbw4ws_sim.sweep.cases import WHEELS, Case  # noqa: E402
-from sbw4ws_sim.sweep.metrics import RECORD  # noqa: E402
-from sbw4ws_sim.sweep.runners import COMPOSITE, OUTPUT_STEP, CompositeRunner  # noqa: E402
+from sbw4ws_sim import Scenario, sweep  # noqa: E402
+from sbw4ws_sim.composite import composite_name  # noqa: E402
+from sbw4ws_sim.runner import Car, Resolved, setup  # noqa: E402
+
+OUTPUT_STEP = 0.01
 
 GRID = {"speed_kmh": "30:120:10", "mu": "0.3:1.2:0.1", "mode": "HoriuchiGuard"}
 
 
-def bare_loop(cases: list[Case], fmu: Path) -> float:
-    """Wall time of simulate_fmu over ``cases`` (the FMU extracted once)."""
-    unzipdir = extract(str(fmu))
+def bare_loop(runs: list[Resolved], car: Car) -> float:
+    """Wall time of simulate_fmu over the resolved ``runs`` (the FMU extracted once)."""
+    unzipdir = extract(str(car.where.dist / "SbwVehicle.fmu"))
+    variables = car.composite.variables
     start = time.perf_counter()
-    for case in cases:
-        values = dict(case.parameters())
-        values.update({f"mu_{w}": case.friction for w in WHEELS})
-        simulate_fmu(unzipdir, start_values=values, stop_time=case.stop_time, output_interval=OUTPUT_STEP,
-                     output=list(RECORD))
+    for run in runs:
+        values = {composite_name(f"{c}.{p}", variables): v for c, group in run.explicit.items() for p, v in group.items()
+                  if f"{c}.{p}" not in car.always}
+        simulate_fmu(unzipdir, start_values=values, stop_time=run.stop, output_interval=OUTPUT_STEP,
+                     output=[composite_name(n, variables) for n in car.record])
     return time.perf_counter() - start
 
 
-def runner_loop(cases: list[Case], fmu: Path) -> float:
-    """Wall time of the composite runner alone over ``cases``: one instance, reset per case,
-    the same records, no metrics, no storage, no Dask."""
-    runner = CompositeRunner(fmu)
+def runner_loop(cases: list[Scenario], car: Car) -> float:
+    """Wall time of the car alone over ``cases``: one instance, reset per case, the same
+    records, no metrics, no storage, no Dask."""
     start = time.perf_counter()
     for case in cases:
-        runner.simulate(case, float("inf"))
-    wall = time.perf_counter() - start
-    runner.close()
-    return wall
+        car.run(case)
+    return time.perf_counter() - start
 
 
-def timed_sweep(cases: list[Case], runner: str, **how: object) -> tuple[float, float]:
+def timed_sweep(cases: list[Scenario], runner: str, **how: object) -> tuple[float, float]:
     """(wall time, steady seconds per case between the first and the last result)."""
     stamps: list[float] = []
     with tempfile.TemporaryDirectory() as out:
@@ -82,16 +81,18 @@ def main() -> None:
     p.add_argument("--runner", choices=("composite", "five"), default="composite")
     p.add_argument("--cases", type=int, default=100, help="use the first N cases of the grid")
     a = p.parse_args()
-    cases = sweep.Grid.of(GRID).cases()[: a.cases]
-    n = len(cases)
-    print(f"{n} lane changes ({a.runner} runner), {sum(c.stop_time for c in cases):.0f} s simulated in all")
-    print(f"{'how':<28}{'wall [s]':>10}{'cases/s':>10}{'ms/case':>10}")
-    rows = []
-    if a.runner == "composite":
-        bare = bare_loop(cases, REPO / "dist" / COMPOSITE)
-        rows.append(("bare simulate_fmu loop", bare, n / bare))
-        alone = runner_loop(cases, REPO / "dist" / COMPOSITE)
-        rows.append(("case runner alone", alone, n / alone))
+    with Car(setup(backend="composite" if a.runner == "composite" else "fmus")) as car:
+        cases = sweep.Grid.of(GRID, car.enums).cases()[: a.cases]
+        runs = [car.resolve(c) for c in cases]
+        n = len(cases)
+        print(f"{n} lane changes ({a.runner} runner), {sum(r.stop for r in runs):.0f} s simulated in all")
+        print(f"{'how':<28}{'wall [s]':>10}{'cases/s':>10}{'ms/case':>10}")
+        rows = []
+        if a.runner == "composite":
+            bare = bare_loop(runs, car)
+            rows.append(("bare simulate_fmu loop", bare, n / bare))
+            alone = runner_loop(cases, car)
+            rows.append(("case runner alone", alone, n / alone))
     serial, _ = timed_sweep(cases, a.runner, serial=True)
     rows.append(("sweep --serial", serial, n / serial))
     parallel, steady = timed_sweep(cases, a.runner, workers=a.workers)

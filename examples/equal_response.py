@@ -104,7 +104,7 @@ def lane_change_table() -> list[dict[str, float | str]]:
         gap = float(np.max(np.abs(np.interp(h["x"], g["x"], g["y"]) - h["y"])))
         for r in (h, g):
             rows.append({"speed [km/h]": v, "mode": r["mode"], "largest path gap [m]": gap,
-                         **{k: r[k] for k in ("peak sideslip [deg]", "peak yaw rate [deg/s]", "peak ay [m/s2]", "path error [m]", "cones hit")}})  # fmt: skip
+                         **{k: r[k] for k in ("peak sideslip [deg]", "peak yaw rate [deg/s]", "peak ay [m/s2]", "path error [m]", "cone hit")}})  # fmt: skip
     return rows
 
 

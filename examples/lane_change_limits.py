@@ -20,15 +20,16 @@ sys.path.insert(0, str(REPO))
 from sbw4ws_sim import sweep  # noqa: E402
 from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 from sbw4ws_sim.roads import ROADS  # noqa: E402
-from sbw4ws_sim.sweep.cases import MODES  # noqa: E402
 from sbw4ws_sim.sweep.figures import passed, write_figures  # noqa: E402
 
 Row = dict[str, object]
-COLUMNS = ("speed_kmh", "mode", "status", "cones_hit", "path_error_m", "peak_sideslip_deg", "peak_yaw_rate_degps",
+COLUMNS = ("speed_kmh", "mode", "status", "gate_missed", "cone_hit", "path_error_m", "peak_sideslip_deg", "peak_yaw_rate_degps",
            "peak_ay")
 
 
 def verdict(row: Row) -> str:
+    if row["status"] == "missed_gate":
+        return f"missed gate {row['gate_missed']}"
     if row["status"] != "ok":
         return str(row["status"]).replace("_", " ")
     text = "in the lane" if passed(row) else "cone hit"
@@ -38,10 +39,11 @@ def verdict(row: Row) -> str:
 def table(rows: list[Row]) -> str:
     """The markdown table: one line per speed, one column per mode."""
     by = {(r["speed_kmh"], r["mode"]): r for r in rows}
+    modes = list(dict.fromkeys(str(r["mode"]) for r in rows))
     speeds = sorted({float(r["speed_kmh"]) for r in rows})  # type: ignore[arg-type]
-    lines = ["| speed | " + " | ".join(MODES) + " |", "|---|" + "---|" * len(MODES)]
+    lines = ["| speed | " + " | ".join(modes) + " |", "|---|" + "---|" * len(modes)]
     for v in speeds:
-        lines.append(f"| {v:g} km/h | " + " | ".join(verdict(by[(v, m)]) for m in MODES) + " |")
+        lines.append(f"| {v:g} km/h | " + " | ".join(verdict(by[(v, m)]) for m in modes) + " |")
     return "\n".join(lines)
 
 
@@ -50,7 +52,8 @@ def write_csv(path: Path, rows: list[Row]) -> None:
     with path.open("w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(COLUMNS)
-        for r in sorted(rows, key=lambda r: (r["speed_kmh"], list(MODES).index(str(r["mode"])))):
+        modes = list(dict.fromkeys(str(r["mode"]) for r in rows))
+        for r in sorted(rows, key=lambda r: (r["speed_kmh"], modes.index(str(r["mode"])))):
             writer.writerow(["" if r[c] is None else f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in COLUMNS])
 
 

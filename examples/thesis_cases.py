@@ -53,7 +53,7 @@ sys.path.insert(0, str(REPO))
 
 from sbw4ws_sim import sweep  # noqa: E402
 from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
-from sbw4ws_sim.sweep import Case  # noqa: E402
+from sbw4ws_sim import Scenario  # noqa: E402
 
 COLUMNS = ["time", "vehicle.x", "vehicle.y", "vehicle.vx", "vehicle.yaw_rate", "vehicle.beta",
            "vehicle.ay", "vehicle.T_kingpin_f", "driver.T_hum", "sbw.theta1", "sbw.theta2",
@@ -61,10 +61,10 @@ COLUMNS = ["time", "vehicle.x", "vehicle.y", "vehicle.vx", "vehicle.yaw_rate", "
 
 
 def _case(speed_kmh: float, mu: float, steer_deg: float, duration: float,
-          kalman: bool = True, sigma: float = 1e-3) -> Case:
-    return Case(maneuver="StepSteer", speed_kmh=speed_kmh, road=None, mu=mu, architecture="SteerByWire",
+          kalman: bool = True, sigma: float = 1e-3) -> Scenario:
+    return Scenario(maneuver="StepSteer", speed_kmh=speed_kmh, mu=mu, architecture="SteerByWire",
                 mode="FrontOnly", amplitude_deg=steer_deg, duration=duration,
-                params=(("lqg.use_kalman", float(kalman)), ("lqg.sigma_theta", sigma)))
+                    overrides=(("lqg.use_kalman", float(kalman)), ("lqg.sigma_theta", sigma)))
 
 
 def _records(trajectory: dict[str, np.ndarray]) -> np.ndarray:
@@ -76,13 +76,13 @@ def _late(d: np.ndarray, name: str) -> float:
     return float(np.mean(d[name][d["time"] >= d["time"][-1] - 1.0]))
 
 
-def _summary(case: str, label: str, s: Case, d: np.ndarray) -> dict[str, object]:
+def _summary(case: str, label: str, s: Scenario, d: np.ndarray) -> dict[str, object]:
     settled = d["time"] >= 3.0
     return {
         "case": case, "run": label, "speed_kmh": s.speed_kmh,
         "mu": s.mu,
         "steer_deg": s.amplitude_deg,
-        "use_kalman": bool(dict(s.params)["lqg.use_kalman"]),
+        "use_kalman": bool(s.given["lqg.use_kalman"]),
         "delta_f_end_deg": math.degrees(_late(d, "sbw.delta_f")),
         "yaw_rate_end_degps": math.degrees(_late(d, "vehicle.yaw_rate")),
         "ay_end": _late(d, "vehicle.ay"),
@@ -198,7 +198,7 @@ def main(argv: list[str] | None = None) -> int:
     a = p.parse_args(argv)
     a.figures, a.data = output_folders(a, "thesis_cases")
     started = time.time()
-    groups: dict[str, list[tuple[str, Case]]] = {}
+    groups: dict[str, list[tuple[str, Scenario]]] = {}
     if "1" in a.cases:
         groups["1"] = [(f"mu {mu:g}", _case(20.0, mu, a.case1_steer, a.duration, sigma=a.sigma))
                        for mu in (0.2, 0.4, 0.6, 0.8)]

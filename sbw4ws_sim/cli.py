@@ -2,9 +2,13 @@
 runs one scenario in one or all three 4WS modes, writes a CSV per run and one figure per
 command, and prints a summary table.
 
-A user's mistake (an option, a file, the output folder) ends the command with one line
-naming it and exit status 2; a run that did not finish its course is reported as such and
-gives exit status 3; an FMU failure exit status 1; Ctrl-C exit status 130. Nothing is
+A user's mistake (an option, a file, the output folder, an option that a ``--set`` or
+``--params`` value contradicts) ends the command with one line naming it and exit status 2;
+a run that missed a gate of the course gives exit status 4, one that did not finish its
+course exit status 3 (each reported in a line of its own); an FMU failure exit status 1;
+Ctrl-C exit status 130. The table, the file names and the figure name what ran: a
+parameter given by ``--set`` or ``--params`` decides what an option left at its default
+would have (``fourws.mode`` in the file runs that mode only). Nothing is
 written unless every run completed: the files are written under temporary names and
 renamed at the end, so a folder never shows a partial set that looks complete.
 """
@@ -14,6 +18,7 @@ from __future__ import annotations
 import argparse
 import difflib
 import importlib
+import math
 import sys
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import replace
@@ -22,17 +27,18 @@ from typing import NoReturn
 
 import numpy as np
 
+from .enums import ARCHITECTURE, MANEUVER, MODE, Enumerations, listing
 from .errors import InputError, SimulationError
 from .outputs import OutputFolder
 from .results import Result, table
-from .roads import ROADS
-from .runner import BACKENDS, run, setup
-from .scenarios import ARCHITECTURES, MANEUVERS, MODES, Scenario
-from .ssv import Parameters, Value, read_ssv
+from .roads import ROADS, road
+from .runner import BACKENDS, Car, setup
+from .scenarios import FRICTION, Scenario
+from .ssv import Value, read_ssv
 
 PROG = "sbw4ws-sim"
 #: Exit statuses.
-EXIT_FAILED, EXIT_USAGE, EXIT_NOT_FINISHED, EXIT_INTERRUPTED = 1, 2, 3, 130
+EXIT_FAILED, EXIT_USAGE, EXIT_NOT_FINISHED, EXIT_MISSED_GATE, EXIT_INTERRUPTED = 1, 2, 3, 4, 130
 
 
 class _Help(argparse.ArgumentDefaultsHelpFormatter):
@@ -140,20 +146,22 @@ def parser(subcommands: Sequence[str] = ()) -> argparse.ArgumentParser:
         description="Runs the steer-by-wire, four-wheel-steered car: by default the ISO 3888-1 lane change "
         "at 60 km/h on dry asphalt for the 4WS modes FrontOnly, Horiuchi and HoriuchiGuard, through "
         "SbwVehicle.fmu when the FMU folder holds it, else through the five FMUs wired by SbwVehicle.ssd. "
-        "Names of manoeuvres, roads, architectures and modes may be written in any letter case.",
+        "Names of manoeuvres, roads, architectures and modes may be written in any letter case. "
+        "A --set or --params value that an option given here contradicts is refused; one for an option "
+        "left at its default decides what runs, and the table and the files say so.",
         epilog=(f"subcommands: {', '.join(subcommands)} (`{PROG} NAME --help`)" if subcommands else None),
     )
     add = p.add_argument
-    add("--maneuver", type=choice(MANEUVERS, "maneuver"), metavar="NAME", default=defaults.maneuver, help=f"the manoeuvre: {', '.join(MANEUVERS)}")
-    add("--speed", type=_number("speed"), metavar="KMH", default=defaults.speed_kmh, help="target and initial speed [km/h]")
-    add("--road", type=choice(ROADS, "road"), metavar="NAME", default=defaults.road, help="road of Table 4.3 (see --list-roads); sets the friction of every wheel")
-    add("--architecture", type=choice(ARCHITECTURES, "architecture"), metavar="NAME", default=defaults.architecture, help=f"steering: {', '.join(ARCHITECTURES)}")
-    add("--mode", type=choice([*MODES, "all"], "mode"), metavar="NAME", default="all", help=f"4WS mode: {', '.join(MODES)}, or all three")
+    add("--maneuver", metavar="NAME", default=None, help=f"the manoeuvre: {listing(MANEUVER)} (default: {defaults.maneuver})")
+    add("--speed", type=_number("speed"), metavar="KMH", default=None, help=f"target and initial speed [km/h] (default: {defaults.speed_kmh:g})")
+    add("--road", type=choice(ROADS, "road"), metavar="NAME", default=None, help=f"road of Table 4.3 (see --list-roads); sets the friction of every wheel (default: {defaults.road})")
+    add("--architecture", metavar="NAME", default=None, help=f"steering: {listing(ARCHITECTURE)} (default: {defaults.architecture})")
+    add("--mode", metavar="NAME", default=None, help=f"4WS mode: {listing(MODE)}, or all of them (default: all)")
     add("--amplitude", type=_number("amplitude"), metavar="DEG", default=None, help="road-wheel amplitude of the open-loop manoeuvres [deg] (default: the Driver FMU's)")
     add("--duration", type=_number("duration"), metavar="S", default=None, help="simulated time [s] (default: a course manoeuvre runs until its course is done, others 10 s)")
-    add("--preview-time", type=_number("preview time"), metavar="S", default=defaults.preview_time, help="the driver's preview time [s]")
+    add("--preview-time", type=_number("preview time"), metavar="S", default=None, help=f"the driver's preview time [s] (default: {defaults.preview_time:g})")
     add("--mu-change", type=mu_change, default=None, metavar="TIME:MU", help="switch every wheel's friction to MU at TIME [s] (default: none, the road's friction throughout)")
-    add("--set", type=assignment, action="append", default=[], metavar="COMPONENT.PARAM=VALUE", help="any FMU parameter, e.g. vehicle.m=2000 (repeatable; wins over --params and the car's ties; default: none)")
+    add("--set", type=assignment, action="append", default=[], metavar="COMPONENT.PARAM=VALUE", help="any FMU parameter, e.g. vehicle.m=2000 (repeatable; wins over --params and the car's ties; a tied parameter set to 0 follows its tie; default: none)")
     add("--params", type=Path, default=None, metavar="FILE.ssv", help="FMU parameters from an SSP parameter set (.ssv, names component.param; default: none)")
     add("--dist", type=Path, default=None, metavar="DIR", help="folder of the FMUs (default: $SBW4WS_DIST, else the checkout's dist/)")
     add("--backend", type=choice(BACKENDS, "backend"), metavar="NAME", default="auto", help="composite: SbwVehicle.fmu; fmus: the five FMUs under the Python master; auto: the composite when there is one")
@@ -164,64 +172,117 @@ def parser(subcommands: Sequence[str] = ()) -> argparse.ArgumentParser:
     return p
 
 
-def _overrides(args: argparse.Namespace) -> tuple[tuple[str, str, Value], ...]:
-    from_file: Parameters = read_ssv(args.params) if args.params is not None else {}
-    pairs = [(c, n, v) for c, group in from_file.items() for n, v in group.items()]
-    return tuple(pairs + list(args.set))
+#: ``component.parameter`` -> (value, where it was given: ``--set`` or the file)
+Given = dict[str, tuple[Value, str]]
 
 
-def scenarios(args: argparse.Namespace) -> list[Scenario]:
-    """The runs the options ask for: one per 4WS mode."""
+def _given(args: argparse.Namespace) -> Given:
+    """Every parameter of ``--params`` and ``--set``, the later winning, with its origin."""
+    given: Given = {}
+    if args.params is not None:
+        for c, group in read_ssv(args.params).items():
+            for n, v in group.items():
+                given[f"{c}.{n}"] = (v, str(args.params))
+    for c, n, v in args.set:
+        given[f"{c}.{n}"] = (v, "--set")
+    return given
+
+
+def _enum(enums: Enumerations, parameter: str, value: Value) -> int:
+    if isinstance(value, str):
+        return enums.value(parameter, value)
+    return int(value)
+
+
+def _refuse(option: str, name: str, value: Value, origin: str, unit: str = "") -> None:
+    shown = f"{value:g}" if isinstance(value, float) else str(value)
+    raise InputError(f"{option} contradicts {name} = {shown}{unit} from {origin}: give one of the two")
+
+
+def _check_conflicts(args: argparse.Namespace, given: Given, enums: Enumerations) -> None:
+    """An InputError for an option given on the command line that a parameter of ``--set``
+    or ``--params`` contradicts (the run would use the parameter, not the option)."""
+    if args.speed is not None:
+        for name in ("driver.v_target", "vehicle.vx0"):
+            if name in given and not isinstance(given[name][0], str):
+                speed = float(given[name][0])
+                if not math.isclose(3.6 * speed, args.speed, rel_tol=1e-9):
+                    _refuse(f"--speed {args.speed:g}", name, speed, given[name][1], f" m/s ({3.6 * speed:g} km/h)")
+    for option, text, parameter in (("--maneuver", args.maneuver, MANEUVER), ("--architecture", args.architecture, ARCHITECTURE),
+                                    ("--mode", args.mode, MODE)):
+        if text is not None and parameter in given:
+            value, origin = given[parameter]
+            if text.casefold() == "all" or enums.value(parameter, text) != _enum(enums, parameter, value):
+                _refuse(f"{option} {text}", parameter, value, origin)
+    if args.road is not None:
+        for name in FRICTION:
+            if name in given and given[name][0] != road(args.road).mu:
+                _refuse(f"--road {args.road} (mu {road(args.road).mu:g})", name, given[name][0], given[name][1])
+    for option, number, name, scale in (("--preview-time", args.preview_time, "driver.preview_time", 1.0),
+                                        ("--amplitude", args.amplitude, "driver.amplitude", math.radians(1.0))):
+        if number is not None and name in given and not isinstance(given[name][0], str):
+            if not math.isclose(float(given[name][0]), number * scale, rel_tol=1e-9):
+                _refuse(f"{option} {number:g}", name, given[name][0], given[name][1])
+
+
+def scenarios(args: argparse.Namespace, enums: Enumerations) -> list[Scenario]:
+    """The runs the options ask for: one per 4WS mode (only the one ``fourws.mode`` names
+    when a parameter gives it)."""
+    given = _given(args)
+    _check_conflicts(args, given, enums)
+    defaults = Scenario()
     base = Scenario(
-        maneuver=args.maneuver,
-        speed_kmh=args.speed,
-        road=args.road,
-        architecture=args.architecture,
+        maneuver=enums.canonical(MANEUVER, args.maneuver, "maneuver") if args.maneuver else defaults.maneuver,
+        speed_kmh=args.speed if args.speed is not None else defaults.speed_kmh,
+        road=args.road or defaults.road,
+        architecture=enums.canonical(ARCHITECTURE, args.architecture, "architecture") if args.architecture else defaults.architecture,
         amplitude_deg=args.amplitude,
         duration=args.duration,
         mu_change=args.mu_change,
-        preview_time=args.preview_time,
-        overrides=_overrides(args),
+        preview_time=args.preview_time if args.preview_time is not None else defaults.preview_time,
+        overrides=tuple((*name.split(".", 1), value) for name, (value, _) in given.items()),  # type: ignore[misc]
     )
-    modes = list(MODES) if args.mode == "all" else [args.mode]
-    runs = [replace(base, mode=m) for m in modes]
-    for s in runs:
-        s.check()
-    return runs
+    if MODE in given:
+        modes = [enums.name(MODE, _enum(enums, MODE, given[MODE][0]))]
+    elif args.mode is None or args.mode.casefold() == "all":
+        modes = enums.names(MODE)
+    else:
+        modes = [enums.canonical(MODE, args.mode, "mode")]
+    return [replace(base, mode=m) for m in modes]
 
 
 def figure_name(runs: list[Scenario]) -> str:
     """One name per command: the scenario without the mode when several modes run."""
     s = runs[0]
     mode = f"_{s.mode}" if len(runs) == 1 else ""
-    return f"{s.maneuver}_{s.speed_kmh:g}kmh_{s.road}_{s.architecture}{mode}.png"
+    return f"{s.label.rsplit('_', 1)[0]}{mode}.png"
 
 
 def _car_lines(result: Result) -> list[str]:
-    """The explicit parameters, and every tie they override or move."""
+    """The explicit parameters, and every tie they give, override or move."""
     explicit = {f"{c}.{n}" for c, n, _ in result.scenario.overrides}
     lines = [f"set: {c}.{n} = {v}" for c, n, v in result.scenario.overrides]
     for tied in result.ties:
-        if tied.overridden or explicit & set(tied.tie.sources):
+        if tied.overridden or tied.given is not None or explicit & set(tied.tie.sources):
             lines.append(f"car: {tied.describe()}")
     return lines
 
 
 def _run_all(args: argparse.Namespace) -> int:
-    runs = scenarios(args)
     where = setup(args.dist, args.backend, args.ssd)
     out = OutputFolder(args.out)
     results: list[Result] = []
-    with out:
+    with Car(where) as car, out:
+        runs = [car.as_run(s) for s in scenarios(args, car.enums)]
         for scenario in runs:
             print(f"running {scenario.label} ({where.label})", file=sys.stderr)
-            result = run(scenario, where, progress=True)
-            out.stage_csv(result, f"{scenario.label}.csv")
+            result = car.run(scenario, progress=True)
+            out.stage_csv(result, f"{result.scenario.label}.csv")
             results.append(result)
         if not args.no_plots:
             from .plots import plot_runs
 
-            out.stage(figure_name(runs), lambda path: plot_runs(results, path))
+            out.stage(figure_name([r.scenario for r in results]), lambda path: plot_runs(results, path))
         out.commit()
     for line in _car_lines(results[0]):
         print(line)
@@ -229,6 +290,10 @@ def _run_all(args: argparse.Namespace) -> int:
     unfinished = [r for r in results if not r.finished]
     for r in unfinished:
         print(f"{r.scenario.mode}: {r.note}")
+    missed = [r for r in results if r.metrics.gate_missed]
+    for r in missed:
+        print(f"{r.scenario.mode}: missed the gate of section {r.metrics.gate_missed}: the body was never between its cones "
+              f"while the car was in it (ISO 3888-1: a failed run)")
     for i, r in enumerate(results):
         twin = next((o for o in results[:i] if np.array_equal(o.data, r.data)), None)
         if twin is not None:
@@ -236,6 +301,9 @@ def _run_all(args: argparse.Namespace) -> int:
     print(f"\nwritten to {args.out}/:")
     for name in out.committed:
         print(f"  {name}")
+    if missed:
+        print(f"{PROG}: {len(missed)} of {len(results)} runs missed a gate of the course", file=sys.stderr)
+        return EXIT_MISSED_GATE
     if unfinished:
         print(f"{PROG}: {len(unfinished)} of {len(results)} runs did not finish the course (a longer --duration or a higher --speed?)", file=sys.stderr)
         return EXIT_NOT_FINISHED

@@ -9,7 +9,7 @@ communication points, so both give the same :class:`~sbw4ws_sim.results.Result`.
 from __future__ import annotations
 
 import shutil
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +18,7 @@ from fmpy.fmi1 import FMICallException
 
 from .errors import InputError, SimulationError
 from .fmus import Model
-from .importer import Importer, set_value
+from .importer import Importer, Instance, set_value
 from .master import Part, Progress, Recorder
 from .ssv import Parameters, Value
 
@@ -49,21 +49,45 @@ def _step_times(stop: float, interval: float, events: list[Event]) -> list[tuple
     return sorted(points.items())
 
 
-def run_composite(
-    model: Model,
-    parameters: Parameters,
-    stop: float,
-    record: list[str],
-    interval: float,
-    events: list[Event],
-    progress: bool = False,
-) -> np.ndarray:
-    """Runs ``SbwVehicle.fmu`` to ``stop`` and records ``record`` every ``interval``."""
-    variables = model.variables
-    folder = extract(str(model.path))
-    importer = Importer(Path(folder), model.md)
-    try:
-        instance = importer.instantiate("CoSimulation", "SbwVehicle")
+class CompositeSession:
+    """``SbwVehicle.fmu`` extracted once and one instance of it, reused run after run: each
+    further run starts with ``fmi2Reset`` (FMI 2.0 section 2.1.6), or with a new instance
+    when the reset is refused. :meth:`close` frees it and removes the extracted folder."""
+
+    def __init__(self, model: Model) -> None:
+        self.model = model
+        self.folder = extract(str(model.path))
+        self.importer = Importer(Path(self.folder), model.md)
+        self.instance: Instance | None = None
+        self.used = False
+
+    def _fresh(self) -> Instance:
+        if self.instance is not None and self.used:
+            try:
+                self.instance.fmu.reset()
+            except FMICallException:
+                self.importer.free(self.instance)
+                self.instance = None
+        if self.instance is None:
+            self.instance = self.importer.instantiate("CoSimulation", "SbwVehicle")
+        self.used = True
+        self.instance.log.clear()
+        return self.instance
+
+    def run(
+        self,
+        parameters: Parameters,
+        stop: float,
+        record: list[str],
+        interval: float,
+        events: list[Event],
+        progress: bool = False,
+        tick: Callable[[float], None] | None = None,
+    ) -> np.ndarray:
+        """Runs to ``stop`` and records ``record`` every ``interval``; ``tick(time)`` is
+        called after every communication step (a deadline's check)."""
+        variables = self.model.variables
+        instance = self._fresh()
         part = Part("SbwVehicle", instance)
         try:
             for component, values in parameters.items():
@@ -72,8 +96,7 @@ def run_composite(
             instance.fmu.setupExperiment(startTime=0.0, stopTime=stop)
             instance.fmu.enterInitializationMode()
             instance.fmu.exitInitializationMode()
-            columns = [(part, composite_name(p, variables)) for p in record]
-            reader = Recorder(columns)
+            reader = Recorder([(part, composite_name(p, variables)) for p in record])
             rows = [reader.read(0.0)]
             pending = sorted(events, key=lambda e: e[0])
             time = 0.0
@@ -89,18 +112,18 @@ def run_composite(
                     rows.append(reader.read(time))
                 if bar is not None:
                     bar.update(k)
+                if tick is not None:
+                    tick(time)
             if bar is not None:
                 bar.done()
+            instance.fmu.terminate()
         except FMICallException as error:
             lines = "".join(f"\nSbwVehicle: [{r.category}] {r.message}" for r in instance.log[-5:])
             raise SimulationError(f"SbwVehicle.fmu: {error}{lines}") from error
-        finally:
-            try:
-                instance.fmu.terminate()
-            except FMICallException:
-                pass
-    finally:
-        importer.close()
-        shutil.rmtree(folder, ignore_errors=True)
-    dtype = [("time", float)] + [(p, float) for p in record]
-    return np.array(rows, dtype=dtype)
+        dtype = [("time", float)] + [(p, float) for p in record]
+        return np.array(rows, dtype=dtype)
+
+    def close(self) -> None:
+        self.importer.close()
+        self.instance = None
+        shutil.rmtree(self.folder, ignore_errors=True)

@@ -15,8 +15,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-#: Section lengths [m], sections 1 to 6.
-SECTION_LENGTHS = (15.0, 30.0, 25.0, 25.0, 15.0, 15.0)
 #: Start of each section along the course and the course end [m].
 SECTION_STARTS = (0.0, 15.0, 45.0, 70.0, 95.0, 110.0, 125.0)
 #: Spacing of the cones along a lane edge in the drawings [m].

@@ -56,8 +56,9 @@ class _Calls:
         self.get_real = library.fmi2GetReal
         self.set_real = library.fmi2SetReal
         self.get_boolean = library.fmi2GetBoolean
+        self.get_integer = library.fmi2GetInteger
         self.do_step = library.fmi2DoStep
-        for function in (self.get_real, self.set_real, self.get_boolean, self.do_step):
+        for function in (self.get_real, self.set_real, self.get_boolean, self.get_integer, self.do_step):
             function.restype = ctypes.c_int
 
 
@@ -309,7 +310,8 @@ class Master:
         progress: bool = False,
     ) -> np.ndarray:
         """Steps to ``stop_time``; records ``record`` (``component.variable``) every
-        ``every`` macro steps (one ``fmi2GetReal`` and one ``fmi2GetBoolean`` per component).
+        ``every`` macro steps (one ``fmi2GetReal``, ``fmi2GetInteger`` and ``fmi2GetBoolean`` per
+        component and type recorded).
         ``events`` is called before each step (e.g. to change the road's friction)."""
         names = list(record)
         reader = Recorder([self._split(p) for p in names])
@@ -359,8 +361,8 @@ class Recorder:
         groups: dict[tuple[str, str], tuple[Part, list[int], list[int]]] = {}
         for column, (part, variable) in enumerate(columns):
             vr, kind = part.variables[variable]
-            if kind not in ("Real", "Boolean"):
-                raise InputError(f"{part.name}.{variable}: only Real and Boolean variables can be recorded")
+            if kind not in ("Real", "Boolean", "Integer"):
+                raise InputError(f"{part.name}.{variable}: only Real, Integer and Boolean variables can be recorded")
             _, vrs, where = groups.setdefault((part.name, kind), (part, [], []))
             vrs.append(vr)
             where.append(column)
@@ -371,7 +373,7 @@ class Recorder:
         for part, kind, vrs, where in self.plan:
             calls, n = part.calls, len(vrs)
             values: ctypes.Array = (ctypes.c_double * n)() if kind == "Real" else (ctypes.c_int * n)()
-            getter = calls.get_real if kind == "Real" else calls.get_boolean
+            getter = {"Real": calls.get_real, "Boolean": calls.get_boolean, "Integer": calls.get_integer}[kind]
             status = getter(calls.component, vrs, ctypes.c_size_t(n), values)
             if status > _STATUS_WARNING:
                 part.fail(f"fmi2Get{kind}", status, time)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .course import course_end_x
+from .metrics import Metrics, finished_note, measure
 from .scenarios import Scenario
 from .ssv import Parameters
 from .ties import TiedValue
@@ -22,8 +22,11 @@ from .ties import TiedValue
 
 @dataclass
 class Result:
-    """One run. ``finished`` is False when a course manoeuvre ended before the car's body
-    was past the course (``note`` says where it was); such a run is never a pass."""
+    """One run. ``scenario`` names what ran (:func:`sbw4ws_sim.scenarios.as_run`: the
+    parameters given win over the scenario's fields, and the labels follow them);
+    ``finished`` is False when a course manoeuvre ended before the car's body was past the
+    course (``note`` says where it was); such a run is never a pass, nor is one that missed
+    a gate (:attr:`metrics`)."""
 
     scenario: Scenario
     data: np.ndarray
@@ -37,31 +40,31 @@ class Result:
 
     def judge(self) -> None:
         """Sets ``finished`` and ``note`` from the recorded trajectory."""
-        x = self.data["vehicle.x"]
-        if not np.all(np.isfinite(x)):
-            self.finished, self.note = False, "the trajectory is not finite"
-        elif self.scenario.is_course:
-            end = course_end_x(self.values)
-            if x[-1] < end:
-                self.finished = False
-                self.note = (
-                    f"not finished: at t = {self.data['time'][-1]:g} s the car is at X = {x[-1]:.1f} m, "
-                    f"the course ends at X = {end:.1f} m"
-                )
+        self.finished, self.note = finished_note(self.data, self.values, self.scenario.is_course)
 
-    def summary(self) -> dict[str, float | None]:
-        """Peak sideslip [deg], peak yaw rate [deg/s], peak lateral acceleration [m/s2],
-        cones hit (1 if the body touched a lane edge, else 0), largest path error [m] (None
-        for open-loop manoeuvres), finished (1 or 0)."""
-        d = self.data
-        closed_loop = self.scenario.is_closed_loop
+    @property
+    def metrics(self) -> Metrics:
+        """The run's metrics (:mod:`sbw4ws_sim.metrics`, the same as a sweep's row)."""
+        s = self.scenario
+        return measure(self.data, self.values, s.maneuver, s.is_course, s.is_closed_loop)
+
+    def summary(self) -> dict[str, float | int | bool | None]:
+        """Finished (True/False), the missed gate (0: none; 1, 3 or 5: the section; None
+        off a course or with an FMU without gates), cone hit (True/False; None off a
+        course), peak sideslip [deg], peak yaw rate [deg/s], peak lateral acceleration
+        [m/s2], largest path error [m] (None for open-loop manoeuvres), and for the sine
+        with dwell the FMVSS 126 yaw-rate ratios."""
+        m = self.metrics
         return {
-            "peak sideslip [deg]": float(np.degrees(np.max(np.abs(d["vehicle.beta"])))),
-            "peak yaw rate [deg/s]": float(np.degrees(np.max(np.abs(d["vehicle.yaw_rate"])))),
-            "peak ay [m/s2]": float(np.max(np.abs(d["vehicle.ay"]))),
-            "cones hit": float(np.max(d["driver.cone_hit"])) if self.scenario.is_course else None,
-            "path error [m]": float(np.max(np.abs(d["driver.lateral_error"]))) if closed_loop else None,
-            "finished": 1.0 if self.finished else 0.0,
+            "finished": m.finished,
+            "gate missed": m.gate_missed,
+            "cone hit": m.cone_hit,
+            "peak sideslip [deg]": m.peak_sideslip_deg,
+            "peak yaw rate [deg/s]": m.peak_yaw_rate_degps,
+            "peak ay [m/s2]": m.peak_ay,
+            "path error [m]": m.path_error_m,
+            "yaw ratio 1.00 s": m.yaw_ratio_1s,
+            "yaw ratio 1.75 s": m.yaw_ratio_1_75s,
         }
 
     def header(self) -> list[str]:
@@ -78,8 +81,8 @@ class Result:
 
 
 #: The table's columns: heading, unit line, width.
-_COLUMNS = [("mode", "", 13), ("finished", "", 8), ("sideslip", "[deg]", 8), ("yaw rate", "[deg/s]", 8),
-            ("ay", "[m/s2]", 6), ("cone hit", "", 8), ("path err", "[m]", 8), ("v end", "[km/h]", 6)]
+_COLUMNS = [("mode", "", 13), ("done", "", 4), ("gate", "miss", 4), ("cone", "hit", 4), ("sideslip", "[deg]", 8),
+            ("yaw rate", "[deg/s]", 8), ("ay", "[m/s2]", 6), ("path err", "[m]", 8), ("v end", "[km/h]", 6)]
 
 
 def _cell(value: float | None, digits: int) -> str:
@@ -88,24 +91,35 @@ def _cell(value: float | None, digits: int) -> str:
     return f"{value:.{digits}f}"
 
 
+def _yes_no(value: bool | None) -> str:
+    return "-" if value is None else ("yes" if value else "no")
+
+
+def _gate(missed: int | None) -> str:
+    """``-`` (no gates: off a course, or an FMU without them), ``no``, or the section."""
+    return "-" if missed is None else ("no" if missed == 0 else str(missed))
+
+
 def table(results: list[Result]) -> str:
-    """The summary of each run, one line each, at most 79 characters wide; peaks are absolute
-    values; ``-`` where a figure does not apply (no path for an open-loop manoeuvre)."""
-    head = "  ".join(f"{h:<{w}}" if i == 0 else f"{h:>{w}}" for i, (h, _, w) in enumerate(_COLUMNS))
-    units = "  ".join(f"{u:<{w}}" if i == 0 else f"{u:>{w}}" for i, (_, u, w) in enumerate(_COLUMNS))
-    lines = [head, units, "-" * len(head)]
+    """The summary of each run, one line each, at most 79 characters wide: finished, the
+    gate missed (its section), cone hit, then absolute peaks; ``-`` where a figure does
+    not apply (no path for an open-loop manoeuvre, no gates off a course)."""
+    def line(cells: list[str]) -> str:
+        return "  ".join(f"{c:<{w}}" if i == 0 else f"{c:>{w}}" for i, (c, (_, _, w)) in enumerate(zip(cells, _COLUMNS)))
+
+    head = line([h for h, _, _ in _COLUMNS])
+    lines = [head, line([u for _, u, _ in _COLUMNS]), "-" * len(head)]
     for r in results:
-        s = r.summary()
-        cone = s["cones hit"]
-        cells = [
+        m = r.metrics
+        lines.append(line([
             r.scenario.mode,
-            "yes" if r.finished else "NO",
-            _cell(s["peak sideslip [deg]"], 2),
-            _cell(s["peak yaw rate [deg/s]"], 2),
-            _cell(s["peak ay [m/s2]"], 2),
-            "-" if cone is None else ("yes" if cone else "no"),
-            _cell(s["path error [m]"], 3),
-            _cell(3.6 * float(r.data["vehicle.vx"][-1]), 1),
-        ]
-        lines.append("  ".join(f"{c:<{w}}" if i == 0 else f"{c:>{w}}" for i, (c, (_, _, w)) in enumerate(zip(cells, _COLUMNS))))
+            "yes" if m.finished else "NO",
+            _gate(m.gate_missed),
+            _yes_no(m.cone_hit),
+            _cell(m.peak_sideslip_deg, 2),
+            _cell(m.peak_yaw_rate_degps, 2),
+            _cell(m.peak_ay, 2),
+            _cell(m.path_error_m, 3),
+            _cell(m.v_end_kmh, 1),
+        ]))
     return "\n".join(lines)

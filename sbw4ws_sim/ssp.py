@@ -20,6 +20,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from .enums import enumerations
 from .paths import SSP_NAME, dist_dir
 from .runner import car_ties, integer_parameters, models_of
 from .scenarios import Scenario
@@ -34,7 +35,7 @@ def default_parameters(dist: Path) -> Parameters:
     system = read_ssd(dist / SSP_NAME)
     models = models_of(system, dist)
     defaults = {f"{n}.{p}": v for n, m in models.items() for p, v in m.starts().items()}
-    resolved, _ = apply_ties(car_ties(dist), Scenario().parameters(), defaults, integer_parameters(models))
+    resolved, _ = apply_ties(car_ties(dist), Scenario().parameters(enumerations(dist)), defaults, integer_parameters(models))
     return {name: resolved[name] for name in system.components if name in resolved}
 
 

@@ -10,8 +10,19 @@ evaluated in IEEE double precision left to right as written (Python's own evalua
 of the same expression, so the bits equal the Rust build's). A follower is never the source
 of another tie, so the order of the lines does not matter.
 
-An explicit value of a tied parameter (a scenario override, ``--set``, ``--params``) wins
-over its tie; :func:`apply_ties` says which ties were overridden so the output can show it.
+One rule for a follower given explicitly (a scenario override, ``--set``, ``--params``), the
+same on both backends (the whole-car FMU applies the ties inside itself, the five-FMU master
+through :func:`apply_ties`):
+
+- a tied Real parameter given 0 follows its tie, as in ``SbwVehicle.fmu`` (whose tied Reals
+  start at 0 because a tool may write every start value back); any other value overrides it;
+- a tied Integer or Enumeration parameter (``lqg.architecture``) and a tied input
+  (``fourws.mu``) always follow: the whole-car FMU does not even have them as variables.
+  A value given for one is accepted when it is what the tie gives (so a parameter set that
+  lists every value of a run, like the SSP's own ``SbwVehicle.ssv``, works on both backends)
+  or 0 for a Real input, and refused in one line naming it otherwise.
+
+:func:`apply_ties` says how each tie came out, so the output can show it.
 """
 
 from __future__ import annotations
@@ -40,15 +51,19 @@ class Tie:
 
 @dataclass(frozen=True)
 class TiedValue:
-    """The outcome of one tie for a run: its value, or the explicit value that won."""
+    """The outcome of one tie for a run: its value, or the explicit value that won;
+    ``given`` is the value given for the follower (None when none was)."""
 
     tie: Tie
     value: float
     overridden: bool
+    given: Value | None = None
 
     def describe(self) -> str:
         if self.overridden:
             return f"{self.tie.target} = {self.value:g} (set explicitly; its tie {self.tie.expression} is not applied)"
+        if self.given is not None and float(self.given) == 0.0 and self.value != 0.0:
+            return f"{self.tie.target} = {self.value:g} (set to 0, which means follow: {self.tie.expression})"
         return f"{self.tie.target} = {self.value:g} (follows {self.tie.expression})"
 
 
@@ -137,14 +152,23 @@ def _evaluate(node: ast.expr, values: Mapping[str, float], tie: Tie) -> float:
     raise InputError(f"tie {tie.target} = {tie.expression}: cannot evaluate {ast.unparse(node)}")
 
 
+def _same(given: float, value: float) -> bool:
+    return math.isclose(given, value, rel_tol=1e-12, abs_tol=0.0)
+
+
 def apply_ties(
-    ties: list[Tie], explicit: Parameters, defaults: Mapping[str, Value], integers: frozenset[str] = frozenset()
+    ties: list[Tie],
+    explicit: Parameters,
+    defaults: Mapping[str, Value],
+    integers: frozenset[str] = frozenset(),
+    always: frozenset[str] = frozenset(),
 ) -> tuple[Parameters, list[TiedValue]]:
-    """``explicit`` plus the value of every tie whose follower was not given explicitly.
-    ``defaults`` (``component.parameter`` -> start value) fills what a tie reads and
+    """``explicit`` plus the value of every tie whose follower follows (see the module's
+    rule). ``defaults`` (``component.parameter`` -> start value) fills what a tie reads and
     nobody set; a follower named in ``integers`` (an Integer or Enumeration parameter) gets
-    the tie's value as an int. Returns the parameters and the outcome of each tie."""
-    values: dict[str, float] = {k: float(v) for k, v in defaults.items()}
+    the tie's value as an int; a follower named in ``always`` always follows (an InputError
+    names one given another value). Returns the parameters and the outcome of each tie."""
+    values: dict[str, float] = {k: float(v) for k, v in defaults.items() if not isinstance(v, str)}
     for component, group in explicit.items():
         for name, value in group.items():
             if not isinstance(value, str):
@@ -153,13 +177,24 @@ def apply_ties(
     outcomes: list[TiedValue] = []
     for tie in ties:
         component, parameter = tie.target.split(".", 1)
-        if parameter in explicit.get(component, {}):
-            outcomes.append(TiedValue(tie, float(explicit[component][parameter]), True))
-            continue
+        given = explicit.get(component, {}).get(parameter)
+        if isinstance(given, str):
+            raise InputError(f"{tie.target} is a number (it follows {tie.expression}), got {given!r}")
         value = evaluate(tie, values)
         if not math.isfinite(value):
             raise InputError(f"tie {tie.target} = {tie.expression} gives {value}")
-        values[tie.target] = value
-        out.setdefault(component, {})[parameter] = int(round(value)) if tie.target in integers else value
-        outcomes.append(TiedValue(tie, value, False))
+        integer = tie.target in integers
+        typed: Value = int(round(value)) if integer else value
+        follows = given is None or (float(given) == 0.0 and not integer) or _same(float(given), float(typed))
+        if not follows and tie.target in always:
+            raise InputError(
+                f"{tie.target} = {given:g} is refused: it always follows {tie.expression} (= {float(typed):g} here), "
+                f"in the whole car as in the five FMUs; leave it out or set what it follows"
+            )
+        if not follows:
+            outcomes.append(TiedValue(tie, float(given), True, given))  # type: ignore[arg-type]
+            continue
+        values[tie.target] = float(typed)
+        out.setdefault(component, {})[parameter] = typed
+        outcomes.append(TiedValue(tie, float(typed), False, given))
     return out, outcomes

@@ -7,10 +7,12 @@ manoeuvre, amplitude, noise seed, any parameter by structured name) run serially
     result = sweep.run({"speed_kmh": "40:120:10", "road": "all", "mode": "all"}, out="out/limits")
 
 Command line: ``sbw4ws-sim sweep --help`` (``python -m sbw4ws_sim sweep --help``).
+
+Its cases are :class:`sbw4ws_sim.scenarios.Scenario`, the same type as a single run's, with
+the same parameters, stop time and metrics (:mod:`sbw4ws_sim.metrics`).
 """
 
 from .api import SweepInterrupted, SweepResult, run
 from .axes import Grid, GridError, read_cases
-from .cases import Case
 
-__all__ = ["Case", "Grid", "GridError", "SweepInterrupted", "SweepResult", "read_cases", "run"]
+__all__ = ["Grid", "GridError", "SweepInterrupted", "SweepResult", "read_cases", "run"]

@@ -10,12 +10,14 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
+from ..enums import Enumerations
+from ..errors import InputError
 from ..paths import dist_dir
+from ..scenarios import Scenario
 from .axes import Grid
-from .cases import Case
 from .execute import Execution, Row, execute
 from .progress import Progress
-from .runners import COMPOSITE, RunnerSpec, check_parameters, composite_spec, five_fmu_spec
+from .runners import COMPOSITE, RunnerSpec, composite_spec, five_fmu_spec, open_car
 from .store import Store, table
 from .worker import CaseOptions
 
@@ -60,22 +62,22 @@ def runner_spec(runner: str, dist: Path) -> RunnerSpec:
     if runner == "auto":
         runner = "composite" if (dist / COMPOSITE).is_file() else "five"
     if runner == "composite":
-        return composite_spec(dist / COMPOSITE)
+        return composite_spec(dist)
     if runner == "five":
         return five_fmu_spec(dist)
-    raise ValueError(f"unknown runner {runner!r}; choose composite, five or auto")
+    raise InputError(f"unknown runner {runner!r}; choose composite, five or auto")
 
 
-def cases_of(grid: Grid | Mapping[str, object] | Sequence[Case]) -> list[Case]:
+def cases_of(grid: Grid | Mapping[str, object] | Sequence[Scenario], enums: Enumerations) -> list[Scenario]:
     if isinstance(grid, Grid):
         return grid.cases()
     if isinstance(grid, Mapping):
-        return Grid.of(grid).cases()
+        return Grid.of(grid, enums).cases()
     return list(grid)
 
 
 def run(
-    grid: Grid | Mapping[str, object] | Sequence[Case],
+    grid: Grid | Mapping[str, object] | Sequence[Scenario],
     out: Path | str | None = None,
     *,
     serial: bool = False,
@@ -92,7 +94,10 @@ def run(
     on_row: Callable[[Row], None] | None = None,
 ) -> SweepResult:
     """Runs every case of ``grid`` (a :class:`Grid`, a mapping of axes as
-    :meth:`Grid.of` takes, or a list of :class:`Case`) and returns their rows.
+    :meth:`Grid.of` takes, or a list of :class:`~sbw4ws_sim.scenarios.Scenario`, the one
+    scenario type of single runs and sweeps) and returns their rows. Every case is
+    resolved on the car first (its names, enumerations, ties and stop time), so a mistake
+    in one is an :class:`~sbw4ws_sim.errors.InputError` before anything runs.
 
     With ``out``, each finished case is journalled there at once and the results are
     written to ``out/results.parquet`` and ``out/results.csv`` at the end (or when
@@ -103,8 +108,10 @@ def run(
     (with ``out``) or in the rows' ``trajectory`` entry (without)."""
     spec = runner_spec(runner, dist_dir(Path(dist) if dist is not None else None))
     how = Execution(serial=serial, workers=workers, scheduler=scheduler, upload=upload, retries=retries)
-    keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid)))
-    check_parameters(spec, {name for _, case in keyed for name, _ in case.params})
+    with open_car(spec) as car:
+        keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid, car.enums)))
+        for _, case in keyed:
+            car.resolve(case)
     store = Store(Path(out)) if out is not None else None
     recorded = store.load() if store is not None else {}
     if retry_failed:

@@ -10,21 +10,27 @@ import itertools
 import math
 import tomllib
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..enums import ARCHITECTURE, MANEUVER, MODE, Enumerations
+from ..errors import InputError
 from ..roads import ROADS
-from .cases import ARCHITECTURES, MANEUVERS, MODES, Case
+from ..scenarios import NAMED, Scenario
 
-#: The named inputs of a case that an axis may span, with the table of their choices.
-CHOICES: dict[str, Sequence[str]] = {
-    "road": list(ROADS),
-    "mode": list(MODES),
-    "architecture": list(ARCHITECTURES),
-    "maneuver": list(MANEUVERS),
-}
-NUMBERS = ("speed_kmh", "mu", "amplitude_deg", "seed", "duration")
-NAMED = tuple(f.name for f in fields(Case) if f.name != "params")
+#: The named inputs of a case that an axis may span by name, and the enumeration parameter
+#: of the FMUs whose items they are (the roads are this package's presets).
+ENUMERATED = {"mode": MODE, "architecture": ARCHITECTURE, "maneuver": MANEUVER}
+CHOICE_AXES = ("road", *ENUMERATED)
+NUMBERS = ("speed_kmh", "mu", "amplitude_deg", "seed", "duration", "preview_time")
+AXES = (*NUMBERS, *CHOICE_AXES)
+__all__ = ["NAMED", "AXES", "Grid", "GridError", "read_cases", "parse_numbers", "parse_choices", "parse_axis", "choices"]
+
+
+def choices(what: str, enums: Enumerations) -> Sequence[str]:
+    """The choices of the named input ``what``: the road presets, or the items of the
+    FMUs' enumeration."""
+    return list(ROADS) if what == "road" else enums.names(ENUMERATED[what])
 
 
 class GridError(ValueError):
@@ -63,9 +69,9 @@ def parse_numbers(text: str, what: str) -> list[float]:
     return values
 
 
-def parse_choices(text: str, what: str) -> list[str]:
+def parse_choices(text: str, what: str, enums: Enumerations) -> list[str]:
     """A comma list of ``what``'s choices (case-insensitive), or ``all``."""
-    table = CHOICES[what]
+    table = choices(what, enums)
     if text.strip().lower() == "all":
         return list(table)
     by_lower = {c.lower(): c for c in table}
@@ -91,48 +97,48 @@ def parse_axis(text: str) -> tuple[str, list[float]]:
 @dataclass
 class Grid:
     """A full grid: every combination of the values of every axis. Axes left out keep the
-    defaults of :class:`Case`; ``params`` spans parameters by structured name."""
+    defaults of :class:`~sbw4ws_sim.scenarios.Scenario`; ``params`` spans parameters by
+    structured name."""
 
     axes: dict[str, list[object]] = field(default_factory=dict)
     params: dict[str, list[float]] = field(default_factory=dict)
 
     @classmethod
-    def of(cls, spec: Mapping[str, object]) -> Grid:
+    def of(cls, spec: Mapping[str, object], enums: Enumerations) -> Grid:
         """A grid from a mapping such as ``{"speed_kmh": "40:80:10", "mode": "all",
-        "vehicle.m": [1400, 1800]}``: strings are parsed as on the command line."""
+        "vehicle.m": [1400, 1800]}``: strings are parsed as on the command line, names
+        against the FMUs' enumerations ``enums``."""
         grid = cls()
+        if "road" in spec and "mu" in spec:
+            raise GridError("give a road axis or a friction (mu) axis, not both")
         for name, value in spec.items():
-            values = _values(name, value)
+            values = _values(name, value, enums)
             if "." in name:
                 grid.params[name] = [float(v) for v in values]  # type: ignore[arg-type]
-            elif name in NAMED:
+            elif name in AXES:
                 grid.axes[name] = values
             else:
-                raise GridError(f"unknown axis {name!r}; axes: {', '.join(NAMED)} or component.parameter")
+                raise GridError(f"unknown axis {name!r}; axes: {', '.join(AXES)} or component.parameter")
         return grid
 
-    def cases(self) -> list[Case]:
+    def cases(self) -> list[Scenario]:
         names = list(self.axes)
         params = list(self.params)
-        if "mu" in self.axes and "road" not in self.axes:
-            fixed: dict[str, object] = {"road": None}
-        else:
-            fixed = {}
         combos = itertools.product(*(self.axes[n] for n in names), *(self.params[p] for p in params))
         cases = []
         for combo in combos:
             named = dict(zip(names, combo[: len(names)]))
             try:
-                cases.append(Case(**{**fixed, **named}, params=tuple(zip(params, combo[len(names):]))))  # type: ignore[arg-type]
+                cases.append(Scenario(**named, overrides=tuple(zip(params, combo[len(names):]))))  # type: ignore[arg-type]
             except (TypeError, ValueError) as error:
                 raise GridError(str(error)) from None
         return cases
 
 
-def _values(name: str, value: object) -> list[object]:
+def _values(name: str, value: object, enums: Enumerations) -> list[object]:
     if isinstance(value, str):
-        if name in CHOICES:
-            return list(parse_choices(value, name))
+        if name in CHOICE_AXES:
+            return list(parse_choices(value, name, enums))
         values: list[object] = list(parse_numbers(value, name))
     elif isinstance(value, Iterable):
         values = list(value)
@@ -145,7 +151,7 @@ def _values(name: str, value: object) -> list[object]:
     return values
 
 
-def read_cases(path: Path) -> list[Case]:
+def read_cases(path: Path, enums: Enumerations) -> list[Scenario]:
     """An explicit case list: a CSV file with a header row of axis names (``speed_kmh``,
     ``road``, ``mode``, ..., or ``component.parameter``), or a TOML file of ``[[case]]``
     tables with the same keys. Empty cells keep the defaults."""
@@ -160,24 +166,24 @@ def read_cases(path: Path) -> list[Case]:
         raise GridError(f"case list {path}: {error}") from None
     if not records:
         raise GridError(f"case list {path}: no cases (CSV rows, or TOML [[case]] tables)")
-    return [_case(record, f"{path} case {k + 1}") for k, record in enumerate(records)]
+    return [_case(record, f"{path} case {k + 1}", enums) for k, record in enumerate(records)]
 
 
-def _case(record: Mapping[str, object], where: str) -> Case:
+def _case(record: Mapping[str, object], where: str, enums: Enumerations) -> Scenario:
     named: dict[str, object] = {}
     params: list[tuple[str, float]] = []
     for name, value in record.items():
         if "." in name:
             params.append((name, _number(str(value), f"{where}: {name}")))
-        elif name in CHOICES:
-            named[name] = parse_choices(str(value), name)[0]
+        elif name in CHOICE_AXES:
+            named[name] = parse_choices(str(value), name, enums)[0]
         elif name in NUMBERS:
             named[name] = _number(str(value), f"{where}: {name}")
         else:
-            raise GridError(f"{where}: unknown column {name!r}; axes: {', '.join(NAMED)} or component.parameter")
-    if "mu" in named and "road" not in named:
-        named["road"] = None
+            raise GridError(f"{where}: unknown column {name!r}; axes: {', '.join(AXES)} or component.parameter")
+    if "mu" in named and "road" in named:
+        raise GridError(f"{where}: give a road or a friction mu, not both")
     try:
-        return Case(**named, params=tuple(params))  # type: ignore[arg-type]
-    except ValueError as error:
+        return Scenario(**named, overrides=tuple(params))  # type: ignore[arg-type]
+    except (InputError, ValueError) as error:
         raise GridError(f"{where}: {error}") from None

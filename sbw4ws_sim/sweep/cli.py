@@ -8,8 +8,11 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..enums import ARCHITECTURE, MANEUVER, MODE, Enumerations, enumerations, listing
+from ..errors import InputError
+from ..paths import dist_dir
 from .api import SweepInterrupted, run
-from .axes import CHOICES, Grid, GridError, parse_axis, read_cases
+from .axes import Grid, GridError, parse_axis, read_cases
 
 EXAMPLES = """examples:
   sbw4ws-sim sweep --speeds 40:120:10 --roads all --modes all --out out/limits
@@ -29,9 +32,9 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
     grid.add_argument("--speeds", metavar="KMH", help="speeds [km/h]")
     grid.add_argument("--roads", metavar="NAMES", help="Table 4.3 road presets, or all (python -m sbw4ws_sim --list-roads)")
     grid.add_argument("--mu", metavar="VALUES", help="friction on every wheel, instead of --roads")
-    grid.add_argument("--modes", metavar="NAMES", help=f"4WS modes ({', '.join(CHOICES['mode'])}) or all")
-    grid.add_argument("--architectures", metavar="NAMES", help=f"{', '.join(CHOICES['architecture'])} or all")
-    grid.add_argument("--maneuvers", metavar="NAMES", help=f"{', '.join(CHOICES['maneuver'])} or all")
+    grid.add_argument("--modes", metavar="NAMES", help=f"4WS modes ({listing(MODE)}) or all")
+    grid.add_argument("--architectures", metavar="NAMES", help=f"{listing(ARCHITECTURE)} or all")
+    grid.add_argument("--maneuvers", metavar="NAMES", help=f"{listing(MANEUVER)} or all")
     grid.add_argument("--amplitudes", metavar="DEG", help="road-wheel amplitude of open-loop manoeuvres [deg]")
     grid.add_argument("--seeds", metavar="INTS", help="LQG sensor-noise seeds")
     grid.add_argument("--duration", metavar="S", type=float,
@@ -58,7 +61,7 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
     return p.parse_args(argv)
 
 
-def grid_of(a: argparse.Namespace) -> Grid:
+def grid_of(a: argparse.Namespace, enums: Enumerations) -> Grid:
     if a.roads and a.mu:
         raise GridError("give --roads or --mu, not both")
     given = {"speed_kmh": a.speeds, "road": a.roads, "mu": a.mu, "mode": a.modes, "architecture": a.architectures,
@@ -67,7 +70,7 @@ def grid_of(a: argparse.Namespace) -> Grid:
     for text in a.axis:
         name, values = parse_axis(text)
         spec[name] = values
-    return Grid.of(spec)
+    return Grid.of(spec, enums)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -79,7 +82,8 @@ def main(argv: list[str] | None = None) -> int:
             raise GridError(f"--workers {a.workers}: give at least 1")
         if not a.timeout > 0:
             raise GridError(f"--timeout {a.timeout}: give a positive number of seconds")
-        cases = read_cases(a.cases) if a.cases else grid_of(a).cases()
+        enums = enumerations(dist_dir(a.dist))
+        cases = read_cases(a.cases, enums) if a.cases else grid_of(a, enums).cases()
         print(f"{len(cases)} cases -> {a.out}/", file=sys.stderr)
         result = run(cases, a.out, serial=a.serial, workers=a.workers, scheduler=a.scheduler,
                      upload=False if a.shared_fmu else None, runner=a.runner, dist=a.dist, timeout=a.timeout,
@@ -88,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"interrupted: {stop.done} of {stop.total} cases done and kept in {stop.out}/; "
               "rerun the same command to run the rest", file=sys.stderr)
         return 130
-    except (GridError, ValueError, OSError, RuntimeError) as error:
+    except (GridError, InputError, ValueError, OSError, RuntimeError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
     if not a.no_figures:
@@ -98,7 +102,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"figure {path}", file=sys.stderr)
     statuses = [r["status"] for r in result.rows]
     print(f"{len(result.ran)} cases run, {len(result.skipped)} already done ({result.runner} runner): "
-          f"{statuses.count('ok')} ok, {statuses.count('not_finished')} not finished, "
+          f"{statuses.count('ok')} ok, {statuses.count('missed_gate')} missed a gate, "
+          f"{statuses.count('not_finished')} not finished, "
           f"{statuses.count('failed')} failed; results in {a.out}/results.parquet and results.csv")
     return 0
 

@@ -7,8 +7,8 @@ row. A worker process that dies has its cases rerun elsewhere by the scheduler (
 
 The FMU reaches the workers either by path (``upload=False``: the same file is visible to
 every worker, as on this machine or on a shared file system) or as bytes, broadcast once to
-every worker (``upload=True``, the default with a scheduler address), which each worker
-writes once into its temporary folder."""
+every worker (``upload=True``, the default with a scheduler address: ``SbwVehicle.fmu``
+and its SSP), which each worker writes once into its temporary folder."""
 
 from __future__ import annotations
 
@@ -18,7 +18,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from .cases import Case
+from ..errors import InputError
+from ..scenarios import Scenario
 from .runners import RunnerSpec
 from .worker import CaseOptions, close_runners, empty_metrics, run_case
 
@@ -44,7 +45,7 @@ class Execution:
         return f"on a local Dask cluster of {self.workers or os.cpu_count()} worker processes"
 
 
-def lost_row(key: str, case: Case, error: BaseException) -> Row:
+def lost_row(key: str, case: Scenario, error: BaseException) -> Row:
     """The row of a case whose task could not finish (its workers died, or it raised)."""
     return {"key": key, **case.inputs(), "status": "failed", "reason": f"worker error: {type(error).__name__}: {str(error).splitlines()[0] if str(error) else ''}",
             **empty_metrics(), "run_time_s": None, "log": ""}
@@ -70,7 +71,7 @@ def check_environment(client: Client, address: str) -> None:  # type: ignore[nam
                            "install this package and requirements.txt on the scheduler and every worker")
 
 
-def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
+def run_serial(tasks: list[tuple[str, Scenario]], spec: RunnerSpec, options: CaseOptions,
                on_row: Callable[[Row], None]) -> None:
     try:
         for key, case in tasks:
@@ -79,14 +80,14 @@ def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOpt
         close_runners()
 
 
-def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
+def run_dask(tasks: list[tuple[str, Scenario]], spec: RunnerSpec, options: CaseOptions,
              on_row: Callable[[Row], None], how: Execution) -> None:
     import dask
     from distributed import Client, LocalCluster, as_completed
 
     upload = how.upload if how.upload is not None else how.scheduler is not None
     if upload and spec.kind != "composite":
-        raise ValueError("only SbwVehicle.fmu can be uploaded; the five-FMU runner needs the FMUs on a shared path")
+        raise InputError("only SbwVehicle.fmu can be uploaded; the five-FMU runner needs the FMUs on a shared path")
     with dask.config.set({"distributed.scheduler.allowed-failures": how.retries}):
         cluster = None
         if how.scheduler is None:
@@ -97,7 +98,8 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptio
             with Client(cluster if cluster is not None else how.scheduler) as client:
                 if cluster is None:
                     check_environment(client, how.scheduler)  # type: ignore[arg-type]
-                payload = client.scatter(Path(spec.path).read_bytes(), broadcast=True) if upload else None
+                files = {name: (Path(spec.dist) / name).read_bytes() for name in spec.files}
+                payload = client.scatter([files], broadcast=True)[0] if upload else None
                 futures = {
                     client.submit(run_case, spec, case, key, options, payload,
                                   key=f"sbw4ws-case-{key}", pure=False, retries=how.retries): (key, case)
@@ -116,7 +118,7 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptio
                 cluster.close()
 
 
-def execute(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
+def execute(tasks: list[tuple[str, Scenario]], spec: RunnerSpec, options: CaseOptions,
             on_row: Callable[[Row], None], how: Execution) -> None:
     """Runs every task and calls ``on_row`` with each row as it comes back."""
     if how.serial:

@@ -1,7 +1,8 @@
 """Figures of a sweep's rows (matplotlib, Agg backend):
 
 - the limit map: for the ISO 3888-1 lane change, the highest speed of the sweep up to which
-  every swept speed passed the course (finished, no cone hit), per road and per 4WS mode;
+  every swept speed passed the course (status ``ok``: finished with every gate driven
+  through; and no cone hit), per road and per 4WS mode;
 - heat maps of the peak sideslip and the peak yaw rate over speed x friction, one panel per
   4WS mode (where the sweep spans at least two speeds and two friction values; where two
   roads share a friction value, the larger peak).
@@ -23,7 +24,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..roads import ROADS  # noqa: E402
-from .cases import MODES  # noqa: E402
 
 Row = dict[str, Any]
 HEAT = (("peak_sideslip_deg", "peak sideslip [deg]", "sideslip"), ("peak_yaw_rate_degps", "peak yaw rate [deg/s]", "yaw_rate"))
@@ -38,7 +38,7 @@ def road_label(row: Row) -> str:
 
 
 def passed(row: Row) -> bool:
-    return row["status"] == "ok" and row.get("cones_hit") == 0
+    return row["status"] == "ok" and row.get("cone_hit") is False
 
 
 def limit_speed(rows: Sequence[Row]) -> float | None:
@@ -60,7 +60,8 @@ def limits(rows: Sequence[Row]) -> dict[tuple[str, str], float | None]:
 
 
 def _modes(rows: Sequence[Row]) -> list[str]:
-    return [m for m in MODES if any(r["mode"] == m for r in rows)]
+    """The modes of the rows, in the order they first appear."""
+    return list(dict.fromkeys(str(r["mode"]) for r in rows))
 
 
 def limit_map(rows: Sequence[Row], path: Path, title: str) -> None:

@@ -25,11 +25,12 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .axes import NAMED
-from .metrics import METRICS
+from ..metrics import COLUMNS as METRICS
+from ..scenarios import NAMED
 
-STRINGS = ("key", "road", "mode", "architecture", "maneuver", "status", "reason", "log")
-INTEGERS = ("seed", "cones_hit", "guard_samples")
+STRINGS = ("key", "road", "mode", "architecture", "maneuver", "mu_change", "status", "reason", "log")
+INTEGERS = ("seed", "gate_missed", "gates_passed", "guard_samples")
+BOOLEANS = ("finished", "cone_hit")
 
 
 def columns(rows: Iterable[dict[str, object]]) -> list[str]:
@@ -42,6 +43,8 @@ def columns(rows: Iterable[dict[str, object]]) -> list[str]:
 def _type(name: str) -> pa.DataType:
     if name in STRINGS:
         return pa.string()
+    if name in BOOLEANS:
+        return pa.bool_()
     return pa.int64() if name in INTEGERS else pa.float64()
 
 

@@ -1,22 +1,25 @@
 """What runs on a worker: :func:`run_case` turns one case into one result row. Each worker
-thread builds its case runner once (extracting the FMU once) and keeps it for every further
-case of the same FMU; an uploaded FMU is written once into the worker's temporary folder.
-An FMU that refuses the case, a non-finite output or a timeout gives a ``failed`` row, never
-an exception; only a fault of the worker itself raises (and Dask retries the case)."""
+thread opens its car once (:func:`~.runners.open_car`: the FMU extracted once) and keeps it
+for every further case of the same FMU; uploaded files are written once into the worker's
+temporary folder. An FMU that refuses the case, a non-finite output or a timeout gives a
+``failed`` row, never an exception; only a fault of the worker itself raises (and Dask
+retries the case)."""
 
 from __future__ import annotations
 
 import tempfile
 import threading
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .cases import Case
-from .metrics import METRICS, NonFinite, reduce
-from .runners import CaseFailed, CaseRunner, RunnerSpec, build
+from ..metrics import COLUMNS
+from ..runner import Car
+from ..scenarios import Scenario
+from .runners import CaseFailed, RunnerSpec, open_car, simulate
 
 
 @dataclass(frozen=True)
@@ -31,50 +34,68 @@ class CaseOptions:
 _LOCAL = threading.local()
 
 
-def _runner(spec: RunnerSpec, payload: bytes | None) -> CaseRunner:
-    runners: dict[RunnerSpec, CaseRunner] = getattr(_LOCAL, "runners", None) or {}
-    _LOCAL.runners = runners
-    if spec not in runners:
-        local = None
-        if payload is not None:
-            local = Path(tempfile.gettempdir()) / f"sbw4ws-sweep-{spec.sha256[:16]}" / Path(spec.path).name
-            if not local.is_file():
-                local.parent.mkdir(parents=True, exist_ok=True)
-                partial = local.with_suffix(f".part{threading.get_ident()}")
-                partial.write_bytes(payload)
-                partial.replace(local)
-        runners[spec] = build(spec, local)
-    return runners[spec]
+def _store(spec: RunnerSpec, payload: Mapping[str, bytes]) -> Path:
+    """The folder holding the uploaded files of ``spec``, written once per machine."""
+    folder = Path(tempfile.gettempdir()) / f"sbw4ws-sweep-{spec.sha256[:16]}"
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, data in payload.items():
+        local = folder / name
+        if not local.is_file():
+            partial = local.with_suffix(f".part{threading.get_ident()}")
+            partial.write_bytes(data)
+            partial.replace(local)
+    return folder
+
+
+def _car(spec: RunnerSpec, payload: Mapping[str, bytes] | None) -> Car:
+    cars: dict[RunnerSpec, Car] = getattr(_LOCAL, "cars", None) or {}
+    _LOCAL.cars = cars
+    if spec not in cars:
+        cars[spec] = open_car(spec, _store(spec, payload) if payload is not None else None)
+    return cars[spec]
 
 
 def close_runners() -> None:
-    """Frees this thread's runners (the serial sweep calls it when it ends)."""
-    for runner in getattr(_LOCAL, "runners", {}).values():
-        runner.close()
-    _LOCAL.runners = {}
+    """Frees this thread's cars (the serial sweep calls it when it ends)."""
+    for car in getattr(_LOCAL, "cars", {}).values():
+        car.close()
+    _LOCAL.cars = {}
 
 
-def empty_metrics() -> dict[str, float | int | None]:
-    return {name: None for name in METRICS}
+def empty_metrics() -> dict[str, object]:
+    return {name: None for name in COLUMNS}
 
 
-def run_case(spec: RunnerSpec, case: Case, key: str, options: CaseOptions,
-             payload: bytes | None = None) -> dict[str, object]:
-    """The row of ``case``: its key and inputs, status, reason, metrics, run time and, for a
-    failure, the FMU's log lines; with ``options.trajectory_every`` also the records."""
-    runner = _runner(spec, payload)
+def _first_non_finite(data: np.ndarray) -> str | None:
+    for name in data.dtype.names or ():
+        bad = ~np.isfinite(data[name])
+        if np.any(bad):
+            return f"{name} is not finite at t = {data['time'][bad][0]:.6g} s"
+    return None
+
+
+def run_case(spec: RunnerSpec, case: Scenario, key: str, options: CaseOptions,
+             payload: Mapping[str, bytes] | None = None) -> dict[str, object]:
+    """The row of ``case``: its key and inputs (what ran: the parameters win over the
+    named inputs), status, reason, metrics, run time and, for a failure, the FMU's log
+    lines; with ``options.trajectory_every`` also the records."""
+    car = _car(spec, payload)
     started = time.monotonic()
     row: dict[str, object] = {"key": key, **case.inputs()}
+    data = None
     try:
-        data = runner.simulate(case, started + options.timeout)
-        status, metrics = reduce(case, data)
-        row.update(status=status, reason="", **metrics, log="")
+        result = simulate(car, case, started + options.timeout)
+        data = result.data
+        row.update(result.scenario.inputs())
+        bad = _first_non_finite(data)
+        if bad is not None:
+            row.update(status="failed", reason=bad, **empty_metrics(), log="")
+            data = None
+        else:
+            metrics = result.metrics
+            row.update(status=metrics.status, reason="", **metrics.row(), log="")
     except CaseFailed as failure:
         row.update(status="failed", reason=failure.reason, **empty_metrics(), log="\n".join(failure.log))
-        data = None
-    except NonFinite as error:
-        row.update(status="failed", reason=str(error), **empty_metrics(), log="")
-        data = None
     row["run_time_s"] = time.monotonic() - started
     if options.trajectory_every and data is not None:
         every = options.trajectory_every

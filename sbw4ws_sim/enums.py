@@ -1,0 +1,110 @@
+"""The enumerations of the car's parameters, read from the FMUs' own TypeDefinitions (FMI 2.0
+section 2.2.3), never copied by hand: ``driver.maneuver`` (StepSteer, Sine, ...),
+``sbw.architecture`` (Mechanical, SteerByWire), ``fourws.mode`` (FrontOnly, Horiuchi,
+HoriuchiGuard) and every other Enumeration parameter the FMUs declare, under its
+``component.parameter`` name.
+
+The source is ``SbwVehicle.fmu`` when the folder holds it (its variables already carry the
+component names), else the components' FMUs of the system description. Read once per file
+and modification time.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from fmpy import read_model_description
+from fmpy.model_description import ModelDescription
+
+from .errors import InputError
+from .paths import COMPOSITE_NAME, SSP_NAME
+
+#: The scenario's named choices and the parameter each one sets.
+MANEUVER, ARCHITECTURE, MODE = "driver.maneuver", "sbw.architecture", "fourws.mode"
+
+
+@dataclass(frozen=True)
+class Enumerations:
+    """``tables["driver.maneuver"]`` maps each item's name to its value, in the FMU's order."""
+
+    tables: Mapping[str, Mapping[str, int]]
+
+    def items(self, parameter: str) -> dict[str, int]:
+        if parameter not in self.tables:
+            raise InputError(f"the FMUs declare no enumeration parameter {parameter!r}")
+        return dict(self.tables[parameter])
+
+    def names(self, parameter: str) -> list[str]:
+        return list(self.items(parameter))
+
+    def canonical(self, parameter: str, text: str, what: str) -> str:
+        """The item of ``parameter`` named ``text`` in any letter case, or an InputError with
+        the nearest name and the choices."""
+        names = self.names(parameter)
+        folded = {n.casefold(): n for n in names}
+        if text.casefold() in folded:
+            return folded[text.casefold()]
+        near = difflib.get_close_matches(text.casefold(), list(folded), n=1, cutoff=0.4)
+        hint = f"; did you mean {folded[near[0]]!r}?" if near else ""
+        raise InputError(f"unknown {what} {text!r}{hint} (choices: {', '.join(names)})")
+
+    def value(self, parameter: str, name: str, what: str | None = None) -> int:
+        return self.items(parameter)[self.canonical(parameter, name, what or parameter)]
+
+    def name(self, parameter: str, value: float) -> str:
+        """The item of ``parameter`` whose value is ``value``."""
+        for item, number in self.items(parameter).items():
+            if number == value:
+                return item
+        raise InputError(f"{parameter} = {value:g} is not one of {', '.join(f'{n} ({v})' for n, v in self.items(parameter).items())}")
+
+
+def _tables(md: ModelDescription, prefix: str) -> dict[str, dict[str, int]]:
+    out: dict[str, dict[str, int]] = {}
+    for v in md.modelVariables:
+        if v.type == "Enumeration" and v.declaredType is not None:
+            out[f"{prefix}{v.name}"] = {item.name: int(item.value) for item in v.declaredType.items}
+    return out
+
+
+@lru_cache(maxsize=16)
+def _read(path: str, stamp: float, components: tuple[tuple[str, str], ...]) -> Enumerations:
+    folder = Path(path)
+    if folder.is_file():
+        return Enumerations(_tables(read_model_description(path, validate=False), ""))
+    tables: dict[str, dict[str, int]] = {}
+    for component, identifier in components:
+        md = read_model_description(str(folder / f"{identifier}.fmu"), validate=False)
+        tables.update(_tables(md, f"{component}."))
+    return Enumerations(tables)
+
+
+def enumerations(where: Path) -> Enumerations:
+    """The enumerations of the FMUs at ``where``: a folder of FMUs (``SbwVehicle.fmu``, or
+    the components of its ``SbwVehicle.ssp``) or a whole-car ``.fmu`` file."""
+    if where.is_file():
+        return _read(str(where.resolve()), where.stat().st_mtime, ())
+    composite = where / COMPOSITE_NAME
+    if composite.is_file():
+        return _read(str(composite.resolve()), composite.stat().st_mtime, ())
+    from .ssd import read_ssd
+
+    components = tuple(read_ssd(where / SSP_NAME).components.items())
+    stamp = max((where / f"{i}.fmu").stat().st_mtime for _, i in components if (where / f"{i}.fmu").is_file())
+    return _read(str(where.resolve()), stamp, components)
+
+
+def listing(parameter: str) -> str:
+    """The items of an enumeration of the FMUs found by default (``$SBW4WS_DIST`` or the
+    checkout's ``dist/``), comma-separated, for a help text; a phrase when there are none
+    there (a run names them from its own FMUs)."""
+    from .paths import dist_dir
+
+    try:
+        return ", ".join(enumerations(dist_dir(None)).names(parameter))
+    except (InputError, OSError, ValueError):
+        return "the items of the FMUs' enumeration"
