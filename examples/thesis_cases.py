@@ -51,9 +51,8 @@ import numpy as np  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from sbw4ws_sim import sweep  # noqa: E402
+from sbw4ws_sim import Scenario, sweep  # noqa: E402
 from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
-from sbw4ws_sim import Scenario  # noqa: E402
 
 COLUMNS = ["time", "vehicle.x", "vehicle.y", "vehicle.vx", "vehicle.yaw_rate", "vehicle.beta",
            "vehicle.ay", "vehicle.T_kingpin_f", "driver.T_hum", "sbw.theta1", "sbw.theta2",

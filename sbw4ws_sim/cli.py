@@ -27,7 +27,7 @@ from typing import NoReturn
 
 import numpy as np
 
-from .enums import ARCHITECTURE, MANEUVER, MODE, Enumerations, listing
+from .enums import ARCHITECTURE, MANEUVER, MODE, Enumerations, default_names, listing
 from .errors import InputError, SimulationError
 from .outputs import OutputFolder
 from .results import Result, table
@@ -138,6 +138,15 @@ def mu_change(text: str) -> tuple[float, float]:
     raise argparse.ArgumentTypeError(f"--mu-change needs TIME:MU (e.g. 2.0:0.2), got {text!r}")
 
 
+def enum_choice(parameter: str, what: str, extra: Sequence[str] = ()) -> Callable[[str], str]:
+    """An argparse type for an item of the FMUs' enumeration ``parameter``, checked against
+    the FMUs found by default (the run checks it again against its own ``--dist``)."""
+    names = default_names(parameter)
+    if not names:
+        return str
+    return choice([*names, *extra], what)
+
+
 def parser(subcommands: Sequence[str] = ()) -> argparse.ArgumentParser:
     defaults = Scenario()
     p = _Parser(
@@ -152,11 +161,11 @@ def parser(subcommands: Sequence[str] = ()) -> argparse.ArgumentParser:
         epilog=(f"subcommands: {', '.join(subcommands)} (`{PROG} NAME --help`)" if subcommands else None),
     )
     add = p.add_argument
-    add("--maneuver", metavar="NAME", default=None, help=f"the manoeuvre: {listing(MANEUVER)} (default: {defaults.maneuver})")
+    add("--maneuver", type=enum_choice(MANEUVER, "maneuver"), metavar="NAME", default=None, help=f"the manoeuvre: {listing(MANEUVER)} (default: {defaults.maneuver})")
     add("--speed", type=_number("speed"), metavar="KMH", default=None, help=f"target and initial speed [km/h] (default: {defaults.speed_kmh:g})")
     add("--road", type=choice(ROADS, "road"), metavar="NAME", default=None, help=f"road of Table 4.3 (see --list-roads); sets the friction of every wheel (default: {defaults.road})")
-    add("--architecture", metavar="NAME", default=None, help=f"steering: {listing(ARCHITECTURE)} (default: {defaults.architecture})")
-    add("--mode", metavar="NAME", default=None, help=f"4WS mode: {listing(MODE)}, or all of them (default: all)")
+    add("--architecture", type=enum_choice(ARCHITECTURE, "architecture"), metavar="NAME", default=None, help=f"steering: {listing(ARCHITECTURE)} (default: {defaults.architecture})")
+    add("--mode", type=enum_choice(MODE, "mode", ["all"]), metavar="NAME", default=None, help=f"4WS mode: {listing(MODE)}, or all of them (default: all)")
     add("--amplitude", type=_number("amplitude"), metavar="DEG", default=None, help="road-wheel amplitude of the open-loop manoeuvres [deg] (default: the Driver FMU's)")
     add("--duration", type=_number("duration"), metavar="S", default=None, help="simulated time [s] (default: a course manoeuvre runs until its course is done, others 10 s)")
     add("--preview-time", type=_number("preview time"), metavar="S", default=None, help=f"the driver's preview time [s] (default: {defaults.preview_time:g})")

@@ -85,7 +85,17 @@ def _read(path: str, stamp: float, components: tuple[tuple[str, str], ...]) -> E
 
 def enumerations(where: Path) -> Enumerations:
     """The enumerations of the FMUs at ``where``: a folder of FMUs (``SbwVehicle.fmu``, or
-    the components of its ``SbwVehicle.ssp``) or a whole-car ``.fmu`` file."""
+    the components of its ``SbwVehicle.ssp``) or a whole-car ``.fmu`` file; an FMU that
+    cannot be read is an InputError naming it."""
+    try:
+        return _enumerations(where)
+    except InputError:
+        raise
+    except Exception as error:  # noqa: BLE001 - fmpy raises bare Exceptions for bad archives and XML
+        raise InputError(f"{where}: cannot read the FMUs' enumerations ({error})") from None
+
+
+def _enumerations(where: Path) -> Enumerations:
     if where.is_file():
         return _read(str(where.resolve()), where.stat().st_mtime, ())
     composite = where / COMPOSITE_NAME
@@ -98,13 +108,28 @@ def enumerations(where: Path) -> Enumerations:
     return _read(str(where.resolve()), stamp, components)
 
 
+def default_enumerations() -> Enumerations:
+    """The enumerations of the FMUs found by default (``$SBW4WS_DIST``, else the checkout's
+    ``dist/``); an InputError when there are none."""
+    from .paths import dist_dir
+
+    return enumerations(dist_dir(None))
+
+
+def default_names(parameter: str) -> list[str]:
+    """The items of an enumeration of the FMUs found by default (``$SBW4WS_DIST`` or the
+    checkout's ``dist/``); none when there are no FMUs there."""
+    from .paths import dist_dir
+
+    try:
+        return enumerations(dist_dir(None)).names(parameter)
+    except (InputError, OSError, ValueError):
+        return []
+
+
 def listing(parameter: str) -> str:
     """The items of an enumeration of the FMUs found by default (``$SBW4WS_DIST`` or the
     checkout's ``dist/``), comma-separated, for a help text; a phrase when there are none
     there (a run names them from its own FMUs)."""
-    from .paths import dist_dir
-
-    try:
-        return ", ".join(enumerations(dist_dir(None)).names(parameter))
-    except (InputError, OSError, ValueError):
-        return "the items of the FMUs' enumeration"
+    names = default_names(parameter)
+    return ", ".join(names) if names else "the items of the FMUs' enumeration"

@@ -163,10 +163,10 @@ class Car:
         self.where = where
         self.system = read_ssd(where.ssd or where.dist / SSP_NAME)
         self.ties = car_ties(where.dist)
-        self.enums = enumerations(where.dist)
         self.session: CompositeSession | None = None
         if where.backend == "composite":
             composite = open_model(where.dist / COMPOSITE_NAME, "SbwVehicle")
+            self.enums = enumerations(composite.path)
             self.composite = composite
             self.models: dict[str, Model] = {}
             variables = composite.variables
@@ -180,6 +180,7 @@ class Car:
             self.units = {n: composite.unit(n) for n in variables}
         else:
             self.models = models_of(self.system, where.dist)
+            self.enums = enumerations(where.dist)
             self.known = {n: set(m.variables) for n, m in self.models.items()}
             self.defaults = {f"{n}.{p}": v for n, m in self.models.items() for p, v in m.starts().items()}
             self.integers = integer_parameters(self.models)

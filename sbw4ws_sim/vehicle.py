@@ -1,8 +1,9 @@
 """Helpers for driving Vehicle4WS.fmu from Python: open an instance with parameters, run a
 Co-Simulation loop whose inputs come from a Python callback (speed controllers, ramps,
-sines), the linear-bicycle references and the chatter metric.
+sines).
 
-Used by the tests and examples. Built on fmpy's
+Used by the examples and the tests (whose own references, such as the bicycle model's gains
+and the chatter metric, live with them in ``tests/python/vehicle_helpers.py``). Built on fmpy's
 low-level ``FMU2Slave`` through ``importer.Importer`` (own logger, every call checked).
 """
 
@@ -23,28 +24,22 @@ from .paths import CHECKOUT
 
 #: The checkout the package sits in.
 REPO_ROOT: Path = CHECKOUT
-#: The checkout's Vehicle4WS.fmu (tests and examples take a path of their own when given).
-VEHICLE_FMU: Path = CHECKOUT / "dist" / "Vehicle4WS.fmu"
 #: the model's constant (src/models/vehicle/params.rs, GRAVITY)
 GRAVITY = 9.81
 WHEELS: tuple[str, ...] = ("fl", "fr", "rl", "rr")
-#: enumeration TireModel of the XML
-MAGIC_FORMULA = 1
-DUGOFF = 2
 #: integer-typed parameters (Enumerations are set with fmi2SetInteger)
 INTEGER_PARAMETERS = frozenset({"tire_model"})
 
 
-def per_wheel(prefix: str) -> list[str]:
-    """``["<prefix>_fl", "<prefix>_fr", "<prefix>_rl", "<prefix>_rr"]``."""
+def _per_wheel(prefix: str) -> list[str]:
     return [f"{prefix}_{w}" for w in WHEELS]
 
 
 #: the outputs recorded by default
 DEFAULT_OUTPUTS: tuple[str, ...] = (
     "vx", "vy", "yaw_rate", "beta", "ax", "ay", "x", "y", "psi", "roll", "pitch",
-    *per_wheel("Fx"), *per_wheel("Fy"), *per_wheel("Fz"), *per_wheel("alpha"),
-    *per_wheel("kappa"), *per_wheel("Mz"), *per_wheel("omega"), *per_wheel("grip"),
+    *_per_wheel("Fx"), *_per_wheel("Fy"), *_per_wheel("Fz"), *_per_wheel("alpha"),
+    *_per_wheel("kappa"), *_per_wheel("Mz"), *_per_wheel("omega"), *_per_wheel("grip"),
     "T_kingpin_f",
 )  # fmt: skip
 
@@ -114,46 +109,6 @@ class CarGeometry:
     @property
     def weight(self) -> float:
         return self.m * GRAVITY
-
-
-def bicycle_yaw_gain(g: CarGeometry, v: float) -> float:
-    """Steady yaw-rate gain ``r / delta = V / (L + K_us V^2)`` of the linear bicycle model,
-    ``K_us = (m/L)(lr/Cf - lf/Cr)`` with axle stiffnesses ``C = 2 C_alpha``."""
-    cf, cr = 2.0 * g.c_alpha_f, 2.0 * g.c_alpha_r
-    k_us = g.m / g.L * (g.lr / cf - g.lf / cr)
-    return v / (g.L + k_us * v * v)
-
-
-def corrected_yaw_gain(g: CarGeometry, v: float, trail_f: float, trail_r: float, h_cg: float | None = None) -> float:
-    """The bicycle gain with the two linear effects docs/vehicle.md section 10 adds:
-    each axle's force acts a pneumatic trail behind the axle (arms ``lf - t_f``,
-    ``lr + t_r``) and the rolling resistance of the laterally loaded outer wheels gives a
-    yaw moment ``-f_r m h ay``:
-
-    ``K = m / (L - t_f + t_r) ((lr + t_r + f_r h)/Cf - (lf - t_f - f_r h)/Cr)``,
-    ``r / delta = V / (L + K V^2)`` (the kinematic ``L`` is the real wheelbase: the slip
-    angles are taken at the axles)."""
-    h = g.h_cg if h_cg is None else h_cg
-    cf, cr = 2.0 * g.c_alpha_f, 2.0 * g.c_alpha_r
-    lf_e, lr_e = g.lf - trail_f, g.lr + trail_r
-    k = g.m / (lf_e + lr_e) * ((lr_e + g.f_roll * h) / cf - (lf_e - g.f_roll * h) / cr)
-    return v / (g.L + k * v * v)
-
-
-def chatter_rate(signal: np.ndarray, dt: float, rel_floor: float = 1e-9, abs_floor: float = 1e-12) -> float:
-    """Sign changes per second of the step-to-step increments of ``signal`` sampled every
-    ``dt``. Increments smaller than ``max(abs_floor, rel_floor * max|signal|)`` count as
-    zero and are skipped (a signal that has settled to rounding noise does not chatter).
-    A smooth signal has one sign change per extremum; a numerical chatter at the step
-    frequency has up to one per sample."""
-    s = np.asarray(signal, dtype=float)
-    if s.size < 3:
-        return 0.0
-    floor = max(abs_floor, rel_floor * float(np.max(np.abs(s))))
-    d = np.diff(s)
-    d = d[np.abs(d) > floor]
-    changes = int(np.count_nonzero(np.sign(d[1:]) != np.sign(d[:-1])))
-    return changes / (dt * (s.size - 1))
 
 
 Control = Callable[[float, Mapping[str, float]], Mapping[str, float]]
@@ -300,20 +255,3 @@ def speed_hold(vehicle: Vehicle, v_target: float, parameters: Mapping[str, float
     """A ``SpeedHold`` for the car with ``parameters`` (defaults from the XML)."""
     p = {**vehicle.defaults, **(parameters or {})}
     return SpeedHold(v_target, CarGeometry.of(p), p["rho_air"] * p["Cd"] * p["frontal_area"], **kw)  # type: ignore[arg-type]
-
-
-def front_steer(delta: float) -> dict[str, float]:
-    """Both front wheels at ``delta``, rear wheels straight."""
-    return {"delta_fl": delta, "delta_fr": delta, "delta_rl": 0.0, "delta_rr": 0.0}
-
-
-def combine(*controls: Control) -> Control:
-    """One control from several (later ones win on shared keys)."""
-
-    def control(t: float, y: Mapping[str, float]) -> dict[str, float]:
-        out: dict[str, float] = {}
-        for c in controls:
-            out.update(c(t, y))
-        return out
-
-    return control

@@ -13,7 +13,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..enums import ARCHITECTURE, MANEUVER, MODE, Enumerations
+from ..enums import ARCHITECTURE, MANEUVER, MODE, Enumerations, default_enumerations
 from ..errors import InputError
 from ..roads import ROADS
 from ..scenarios import NAMED, Scenario
@@ -27,10 +27,12 @@ AXES = (*NUMBERS, *CHOICE_AXES)
 __all__ = ["NAMED", "AXES", "Grid", "GridError", "read_cases", "parse_numbers", "parse_choices", "parse_axis", "choices"]
 
 
-def choices(what: str, enums: Enumerations) -> Sequence[str]:
+def choices(what: str, enums: Enumerations | None = None) -> Sequence[str]:
     """The choices of the named input ``what``: the road presets, or the items of the
-    FMUs' enumeration."""
-    return list(ROADS) if what == "road" else enums.names(ENUMERATED[what])
+    FMUs' enumeration (``enums``; by default those of the FMUs found by default)."""
+    if what == "road":
+        return list(ROADS)
+    return (enums or default_enumerations()).names(ENUMERATED[what])
 
 
 class GridError(ValueError):
@@ -69,7 +71,7 @@ def parse_numbers(text: str, what: str) -> list[float]:
     return values
 
 
-def parse_choices(text: str, what: str, enums: Enumerations) -> list[str]:
+def parse_choices(text: str, what: str, enums: Enumerations | None = None) -> list[str]:
     """A comma list of ``what``'s choices (case-insensitive), or ``all``."""
     table = choices(what, enums)
     if text.strip().lower() == "all":
@@ -104,7 +106,7 @@ class Grid:
     params: dict[str, list[float]] = field(default_factory=dict)
 
     @classmethod
-    def of(cls, spec: Mapping[str, object], enums: Enumerations) -> Grid:
+    def of(cls, spec: Mapping[str, object], enums: Enumerations | None = None) -> Grid:
         """A grid from a mapping such as ``{"speed_kmh": "40:80:10", "mode": "all",
         "vehicle.m": [1400, 1800]}``: strings are parsed as on the command line, names
         against the FMUs' enumerations ``enums``."""
@@ -135,7 +137,7 @@ class Grid:
         return cases
 
 
-def _values(name: str, value: object, enums: Enumerations) -> list[object]:
+def _values(name: str, value: object, enums: Enumerations | None) -> list[object]:
     if isinstance(value, str):
         if name in CHOICE_AXES:
             return list(parse_choices(value, name, enums))
@@ -151,7 +153,7 @@ def _values(name: str, value: object, enums: Enumerations) -> list[object]:
     return values
 
 
-def read_cases(path: Path, enums: Enumerations) -> list[Scenario]:
+def read_cases(path: Path, enums: Enumerations | None = None) -> list[Scenario]:
     """An explicit case list: a CSV file with a header row of axis names (``speed_kmh``,
     ``road``, ``mode``, ..., or ``component.parameter``), or a TOML file of ``[[case]]``
     tables with the same keys. Empty cells keep the defaults."""
@@ -169,7 +171,7 @@ def read_cases(path: Path, enums: Enumerations) -> list[Scenario]:
     return [_case(record, f"{path} case {k + 1}", enums) for k, record in enumerate(records)]
 
 
-def _case(record: Mapping[str, object], where: str, enums: Enumerations) -> Scenario:
+def _case(record: Mapping[str, object], where: str, enums: Enumerations | None) -> Scenario:
     named: dict[str, object] = {}
     params: list[tuple[str, float]] = []
     for name, value in record.items():

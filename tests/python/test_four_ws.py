@@ -45,13 +45,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cosim import CoSim, Trace, open_stage, set_value, sine_with_dwell
-from fmi_importer import Importer, Instance
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
 from vehicle_helpers import WHEELS, Vehicle, speed_hold, start_values, unzip_fmu
+
+from sbw4ws_sim.cosim import CoSim, Trace, open_stage, set_value, sine_with_dwell
+from sbw4ws_sim.importer import Importer, Instance
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 FOUR_WS_FMU = REPO_ROOT / "dist" / "FourWsController.fmu"

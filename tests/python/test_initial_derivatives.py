@@ -16,11 +16,11 @@ from collections.abc import Callable, Iterator
 import numpy as np
 import pytest
 from conftest import REPO_ROOT
-from fmi_importer import Importer, Instance
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.model_description import ModelDescription, ScalarVariable
 
+from sbw4ws_sim.importer import Importer, Instance
 from sbw4ws_sim.sensitivities import initial_knowns, initial_unknowns, real_parameters
 
 #: The FMUs whose Model Exchange interface provides directional derivatives, from the

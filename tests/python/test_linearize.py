@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sbw_reference as ref
-from fmi_importer import Importer
 from fmpy.model_description import ModelDescription
 from scipy.integrate import solve_ivp
 
 from sbw4ws_sim.errors import InputError
+from sbw4ws_sim.importer import Importer
 from sbw4ws_sim.linearize import linearize
 
 HELD = {"K1": 3.0, "B1": 0.2, "K2": 2.0}

@@ -42,13 +42,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmi_importer import Importer, Instance
 from fmpy import read_model_description
 
 from sbw4ws_sim import linearize
 from sbw4ws_sim.bicycle import Bicycle, eigenvalues, spin_inertia, with_spin_inertia, with_wheel_spin
 from sbw4ws_sim.errors import InputError
 from sbw4ws_sim.horiuchi import HoriuchiLaw
+from sbw4ws_sim.importer import Importer, Instance
 from sbw4ws_sim.linearize_vehicle import POSE, WHEELS, YAW_SIDESLIP, CarLinearization, OperatingPoint, horiuchi_of_car, linearize_car
 from sbw4ws_sim.runner import car_ties
 from sbw4ws_sim.vehicle import CarGeometry, bicycle_yaw_gain, start_values

@@ -51,12 +51,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.linalg as sl
-from cosim import CoSim, Stage, Trace, open_stage, set_value
-from fmi_importer import Importer, Instance
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
+
+from sbw4ws_sim.cosim import CoSim, Stage, Trace, open_stage, set_value
+from sbw4ws_sim.importer import Importer, Instance
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 LQG_FMU = REPO_ROOT / "dist" / "LqgController.fmu"

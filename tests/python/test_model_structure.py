@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sbw_reference as ref
-from fmi_importer import Importer, Instance
 from fmpy.model_description import ModelDescription
+
+from sbw4ws_sim.importer import Importer, Instance
 
 
 @pytest.fixture

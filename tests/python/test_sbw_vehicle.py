@@ -18,11 +18,13 @@ from fmpy.validation import validate_fmu
 from test_packaging import variable_rows
 
 from sbw4ws_sim import Scenario, run, setup
+from sbw4ws_sim.enums import ARCHITECTURE, MODE, default_enumerations
 from sbw4ws_sim.master import Master, fmu_paths
-from sbw4ws_sim.scenarios import ARCHITECTURES, MODES
 from sbw4ws_sim.ssd import read_ssd
 
 FMU = REPO_ROOT / "dist" / "SbwVehicle.fmu"
+#: The FMUs' own enumerations (read from their TypeDefinitions).
+ENUMS = default_enumerations()
 SSD = REPO_ROOT / "modelDescription" / "SbwVehicle.ssd"
 WHEELS = ["fl", "fr", "rl", "rr"]
 #: The Driver FMU's own steering-law parameters. A bare Master (no scenario) gets them from
@@ -44,7 +46,7 @@ def composite_starts(scenario: Scenario) -> dict[str, float]:
     the road as the inputs mu_fl .. mu_rr; the 4WS controller's friction estimate and the
     LQG controller's architecture are ties of the composite."""
     starts: dict[str, float] = {}
-    for component, parameters in scenario.parameters().items():
+    for component, parameters in scenario.parameters(ENUMS).items():
         for name, value in parameters.items():
             if component == "vehicle" and name.startswith("mu_"):
                 starts[name] = value
@@ -135,8 +137,8 @@ def test_a_tool_writing_every_start_value_keeps_the_ties(fmu: Path) -> None:
         assert np.array_equal(plain[name], every[name]), name
 
 
-@pytest.mark.parametrize("architecture", ARCHITECTURES)
-@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("architecture", ENUMS.names(ARCHITECTURE))
+@pytest.mark.parametrize("mode", ENUMS.names(MODE))
 def test_trajectories_equal_the_five_fmu_master_bit_for_bit(fmu: Path, mode: str, architecture: str) -> None:
     scenario = replace(Scenario(), mode=mode, architecture=architecture)
     reference = run(scenario, setup(backend="fmus")).data

@@ -208,7 +208,7 @@ def test_the_main_job_runs_the_whole_car_fmu_by_default_and_its_table_fits_a_ter
     assert len(rows) == 3 and all(row.split()[1] == "NO" for row in rows)
     assert all(len(line) <= 80 for line in captured.out.splitlines() if not line.startswith(("FrontOnly:", "Horiuchi:", "HoriuchiGuard:")))
     header = captured.out.splitlines()[0].split()
-    assert header[:3] == ["mode", "finished", "sideslip"] and "cone" in header
+    assert header[:4] == ["mode", "done", "gate", "cone"] and "sideslip" in header
 
 
 def test_examples_write_under_out_unless_asked_for_docs() -> None:

@@ -52,12 +52,16 @@ def test_bad_speeds_are_refused(speed: str, tmp_path: Path, capsys: pytest.Captu
 
 def test_a_course_runs_until_it_is_done_at_any_speed() -> None:
     """16.7 km/h (a user thinking in m/s): the run lasts until the car is past the course."""
-    values = {"driver.course_x0": 30.0, "driver.vehicle_length": 4.6}
-    assert Scenario(speed_kmh=16.7).stop_time(values) == pytest.approx((30 + 125 + 2.3) / (16.7 / 3.6) + 1.0, abs=0.1)
-    assert Scenario(speed_kmh=60).stop_time(values) == pytest.approx(10.5)
-    assert Scenario(maneuver="StepSteer").stop_time(values) == 10.0
+    def values(kmh: float) -> dict[str, float]:
+        return {"driver.course_x0": 30.0, "driver.vehicle_length": 4.6, "driver.v_target": kmh / 3.6}
+
+    assert Scenario(speed_kmh=16.7).stop_time(values(16.7)) == pytest.approx((30 + 125 + 2.3) / (16.7 / 3.6) + 1.0, abs=0.1)
+    assert Scenario(speed_kmh=60).stop_time(values(60)) == pytest.approx(10.5)
+    assert Scenario(maneuver="StepSteer").stop_time(values(60)) == 10.0
     with pytest.raises(InputError, match="more than"):
-        Scenario(speed_kmh=0.1).stop_time(values)
+        Scenario(speed_kmh=0.1).stop_time(values(0.1))
+    # the target speed the run uses, not the scenario's field, sets the time (a --set driver.v_target)
+    assert Scenario(speed_kmh=60).stop_time(values(30)) == pytest.approx((30 + 125 + 2.3) / (30 / 3.6) + 1.0, abs=0.1)
     assert MAX_DURATION == 3600.0
 
 
@@ -70,7 +74,7 @@ def test_a_run_that_ends_before_the_course_end_is_reported_as_not_finished(tmp_p
     assert "not finished" in captured.out and "the course ends at X = 157.3 m" in captured.out
     assert "did not finish" in captured.err
     result = run(Scenario(speed_kmh=16.7, duration=10.0, mode="FrontOnly"))
-    assert not result.finished and result.summary()["finished"] == 0.0
+    assert not result.finished and result.summary()["finished"] is False
 
 
 def write(path: Path, text: str) -> Path:
@@ -108,7 +112,8 @@ def test_a_truncated_fmu_is_refused(tmp_path: Path, capsys: pytest.CaptureFixtur
     dist = dist_copy(tmp_path)
     data = (dist / "Driver.fmu").read_bytes()
     (dist / "Driver.fmu").write_bytes(data[: len(data) // 2])
-    assert cli.main([*SHORT, "--dist", str(dist), "--out", str(tmp_path / "out")]) == 2
+    # the composite does not read Driver.fmu; the five-FMU master does
+    assert cli.main([*SHORT, "--dist", str(dist), "--backend", "fmus", "--out", str(tmp_path / "out")]) == 2
     one_line_error(capsys, "Driver.fmu", "not a complete FMU archive")
 
 

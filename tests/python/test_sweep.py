@@ -22,12 +22,15 @@ from conftest import REPO_ROOT
 
 sys.path.insert(0, str(REPO_ROOT))
 
-from sbw4ws_sim import sweep  # noqa: E402
-from sbw4ws_sim.sweep import Case, Grid, GridError, read_cases  # noqa: E402
+from sbw4ws_sim import (
+    Scenario,  # noqa: E402
+    sweep,  # noqa: E402
+)
+from sbw4ws_sim.sweep import Grid, GridError, read_cases  # noqa: E402
+from sbw4ws_sim.sweep.api import runner_spec  # noqa: E402
 from sbw4ws_sim.sweep.axes import parse_choices, parse_numbers  # noqa: E402
 from sbw4ws_sim.sweep.cli import main as sweep_main  # noqa: E402
 from sbw4ws_sim.sweep.figures import limit_speed  # noqa: E402
-from sbw4ws_sim.sweep.runners import file_sha256  # noqa: E402
 
 #: A grid of 6 short step steers: 2 speeds x 3 modes.
 GRID = {"speed_kmh": [50, 80], "mode": "all", "maneuver": "StepSteer", "amplitude_deg": [2.0],
@@ -79,7 +82,7 @@ def test_a_scheduler_address_with_the_fmu_uploaded_gives_the_same_rows(serial: s
     fmu = REPO_ROOT / "dist" / "SbwVehicle.fmu"
     if serial.runner != "composite":
         pytest.fail(f"{fmu} is missing: run `make fmus`", pytrace=False)
-    received = Path(tempfile.gettempdir()) / f"sbw4ws-sweep-{file_sha256(fmu)[:16]}" / fmu.name
+    received = Path(tempfile.gettempdir()) / f"sbw4ws-sweep-{runner_spec('composite', fmu.parent).sha256[:16]}" / fmu.name
     shutil.rmtree(received.parent, ignore_errors=True)
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1",
                       dashboard_address=":0") as cluster:
@@ -123,13 +126,13 @@ def test_a_refused_parameter_is_a_failed_row_with_the_fmu_log(tmp_path: Path, ca
     assert "1 failed" in capsys.readouterr().out
     csv_text = (tmp_path / "results.csv").read_text()
     assert "m = -5 refused" in csv_text
-    again = sweep.run([Case(maneuver="StepSteer", duration=0.3, params=(("vehicle.m", m),)) for m in (-5, 1573)],
+    again = sweep.run([Scenario(maneuver="StepSteer", duration=0.3, overrides=(("vehicle.m", m),)) for m in (-5, 1573)],
                       tmp_path, serial=True, retry_failed=True)
     assert [r["vehicle.m"] for r in again.rows if r["key"] in again.ran] == [-5.0]
 
 
 def test_trajectories_are_kept_every_50_ms(tmp_path: Path) -> None:
-    result = sweep.run([Case(maneuver="StepSteer", duration=0.5)], tmp_path, serial=True, trajectories=5)
+    result = sweep.run([Scenario(maneuver="StepSteer", duration=0.5)], tmp_path, serial=True, trajectories=5)
     records = result.trajectory(result.rows[0])
     assert list(records["time"]) == pytest.approx([0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5])
     assert (tmp_path / "trajectories" / f"{result.rows[0]['key']}.parquet").is_file()
@@ -137,13 +140,13 @@ def test_trajectories_are_kept_every_50_ms(tmp_path: Path) -> None:
 
 
 def test_a_case_past_its_timeout_fails_and_the_rest_complete(tmp_path: Path) -> None:
-    probe = sweep.run([Case(maneuver="StepSteer", duration=0.5)], serial=True).rows[0]
+    probe = sweep.run([Scenario(maneuver="StepSteer", duration=0.5)], serial=True).rows[0]
     # Margins for a shared machine whose speed changes between the probe and the runs: the
     # short case gets ten times its probed time, the long one would need forty timeouts
     # (it is stopped at the first, so the test takes no longer for it).
     timeout = 10 * float(probe["run_time_s"]) + 0.5  # type: ignore[arg-type]
     too_long = round(0.5 / float(probe["run_time_s"]) * timeout * 40, 2)  # type: ignore[arg-type]
-    cases = [Case(maneuver="StepSteer", duration=too_long), Case(maneuver="StepSteer", duration=0.5)]
+    cases = [Scenario(maneuver="StepSteer", duration=too_long), Scenario(maneuver="StepSteer", duration=0.5)]
     long, short = sweep.run(cases, tmp_path, serial=True, timeout=timeout).rows
     assert short["status"] == "ok"
     assert long["status"] == "failed" and long["reason"].startswith("timeout"), long
@@ -172,7 +175,7 @@ def test_an_interrupted_sweep_resumes_with_only_the_missing_cases(tmp_path: Path
     before = pq.read_table(tmp_path / "results.parquet").to_pylist()
     assert 2 <= len(before) < len(speeds)
 
-    cases = [Case(speed_kmh=v, maneuver="StepSteer", duration=5) for v in speeds]
+    cases = [Scenario(speed_kmh=v, maneuver="StepSteer", duration=5) for v in speeds]
     resumed = sweep.run(cases, tmp_path, serial=True)
     done = {r["key"] for r in before}
     assert set(resumed.ran) == {r["key"] for r in resumed.rows} - done
@@ -198,24 +201,24 @@ def test_values_ranges_and_choices() -> None:
 
 
 def test_case_keys_follow_the_inputs_and_the_fmu() -> None:
-    a, b = Case(speed_kmh=60), Case(speed_kmh=60.0)
+    a, b = Scenario(speed_kmh=60), Scenario(speed_kmh=60.0)
     assert a.key("g") == b.key("g")
     assert a.key("g") != a.key("other GUID")
-    assert a.key("g") != Case(speed_kmh=61).key("g")
-    assert Case(params=(("vehicle.m", 1400),)).key("g") != Case().key("g")
+    assert a.key("g") != Scenario(speed_kmh=61).key("g")
+    assert Scenario(overrides=(("vehicle.m", 1400),)).key("g") != Scenario().key("g")
+    assert Scenario(overrides=(("vehicle.m", 1400),)) == Scenario(overrides=(("vehicle", "m", 1400),))
     with pytest.raises(ValueError, match="speed"):
-        Case(speed_kmh=0)
-    with pytest.raises(ValueError, match="either a road preset or a friction"):
-        Case(mu=0.5)
+        Scenario(speed_kmh=0)
+    assert Scenario(mu=0.5).road is None and Scenario(mu=0.5).road_label == "mu0.5"
 
 
 def test_case_lists_from_csv_and_toml(tmp_path: Path) -> None:
     (tmp_path / "cases.csv").write_text("speed_kmh,mode,vehicle.m,mu\n60,horiuchi,1400,0.5\n80,FrontOnly,,\n")
     first, second = read_cases(tmp_path / "cases.csv")
-    assert first == Case(speed_kmh=60, mode="Horiuchi", road=None, mu=0.5, params=(("vehicle.m", 1400.0),))
-    assert second == Case(speed_kmh=80, mode="FrontOnly")
+    assert first == Scenario(speed_kmh=60, mode="Horiuchi", mu=0.5, overrides=(("vehicle.m", 1400.0),))
+    assert second == Scenario(speed_kmh=80, mode="FrontOnly")
     (tmp_path / "cases.toml").write_text('[[case]]\nspeed_kmh = 60\nroad = "ice"\n"vehicle.m" = 1800\n')
-    assert read_cases(tmp_path / "cases.toml") == [Case(speed_kmh=60, road="ice", params=(("vehicle.m", 1800.0),))]
+    assert read_cases(tmp_path / "cases.toml") == [Scenario(speed_kmh=60, road="ice", overrides=(("vehicle.m", 1800.0),))]
     (tmp_path / "bad.csv").write_text("speed,mode\n60,Horiuchi\n")
     with pytest.raises(GridError, match="unknown column 'speed'"):
         read_cases(tmp_path / "bad.csv")
@@ -229,16 +232,17 @@ def test_user_errors_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert sweep_main(["--axis", "m=1400", "--out", str(tmp_path)]) == 2
     assert "component.parameter" in capsys.readouterr().err
     assert sweep_main(["--axis", "vehicle.mass=1400", "--out", str(tmp_path)]) == 2
-    assert "unknown parameter 'vehicle.mass'" in capsys.readouterr().err
+    assert "vehicle has no variable 'mass'" in capsys.readouterr().err
     assert sweep_main(["--speeds", "0", "--out", str(tmp_path)]) == 2
-    assert "speed 0.0 km/h: must be a positive number" in capsys.readouterr().err
+    assert "the speed must be above 0 and at most 300 km/h, got 0 km/h" in capsys.readouterr().err
     assert not (tmp_path / "results.csv").exists()
 
 
 def test_the_limit_speed_is_below_the_first_failure() -> None:
     def row(v: float, cones: int, status: str = "ok") -> dict[str, object]:
-        return {"speed_kmh": v, "cones_hit": cones, "status": status}
+        return {"speed_kmh": v, "cone_hit": bool(cones), "status": status}
 
     assert limit_speed([row(40, 0), row(50, 0), row(60, 1), row(70, 0)]) == 50
     assert limit_speed([row(40, 1), row(50, 0)]) is None
     assert limit_speed([row(40, 0), row(50, 0, "not_finished")]) == 40
+    assert limit_speed([row(40, 0), row(50, 0, "missed_gate")]) == 40

@@ -56,7 +56,7 @@ def test_the_master_runs_a_step_steer_with_the_chain_following_the_driver() -> N
     target = d["driver.theta1_target"][late] / 20.0
     assert np.allclose(d["sbw.delta_f"][late], target, rtol=0.1)
     assert d["vehicle.yaw_rate"][late].min() > 0.05  # a left step steer turns left
-    assert r.summary()["cones hit"] is None  # no course, no cones
+    assert r.summary()["cone hit"] is None and r.summary()["gate missed"] is None  # no course, no cones, no gates
 
 
 def test_a_refused_parameter_stops_the_run_with_the_fmu_message() -> None:
@@ -82,7 +82,7 @@ def test_the_lane_change_at_60_kmh_on_dry_asphalt_hits_no_cone_in_any_mode() -> 
         result = run(Scenario(mode=mode))
         summary = result.summary()
         assert result.finished, result.note
-        assert summary["cones hit"] == 0.0, (mode, summary)
+        assert summary["cone hit"] is False, (mode, summary)
         assert summary["path error [m]"] < 0.5, (mode, summary)
 
 
