@@ -132,16 +132,19 @@ def mu_change(text: str) -> tuple[float, float]:
     raise argparse.ArgumentTypeError(f"--mu-change needs TIME:MU (e.g. 2.0:0.2), got {text!r}")
 
 
-def parser(subcommands: Sequence[str] = ()) -> argparse.ArgumentParser:
+def parser(subcommands: Sequence[str] = (), prog: str = PROG) -> argparse.ArgumentParser:
+    """The main command's options; ``prog`` is how it was called (``sbw4ws-sim`` or its
+    alias ``sbw4ws-sim run``)."""
     defaults = Scenario()
+    alias = f"`{prog}` is `{PROG}` without a subcommand. " if prog != PROG else ""
     p = _Parser(
-        prog=PROG,
+        prog=prog,
         formatter_class=_Help,
-        description="Runs the steer-by-wire, four-wheel-steered car: by default the ISO 3888-1 lane change "
+        description=f"{alias}Runs the steer-by-wire, four-wheel-steered car: by default the ISO 3888-1 lane change "
         "at 60 km/h on dry asphalt for the 4WS modes FrontOnly, Horiuchi and HoriuchiGuard, through "
         "SbwVehicle.fmu when the FMU folder holds it, else through the five FMUs wired by SbwVehicle.ssd. "
         "Names of manoeuvres, roads, architectures and modes may be written in any letter case.",
-        epilog=(f"subcommands: {', '.join(subcommands)} (`{PROG} NAME --help`)" if subcommands else None),
+        epilog=(f"subcommands: {', '.join(subcommands)} (`{PROG} NAME --help`)" if subcommands and prog == PROG else None),
     )
     add = p.add_argument
     add("--maneuver", type=choice(MANEUVERS, "maneuver"), metavar="NAME", default=defaults.maneuver, help=f"the manoeuvre: {', '.join(MANEUVERS)}")
@@ -242,8 +245,8 @@ def _run_all(args: argparse.Namespace) -> int:
     return 0
 
 
-def main(argv: Sequence[str] | None = None, subcommands: Sequence[str] = ()) -> int:
-    args = parser(subcommands).parse_args(argv)
+def main(argv: Sequence[str] | None = None, subcommands: Sequence[str] = (), prog: str = PROG) -> int:
+    args = parser(subcommands, prog).parse_args(argv)
     if args.list_roads:
         for r in ROADS.values():
             print(f"{r.name:<24} mu {r.mu_low:.2f}-{r.mu_high:.2f} (uses {r.mu:.3f})  {r.description}")
@@ -269,5 +272,6 @@ def dispatch(subcommands: dict[str, str], argv: Sequence[str]) -> int:
     if argv and argv[0] in subcommands and subcommands[argv[0]] != __name__:
         module = importlib.import_module(subcommands[argv[0]])
         return int(module.main(list(argv[1:])) or 0)
-    rest = list(argv[1:]) if argv and argv[0] in subcommands else list(argv)
-    return main(rest, list(subcommands))
+    if argv and argv[0] in subcommands:  # an alias of the main command, e.g. `run`
+        return main(list(argv[1:]), list(subcommands), prog=f"{PROG} {argv[0]}")
+    return main(list(argv), list(subcommands))

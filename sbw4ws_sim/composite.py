@@ -18,7 +18,7 @@ from fmpy.fmi1 import FMICallException
 
 from .errors import InputError, SimulationError
 from .fmus import Model
-from .importer import Importer, set_value
+from .importer import Importer, initialize, set_parameter, set_value
 from .master import Part, Progress, Recorder
 from .ssv import Parameters, Value
 
@@ -61,17 +61,16 @@ def run_composite(
     """Runs ``SbwVehicle.fmu`` to ``stop`` and records ``record`` every ``interval``."""
     variables = model.variables
     folder = extract(str(model.path))
-    importer = Importer(Path(folder), model.md)
+    importer = Importer(Path(folder), model.md, model.path)
     try:
         instance = importer.instantiate("CoSimulation", "SbwVehicle")
         part = Part("SbwVehicle", instance)
         try:
             for component, values in parameters.items():
                 for name, value in values.items():
-                    set_value(instance, composite_name(f"{component}.{name}", variables), value, "SbwVehicle")
-            instance.fmu.setupExperiment(startTime=0.0, stopTime=stop)
-            instance.fmu.enterInitializationMode()
-            instance.fmu.exitInitializationMode()
+                    variable = composite_name(f"{component}.{name}", variables)
+                    set_parameter(instance, variable, value, f"{component}.{name} = {value}", "SbwVehicle")
+            initialize(instance, 0.0, stop)
             columns = [(part, composite_name(p, variables)) for p in record]
             reader = Recorder(columns)
             rows = [reader.read(0.0)]

@@ -10,6 +10,7 @@ which outputs are sampled commands (discrete variability).
 
 from __future__ import annotations
 
+import ctypes
 import os
 import shutil
 import tempfile
@@ -17,10 +18,12 @@ import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from fmpy import read_model_description
+from fmpy import platform as fmpy_platform
+from fmpy import read_model_description, sharedLibraryExtension
 from fmpy.model_description import ModelDescription
 
 from .errors import InputError
+from .importer import library_error
 
 
 @dataclass(frozen=True)
@@ -57,8 +60,9 @@ class Model:
         return {v.name for v in self.md.modelVariables if v.causality == "output" and v.variability == "discrete"}
 
 
-def open_model(path: Path, model_name: str | None = None) -> Model:
-    """Reads and checks ``path``; ``model_name`` is the model the caller expects in it."""
+def open_model(path: Path, model_name: str | None = None, interface: str = "CoSimulation") -> Model:
+    """Reads and checks ``path``; ``model_name`` is the model the caller expects in it,
+    ``interface`` the FMI interface it must have (``CoSimulation`` or ``ModelExchange``)."""
     if not path.is_file():
         raise InputError(f"{path} is missing (a checkout builds it with `make fmus`)")
     if not zipfile.is_zipfile(path):
@@ -71,6 +75,10 @@ def open_model(path: Path, model_name: str | None = None) -> Model:
         raise
     except Exception as error:  # noqa: BLE001 - fmpy raises bare Exceptions for bad XML
         raise InputError(f"{path}: unreadable modelDescription.xml ({error})") from None
+    if interface == "ModelExchange":
+        if md.modelExchange is None:
+            raise InputError(f"{path} has no Model Exchange interface")
+        return Model(path, md)
     if md.coSimulation is None:
         raise InputError(f"{path} has no Co-Simulation interface")
     if model_name is not None and (md.modelName != model_name or md.coSimulation.modelIdentifier != model_name):
@@ -113,3 +121,23 @@ def unpack(path: Path, shared: dict[tuple[int, int], Path]) -> str:
                 target.chmod(0o755)
                 shared.setdefault(key, target)
     return folder
+
+
+def check_loadable(model: Model) -> None:
+    """The FMU's Co-Simulation library for this platform is in the archive and loads (a
+    garbage or foreign library is an InputError naming the file, before anything runs).
+    The library is unpacked alone into a temporary folder, which is removed."""
+    identifier = model.md.coSimulation.modelIdentifier
+    member = f"binaries/{fmpy_platform}/{identifier}{sharedLibraryExtension}"
+    folder = tempfile.mkdtemp(prefix=f"sbw4ws_check_{model.path.stem}_")
+    try:
+        with zipfile.ZipFile(model.path) as archive:
+            if member not in archive.namelist():
+                raise InputError(f"{model.path} has no {member}: it was not built for this platform")
+            archive.extract(member, folder)
+        library = ctypes.CDLL(str(Path(folder, member)))
+        library.fmi2Instantiate  # noqa: B018 - the lookup is the check
+    except (OSError, AttributeError, zipfile.BadZipFile) as error:
+        raise library_error(model.path, error) from None
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import calloc, free
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (
     FMU2Model,
     FMU2Slave,
@@ -32,7 +33,15 @@ from fmpy.fmi2 import (
 from fmpy.logging import addLoggerProxy
 from fmpy.model_description import ModelDescription
 
+from .enumerations import enumeration_items, item_value
 from .errors import InputError
+
+
+def library_error(fmu: Path, error: BaseException) -> InputError:
+    """One line for an FMU whose shared library does not load: the file and the loader's
+    reason, without the temporary folder it was unpacked to."""
+    reason = str(error).rsplit(": ", 1)[-1] if ": " in str(error) else str(error)
+    return InputError(f"{fmu}: its shared library cannot be loaded ({reason or type(error).__name__}); is the FMU complete and built for this platform?")
 
 
 @dataclass(frozen=True)
@@ -151,9 +160,11 @@ class Instance:
 class Importer:
     """Creates instances of one unzipped FMU and frees them all on ``close``."""
 
-    def __init__(self, unzipped: Path, md: ModelDescription) -> None:
+    def __init__(self, unzipped: Path, md: ModelDescription, source: Path | None = None) -> None:
         self.unzipped = unzipped
         self.md = md
+        #: the .fmu file the folder was unpacked from (named in errors)
+        self.source = source
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
         self._open: list[Instance] = []
 
@@ -165,14 +176,17 @@ class Importer:
     ) -> Instance:
         """``fmi2Instantiate`` only (state Instantiated)."""
         cls = FMU2Slave if interface == "CoSimulation" else FMU2Model
-        fmu = cls(
-            guid=self.md.guid,
-            modelIdentifier=self.md.coSimulation.modelIdentifier
-            if interface == "CoSimulation"
-            else self.md.modelExchange.modelIdentifier,
-            unzipDirectory=str(self.unzipped),
-            instanceName=name,
-        )
+        try:
+            fmu = cls(
+                guid=self.md.guid,
+                modelIdentifier=self.md.coSimulation.modelIdentifier
+                if interface == "CoSimulation"
+                else self.md.modelExchange.modelIdentifier,
+                unzipDirectory=str(self.unzipped),
+                instanceName=name,
+            )
+        except (OSError, AttributeError) as error:  # dlopen, or a missing fmi2 function
+            raise library_error(self.source or self.unzipped, error) from None
         environment = next(_ENVIRONMENTS)
         log: list[LogRecord] = []
         _ROUTES[environment] = log
@@ -247,8 +261,11 @@ def set_value(inst: Instance, name: str, value: float | int | bool | str, who: s
     if kind == "String":
         inst.fmu.setString([vr], [str(value)])
         return
+    if isinstance(value, str) and name in enumeration_items(inst.md):
+        value = item_value(name, enumeration_items(inst.md)[name], value)
     if isinstance(value, str):
-        raise InputError(f"{name} is a {kind} variable: {value!r} is not a number or true/false")
+        article = "an" if kind[0] in "AEIOU" else "a"
+        raise InputError(f"{name} is {article} {kind} variable: {value!r} is not a number or true/false")
     if kind == "Real":
         inst.fmu.setReal([vr], [float(value)])
     elif kind == "Integer":
@@ -269,3 +286,40 @@ def get_value(inst: Instance, name: str) -> float | int | bool | str:
     if kind == "Integer":
         return int(inst.fmu.getInteger([vr])[0])
     return bool(inst.fmu.getBoolean([vr])[0])
+
+
+def fmu_reason(inst: Instance) -> str:
+    """The FMU's own reason for its last refusal: its last error log line (else its last
+    line, else that it gave none)."""
+    errors = inst.errors()
+    if errors:
+        return errors[-1].strip()
+    return inst.log[-1].message.strip() if inst.log else "the FMU logged no reason"
+
+
+def refused(inst: Instance, what: str) -> InputError:
+    """The user's mistake of a value ``inst`` refused when it was set or when
+    initialization ended, as one line: ``what`` (the parameter), then the FMU's reason."""
+    return InputError(f"{what}: refused by {inst.md.modelName} ({fmu_reason(inst)})")
+
+
+def set_parameter(inst: Instance, name: str, value: float | int | bool | str, label: str, who: str = "") -> None:
+    """:func:`set_value` of a parameter the user gave; the FMU's refusal is an InputError
+    naming ``label`` (e.g. ``vehicle.m = -5``) and the FMU's log line."""
+    try:
+        set_value(inst, name, value, who)
+    except FMICallException:
+        raise refused(inst, label) from None
+
+
+def initialize(inst: Instance, start: float = 0.0, stop: float | None = None) -> None:
+    """``fmi2SetupExperiment``, ``fmi2EnterInitializationMode`` and
+    ``fmi2ExitInitializationMode``: a refusal there (a parameter the model checks when
+    initialization ends, e.g. a tyre file) is the user's mistake, an InputError with the
+    FMU's log line."""
+    try:
+        inst.fmu.setupExperiment(startTime=start, stopTime=stop)
+        inst.fmu.enterInitializationMode()
+        inst.fmu.exitInitializationMode()
+    except FMICallException:
+        raise refused(inst, "the parameters") from None

@@ -24,11 +24,12 @@ from pathlib import Path
 from typing import TypeVar
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import extract
 from fmpy.fmi1 import FMICallException
 from fmpy.model_description import ModelDescription
 
 from .errors import InputError, SimulationError
+from .fmus import open_model
 from .importer import Importer, set_value
 
 T = TypeVar("T")
@@ -182,7 +183,7 @@ class Session:
     InitialUnknowns with respect to parameters too (:mod:`sbw4ws_sim.sensitivities`)."""
 
     def __init__(self, fmu: Path, parameters: Mapping[str, float], initialization: bool = False) -> None:
-        self.md = read_model_description(str(fmu))
+        self.md = open_model(fmu, interface="ModelExchange").md
         me = self.md.modelExchange
         if me is None or not me.providesDirectionalDerivative:
             raise InputError(f"{fmu.name} does not provide directional derivatives for Model Exchange")
@@ -191,16 +192,20 @@ class Session:
         self.states = [v.name for v in state_vars]
         self.inputs = [v.name for v in input_vars]
         self.unzipped = Path(extract(str(fmu)))
-        self.importer = Importer(self.unzipped, self.md)
-        self.inst = self.importer.instantiate("ModelExchange", "linearize")
-        fmu2 = self.inst.fmu
-        self.call("fmi2SetupExperiment", lambda: fmu2.setupExperiment(startTime=0.0))
-        for name, value in parameters.items():
-            self.call(f"setting {name}", partial(set_value, self.inst, name, value), refused=InputError)
-        self.call("fmi2EnterInitializationMode", fmu2.enterInitializationMode)
-        if not initialization:
-            self.call("fmi2ExitInitializationMode", fmu2.exitInitializationMode)
-            self.call("fmi2EnterContinuousTimeMode", fmu2.enterContinuousTimeMode)
+        self.importer = Importer(self.unzipped, self.md, fmu)
+        try:
+            self.inst = self.importer.instantiate("ModelExchange", "linearize")
+            fmu2 = self.inst.fmu
+            self.call("fmi2SetupExperiment", lambda: fmu2.setupExperiment(startTime=0.0))
+            for name, value in parameters.items():
+                self.call(f"setting {name}", partial(set_value, self.inst, name, value), refused=InputError)
+            self.call("fmi2EnterInitializationMode", fmu2.enterInitializationMode)
+            if not initialization:  # the parameters are checked when initialization ends
+                self.call("fmi2ExitInitializationMode", fmu2.exitInitializationMode, refused=InputError)
+                self.call("fmi2EnterContinuousTimeMode", fmu2.enterContinuousTimeMode)
+        except BaseException:
+            self.close()
+            raise
 
     def __enter__(self) -> Session:
         return self

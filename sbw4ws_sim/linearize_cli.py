@@ -3,8 +3,9 @@
 (:mod:`sbw4ws_sim.linearize`) and prints its modes (eigenvalue, natural frequency, damping,
 the states taking part), optionally the matrices.
 
-``sbw4ws-sim linearize vehicle --speed V [--ay AY] [--steering 2WS|Horiuchi]``: the car
-(Vehicle4WS) trimmed in straight running or a steady turn, its modes with the yaw/sideslip
+``sbw4ws-sim linearize vehicle --speed KMH [--ay AY] [--road NAME | --mu MU] [--steering
+2WS|Horiuchi]``: the car (Vehicle4WS) trimmed in straight running or a steady turn, at a
+speed in km/h as in the other commands, on the main command's road by default (dry asphalt), its modes with the yaw/sideslip
 pair marked, beside the bicycle model's (:mod:`sbw4ws_sim.linearize_vehicle`).
 
 A user's mistake (an infeasible operating point included) ends with one line and exit
@@ -22,13 +23,17 @@ import numpy as np
 
 from .cli import _Parser, choice, print_report
 from .errors import InputError
+from .fmus import open_model
 from .linearize import Linearization, Mode, linearize
-from .linearize_vehicle import DRIVES, STEERINGS, YAW_SIDESLIP, CarLinearization, OperatingPoint, linearize_car
+from .linearize_vehicle import DRIVES, ROAD_INPUTS, STEERINGS, YAW_SIDESLIP, CarLinearization, OperatingPoint, linearize_car
 from .paths import dist_dir
+from .roads import ROADS, check_mu
 
 PROG = "sbw4ws-sim linearize"
 #: the FMU argument that selects the car's operating points
 CAR = "vehicle"
+#: the car's road by default: the main command's (sbw4ws_sim.scenarios.Scenario)
+DEFAULT_ROAD = "dry_asphalt"
 
 
 def _named_number(text: str) -> tuple[str, float]:
@@ -50,7 +55,10 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--no-trim", action="store_true", help="linearize where the states are, without trimming")
     p.add_argument("--matrices", action="store_true", help="also print A, B, C, D")
     car = p.add_argument_group(f"the car ({CAR})")
-    car.add_argument("--speed", type=float, default=None, metavar="M/S", help="forward speed of the operating point")
+    car.add_argument("--speed", type=float, default=None, metavar="KMH", help="forward speed of the operating point [km/h], as in the other commands")
+    car.add_argument("--road", type=choice(ROADS, "road"), metavar="NAME", default=DEFAULT_ROAD,
+                     help=f"road of Table 4.3 (`sbw4ws-sim --list-roads`): the friction of every wheel (default: {DEFAULT_ROAD}, mu {ROADS[DEFAULT_ROAD].mu:g}, as the main command)")
+    car.add_argument("--mu", type=float, default=None, metavar="MU", help="friction of every wheel, instead of --road's")
     car.add_argument("--ay", type=float, default=0.0, metavar="M/S2", help="lateral acceleration (0: straight running; left positive)")
     car.add_argument("--steering", type=choice(STEERINGS, "steering"), default="2WS", help=f"{' or '.join(STEERINGS)} (Horiuchi's law as a state feedback)")
     car.add_argument("--drive", type=choice(DRIVES, "drive"), default="all", help=f"wheels driven: {', '.join(DRIVES)}")
@@ -59,15 +67,18 @@ def parser() -> argparse.ArgumentParser:
 
 
 def _fmu_path(name: str, dist: Path | None) -> Path:
+    """The FMU a name or path gives, checked: a complete archive whose Model Exchange
+    library loads (:func:`sbw4ws_sim.fmus.check_loadable`)."""
     path = Path(name)
     if path.suffix == ".fmu":
         if not path.is_file():
             raise InputError(f"{path}: no such FMU file")
-        return path
-    candidate = dist_dir(dist) / f"{name}.fmu"
-    if not candidate.is_file():
-        raise InputError(f"no FMU named {name!r} in {candidate.parent}")
-    return candidate
+    else:
+        path = dist_dir(dist) / f"{name}.fmu"
+        if not path.is_file():
+            raise InputError(f"no FMU named {name!r} in {path.parent}")
+    open_model(path, interface="ModelExchange")
+    return path
 
 
 MODE_HEADER = f"{'eigenvalue [1/s]':>28}  {'f_n [Hz]':>9}  {'damping':>8}  states"
@@ -126,18 +137,29 @@ def report_car(car: CarLinearization, matrices: bool) -> str:
     return "\n".join(lines)
 
 
+def road_inputs(a: argparse.Namespace) -> dict[str, float]:
+    """The friction of every wheel: ``--mu``, else the road preset's (``--road``)."""
+    mu = ROADS[a.road].mu if a.mu is None else a.mu
+    try:
+        check_mu(mu, "--mu")
+    except ValueError as error:
+        raise InputError(str(error)) from None
+    return {name: mu for name in ROAD_INPUTS}
+
+
 def _run(a: argparse.Namespace) -> str:
     if a.fmu.casefold() != CAR:
-        if a.speed is not None or a.ay != 0.0:
-            raise InputError(f"--speed and --ay are options of the car ({CAR!r}), not of {a.fmu}")
+        given = [o for o, on in (("--speed", a.speed is not None), ("--ay", a.ay != 0.0), ("--road", a.road != DEFAULT_ROAD), ("--mu", a.mu is not None)) if on]
+        if given:
+            raise InputError(f"{' and '.join(given)}: options of the car ({CAR!r}), not of {a.fmu}")
         lin = linearize(_fmu_path(a.fmu, a.dist), parameters=dict(a.set), inputs=dict(a.input), states=dict(a.state), trim=not a.no_trim)
         return report(lin, a.matrices)
     if a.speed is None:
-        raise InputError(f"{CAR}: give the operating point's forward speed with --speed M/S")
+        raise InputError(f"{CAR}: give the operating point's forward speed with --speed KMH")
     if a.state or a.no_trim:
         raise InputError(f"{CAR}: the operating point is trimmed from --speed and --ay; --state and --no-trim do not apply")
-    point = OperatingPoint(a.speed, a.ay, a.steering, a.drive)
-    car = linearize_car(_fmu_path("Vehicle4WS", a.dist), point, parameters=dict(a.set), inputs=dict(a.input))
+    point = OperatingPoint(a.speed / 3.6, a.ay, a.steering, a.drive)
+    car = linearize_car(_fmu_path("Vehicle4WS", a.dist), point, parameters=dict(a.set), inputs={**road_inputs(a), **dict(a.input)})
     return report_car(car, a.matrices)
 
 

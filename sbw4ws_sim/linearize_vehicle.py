@@ -76,7 +76,7 @@ class OperatingPoint:
 
     def describe(self) -> str:
         turn = "straight running" if self.ay == 0.0 else f"steady cornering at ay = {self.ay:g} m/s2"
-        return f"{turn}, {self.speed:g} m/s, {self.steering}, drive {self.drive}"
+        return f"{turn}, {self.speed:g} m/s ({self.speed * 3.6:.4g} km/h), {self.steering}, drive {self.drive}"
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ from fmpy.fmi1 import FMICallException
 
 from .errors import InputError, SimulationError
 from .fmus import Model, check_connectors, open_model, unpack
-from .importer import Importer, Instance, get_value, set_value, variable_table
+from .importer import Importer, Instance, get_value, refused, set_parameter, set_value, variable_table
 from .order import signal_flow_order
 from .ssd import SystemDescription
 from .ssv import Parameters, Value
@@ -248,7 +248,7 @@ class Master:
         for name in self.order:
             folder = unpack(models[name].path, shared)
             self._folders.append(folder)
-            importer = Importer(Path(folder), models[name].md)
+            importer = Importer(Path(folder), models[name].md, models[name].path)
             self._importers.append(importer)
             self.parts[name] = Part(name, importer.instantiate("CoSimulation", name))
         links = [(c.start_element, c.start_connector, c.end_element, c.end_connector) for c in system.connections]
@@ -259,10 +259,13 @@ class Master:
             part = self.parts[name]
             part.instance.fmu.setupExperiment(startTime=0.0)
             for variable, value in parameters.get(name, {}).items():
-                set_value(part.instance, variable, value, part.name)
+                set_parameter(part.instance, variable, value, f"{name}.{variable} = {value}", part.name)
             part.instance.fmu.enterInitializationMode()
         for name in self.order:
-            self.parts[name].instance.fmu.exitInitializationMode()
+            try:
+                self.parts[name].instance.fmu.exitInitializationMode()
+            except FMICallException:
+                raise refused(self.parts[name].instance, f"the parameters of {name}") from None
         for part in self.coupling.parts:
             part.read_outputs(0.0)
 

@@ -22,11 +22,14 @@ class OutputFolder:
 
     def __init__(self, folder: Path) -> None:
         self.folder = folder
+        #: the folders this command created (removed again if nothing is committed)
+        self.created = created_folders(folder)
         try:
             folder.mkdir(parents=True, exist_ok=True)
             with tempfile.NamedTemporaryFile(dir=folder, prefix=".sbw4ws-check-"):
                 pass
         except OSError as error:
+            remove_created(self.created)
             raise InputError(f"--out {folder}: cannot write there ({error.strerror or error})") from None
         self.staged: list[tuple[Path, Path]] = []
         self.committed: list[str] = []
@@ -61,3 +64,26 @@ class OutputFolder:
         for temporary, _ in self.staged:
             temporary.unlink(missing_ok=True)
         self.staged.clear()
+        if not self.committed:
+            remove_created(self.created)
+
+
+def created_folders(folder: Path) -> list[Path]:
+    """``folder`` and those of its parents that do not exist yet, deepest first: what
+    ``folder.mkdir(parents=True)`` would create."""
+    missing = []
+    for path in (folder, *folder.parents):
+        if path.exists():
+            break
+        missing.append(path)
+    return missing
+
+
+def remove_created(folders: list[Path]) -> None:
+    """Removes the ``folders`` (deepest first) that are still there and empty: a command that
+    wrote nothing leaves no trace of its output folder."""
+    for path in folders:
+        try:
+            path.rmdir()
+        except OSError:
+            break

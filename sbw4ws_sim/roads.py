@@ -9,6 +9,7 @@ packed snow and ice, with a dry and a wet row each.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 
@@ -53,6 +54,19 @@ ROADS: dict[str, Road] = _roads(
     ("ice", "ice, cold, frosted", 0.10, 0.25),
     ("wet_ice", "ice, warm, wet", 0.05, 0.10),
 )
+
+
+#: The friction coefficients a run accepts on a wheel (a road preset's, a friction change's,
+#: a sweep's --mu), both ends included.
+MU_RANGE = (0.0, 2.0)
+
+
+def check_mu(mu: float, what: str) -> float:
+    """``mu`` if it is a finite friction in :data:`MU_RANGE`, else a ValueError naming ``what``."""
+    low, high = MU_RANGE
+    if not (math.isfinite(mu) and low <= mu <= high):
+        raise ValueError(f"{what} must be a friction coefficient in [{low:g}, {high:g}], got {mu:g}")
+    return mu
 
 
 def road(name: str) -> Road:

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .composite import Event, composite_name, run_composite
+from .enumerations import resolve as resolve_enumerations
 from .errors import InputError
 from .fmus import Model, open_model
 from .master import Master, connected_signals
@@ -122,8 +123,8 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
     where = where or setup()
     system = read_ssd(where.ssd or where.dist / SSP_NAME)
     models = models_of(system, where.dist)
-    explicit = scenario.parameters()
-    _check_names(explicit, {n: set(m.variables) for n, m in models.items()})
+    _check_names(scenario.parameters(), {n: set(m.variables) for n, m in models.items()})
+    explicit: Parameters = resolve_enumerations(scenario.parameters(), {n: m.md for n, m in models.items()})  # type: ignore[assignment]
     defaults = {f"{n}.{p}": v for n, m in models.items() for p, v in m.starts().items()}
     ties = car_ties(where.dist)
     resolved, outcomes = apply_ties(ties, explicit, defaults, integer_parameters(models))

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 from .course import course_end_x
 from .errors import InputError
 from .paths import CHECKOUT
-from .roads import road
+from .roads import MU_RANGE, road
 from .ssv import Parameters
 
 if TYPE_CHECKING:
@@ -120,8 +120,9 @@ class Scenario:
             _finite(self.amplitude_deg, "the amplitude")
         if self.mu_change is not None:
             at, mu = self.mu_change
-            if not 0.0 <= _finite(at, "the friction change time") or not 0.0 <= _finite(mu, "the new friction") <= 2.0:
-                raise InputError(f"the friction change needs a time >= 0 and a friction in [0, 2], got {at:g} s, {mu:g}")
+            low, high = MU_RANGE
+            if not 0.0 <= _finite(at, "the friction change time") or not low <= _finite(mu, "the new friction") <= high:
+                raise InputError(f"the friction change needs a time >= 0 and a friction in [{low:g}, {high:g}], got {at:g} s, {mu:g}")
         _finite(self.preview_time, "the preview time")
         for override in self.overrides:
             if len(override) != 3 or not all(isinstance(part, str) for part in override[:2]):

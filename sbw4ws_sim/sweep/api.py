@@ -120,6 +120,8 @@ def run(
                 "complete": complete, "runner": spec.kind, "fmu_guid": spec.guid, "where": how.describe()}
 
     def finished(row: Row) -> None:
+        if store is not None and not ran:  # the first case back: the sweep is under way
+            store.write(sorted(recorded.values(), key=lambda r: str(r["key"])), manifest(False))
         if store is not None:
             trajectory = row.pop("trajectory", None)
             if trajectory is not None:
@@ -137,16 +139,16 @@ def run(
         rows = sorted(recorded.values(), key=lambda r: (order.get(str(r["key"]), len(order)), str(r["key"])))
         store.write(rows, manifest(complete))
 
-    if store is not None and todo:
-        store.write(sorted(recorded.values(), key=lambda r: str(r["key"])), manifest(False))
     try:
         if todo:
             execute(todo, spec, CaseOptions(timeout, int(trajectories)), finished, how)
     except KeyboardInterrupt:
         bar.finish()
-        save(False)
+        if ran:
+            save(False)
         raise SweepInterrupted(len(keyed) - len(todo) + len(ran), len(keyed), store.out if store else None) from None
     bar.finish()
-    save(True)
+    if ran or not todo:
+        save(True)
     rows = [recorded[key] for key, _ in keyed]
     return SweepResult(rows, ran, [k for k, _ in keyed if k not in ran], store.out if store else None, spec.kind)

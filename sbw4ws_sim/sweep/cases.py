@@ -10,7 +10,7 @@ import json
 import math
 from dataclasses import asdict, dataclass, field
 
-from ..roads import ROADS
+from ..roads import ROADS, check_mu
 
 #: Enumeration values of the FMUs' parameters (their XML TypeDefinitions).
 MANEUVERS = {"StepSteer": 1, "Sine": 2, "SineWithDwell": 3, "DoubleLaneChange": 4, "ConstantRadius": 5, "Straight": 6}
@@ -58,6 +58,8 @@ class Case:
             raise ValueError(f"unknown road {self.road!r}; presets: {', '.join(ROADS)}")
         if (self.road is None) == (self.mu is None):
             raise ValueError("a case needs either a road preset or a friction mu, not both")
+        if self.mu is not None:
+            check_mu(self.mu, "mu")
         if not (math.isfinite(self.speed_kmh) and self.speed_kmh > 0):
             raise ValueError(f"speed {self.speed_kmh!r} km/h: must be a positive number")
         if self.duration is not None and not (math.isfinite(self.duration) and self.duration > 0):

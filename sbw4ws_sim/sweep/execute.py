@@ -17,12 +17,18 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .cases import Case
 from .runners import RunnerSpec
-from .worker import CaseOptions, close_runners, empty_metrics, run_case
+from .worker import CaseOptions, close_all_runners, close_runners, empty_metrics, run_case
+
+if TYPE_CHECKING:
+    from distributed import Client
 
 Row = dict[str, object]
+#: Seconds a sweep waits for the scheduler at ``--scheduler`` to answer.
+CONNECT_TIMEOUT = 5.0
 
 
 @dataclass(frozen=True)
@@ -56,7 +62,7 @@ def _importable() -> str:
     return "ok"
 
 
-def check_environment(client: Client, address: str) -> None:  # type: ignore[name-defined]  # noqa: F821
+def check_environment(client: Client, address: str) -> None:
     """The scheduler and every worker can import this package (the scheduler unpickles the
     tasks, the workers run them): a clear error now rather than a failed row per case."""
     problems = []
@@ -68,6 +74,30 @@ def check_environment(client: Client, address: str) -> None:  # type: ignore[nam
     if problems:
         raise RuntimeError(f"the Dask cluster at {address} cannot import sbw4ws_sim ({'; '.join(problems)}); "
                            "install this package and requirements.txt on the scheduler and every worker")
+
+
+def connect(cluster: object | None, scheduler: str | None) -> Client:
+    """A client of the local ``cluster``, or of the scheduler at ``scheduler``; a scheduler
+    that does not answer within :data:`CONNECT_TIMEOUT` seconds is an OSError naming it."""
+    from distributed import Client
+
+    if cluster is not None:
+        return Client(cluster)
+    try:
+        return Client(scheduler, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError) as error:
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise OSError(f"--scheduler {scheduler}: no Dask scheduler answered within {CONNECT_TIMEOUT:g} s ({reason})") from None
+
+
+def close_on_workers(client: Client) -> None:
+    """Frees every worker's case runners and removes the FMU folders they unpacked (the
+    workers of a remote cluster outlive the sweep); a worker that cannot be reached is
+    left alone."""
+    try:
+        client.run(close_all_runners)
+    except Exception:  # noqa: BLE001 - a worker gone or the connection lost: nothing left to free there
+        pass
 
 
 def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
@@ -82,7 +112,7 @@ def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOpt
 def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
              on_row: Callable[[Row], None], how: Execution) -> None:
     import dask
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import LocalCluster, as_completed
 
     upload = how.upload if how.upload is not None else how.scheduler is not None
     if upload and spec.kind != "composite":
@@ -94,7 +124,7 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptio
                                    dashboard_address=":0", silence_logs=logging.ERROR,
                                    preload=["sbw4ws_sim.sweep.quiet_worker"])
         try:
-            with Client(cluster if cluster is not None else how.scheduler) as client:
+            with connect(cluster, how.scheduler) as client:
                 if cluster is None:
                     check_environment(client, how.scheduler)  # type: ignore[arg-type]
                 payload = client.scatter(Path(spec.path).read_bytes(), broadcast=True) if upload else None
@@ -103,14 +133,17 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptio
                                   key=f"sbw4ws-case-{key}", pure=False, retries=how.retries): (key, case)
                     for key, case in tasks
                 }
-                for future in as_completed(futures):
-                    key, case = futures[future]
-                    try:
-                        row = future.result()
-                    except Exception as error:  # a task that its retries did not save
-                        row = lost_row(key, case, error)
-                    future.release()
-                    on_row(row)
+                try:
+                    for future in as_completed(futures):
+                        key, case = futures[future]
+                        try:
+                            row = future.result()
+                        except Exception as error:  # a task that its retries did not save
+                            row = lost_row(key, case, error)
+                        future.release()
+                        on_row(row)
+                finally:
+                    close_on_workers(client)
         finally:
             if cluster is not None:
                 cluster.close()

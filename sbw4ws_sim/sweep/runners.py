@@ -31,6 +31,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2ValueReference
 from fmpy.logging import addLoggerProxy
 
+from ..fmus import check_loadable, open_model
 from ..paths import SSP_NAME
 from ..ssd import SystemDescription, read_ssd
 from .cases import WHEELS, Case
@@ -81,10 +82,16 @@ def file_sha256(path: Path) -> str:
     return digest.hexdigest()
 
 
+def _checked(fmu: Path, model: str) -> str:
+    """The GUID of ``fmu``, a complete ``model`` FMU whose library loads here (an
+    InputError naming the file otherwise, before any case runs)."""
+    checked = open_model(fmu, model)
+    check_loadable(checked)
+    return checked.md.guid
+
+
 def composite_spec(fmu: Path) -> RunnerSpec:
-    if not fmu.is_file():
-        raise FileNotFoundError(f"{fmu} is missing: run `make fmus`")
-    return RunnerSpec("composite", str(fmu.resolve()), read_model_description(str(fmu)).guid, file_sha256(fmu))
+    return RunnerSpec("composite", str(fmu.resolve()), _checked(fmu, "SbwVehicle"), file_sha256(fmu))
 
 
 def _system(dist: Path) -> SystemDescription:
@@ -95,9 +102,7 @@ def five_fmu_spec(dist: Path) -> RunnerSpec:
     guids, digests = [], []
     for _, model in sorted(_system(dist).components.items()):
         path = dist / f"{model}.fmu"
-        if not path.is_file():
-            raise FileNotFoundError(f"{path} is missing: run `make fmus`")
-        guids.append(read_model_description(str(path)).guid)
+        guids.append(_checked(path, model))
         digests.append(file_sha256(path))
     joined = hashlib.sha256("".join(digests).encode()).hexdigest()
     return RunnerSpec("five", str(dist.resolve()), "+".join(guids), joined)

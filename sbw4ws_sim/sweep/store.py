@@ -1,8 +1,9 @@
 """The results of a sweep on disk, in ``--out DIR``:
 
-- ``journal.jsonl``: one line per finished case, appended and flushed as each case comes
-  back, so nothing done is lost if the sweep is interrupted or killed (a torn last line is
-  ignored);
+- ``journal.jsonl``: while the sweep runs, one line per finished case, appended and flushed
+  as each case comes back, so nothing done is lost if the sweep is interrupted or killed (a
+  torn last line is ignored); once the results files hold those rows (at the end, or when
+  the sweep is interrupted) the journal is removed;
 - ``results.parquet`` and ``results.csv``: one row per case, written under temporary names
   and renamed into place (an atomic replace), at the end of the sweep and when it is
   interrupted;
@@ -11,7 +12,8 @@
 - ``trajectories/<key>.parquet``: the optional decimated records of each case.
 
 A rerun with the same ``DIR`` reads the results and the journal and runs only the cases whose
-key is not there yet."""
+key is not there yet. The folder is created with the first finished case: a sweep that
+fails before (an unreachable scheduler, say) writes nothing."""
 
 from __future__ import annotations
 
@@ -72,9 +74,11 @@ class Store:
 
     def __init__(self, out: Path) -> None:
         self.out = out
+        existing = next(p for p in (out, *out.parents) if p.exists())
         try:
-            out.mkdir(parents=True, exist_ok=True)
-            probe = out / f".write-test-{os.getpid()}"
+            if not existing.is_dir():
+                raise NotADirectoryError(20, "not a directory")
+            probe = existing / f".write-test-{os.getpid()}"
             probe.write_text("")
             probe.unlink()
         except OSError as error:
@@ -100,14 +104,21 @@ class Store:
                     rows[row["key"]] = row
         return rows
 
+    def create(self) -> None:
+        """Creates the folder: only once there is something to keep in it, so that a sweep
+        that fails before its first case leaves nothing behind."""
+        self.out.mkdir(parents=True, exist_ok=True)
+
     def append(self, row: dict[str, object]) -> None:
         """One line, written through to the operating system (it survives the sweep's process
         being killed; an fsync per case would cost more than many cases' simulation)."""
+        self.create()
         with self.journal.open("a") as f:
             f.write(json.dumps(row, allow_nan=False) + "\n")
 
     def write(self, rows: list[dict[str, object]], manifest: dict[str, object]) -> None:
         """Writes the results files and the manifest atomically, then drops the journal."""
+        self.create()
         data = table(rows)
         _atomic(self.results, lambda p: pq.write_table(data, p))
         names = data.column_names
@@ -127,7 +138,7 @@ class Store:
 
     def write_trajectory(self, key: str, records: dict[str, np.ndarray]) -> None:
         path = self.trajectory_path(key)
-        path.parent.mkdir(exist_ok=True)
+        path.parent.mkdir(parents=True, exist_ok=True)
         data = pa.table({name: pa.array(values) for name, values in records.items()})
         _atomic(path, lambda p: pq.write_table(data, p))
 

@@ -29,11 +29,17 @@ class CaseOptions:
 
 
 _LOCAL = threading.local()
+#: Every runner of this process, of any thread, for :func:`close_all_runners`.
+_ALL: list[CaseRunner] = []
+_ALL_LOCK = threading.Lock()
+#: Bumped by :func:`close_all_runners`: a thread's runners of an older generation are closed.
+_GENERATION = [0]
 
 
 def _runner(spec: RunnerSpec, payload: bytes | None) -> CaseRunner:
-    runners: dict[RunnerSpec, CaseRunner] = getattr(_LOCAL, "runners", None) or {}
-    _LOCAL.runners = runners
+    if getattr(_LOCAL, "generation", None) != _GENERATION[0]:
+        _LOCAL.runners, _LOCAL.generation = {}, _GENERATION[0]
+    runners: dict[RunnerSpec, CaseRunner] = _LOCAL.runners
     if spec not in runners:
         local = None
         if payload is not None:
@@ -44,14 +50,36 @@ def _runner(spec: RunnerSpec, payload: bytes | None) -> CaseRunner:
                 partial.write_bytes(payload)
                 partial.replace(local)
         runners[spec] = build(spec, local)
+        with _ALL_LOCK:
+            _ALL.append(runners[spec])
     return runners[spec]
+
+
+def _close(runner: CaseRunner) -> None:
+    with _ALL_LOCK:
+        if runner in _ALL:
+            _ALL.remove(runner)
+    runner.close()
 
 
 def close_runners() -> None:
     """Frees this thread's runners (the serial sweep calls it when it ends)."""
     for runner in getattr(_LOCAL, "runners", {}).values():
-        runner.close()
+        _close(runner)
     _LOCAL.runners = {}
+
+
+def close_all_runners() -> None:
+    """Frees every runner of this process, whichever thread built it, and removes the FMU
+    folders they unpacked: run on each worker when a sweep ends (and when a local
+    cluster's worker closes), so that no extracted FMU stays in the temporary folder. A
+    thread's next case builds a new runner."""
+    with _ALL_LOCK:
+        runners = list(_ALL)
+        _ALL.clear()
+    for runner in runners:
+        runner.close()
+    _GENERATION[0] += 1
 
 
 def empty_metrics() -> dict[str, float | int | None]:

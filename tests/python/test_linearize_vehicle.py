@@ -436,11 +436,11 @@ def test_a_newton_step_to_a_refused_input_is_halved(car_fmu: Path, monkeypatch: 
 
 
 def test_cli_prints_the_operating_point_and_the_modes(dist_dir: Path) -> None:
-    run = [sys.executable, "-m", "sbw4ws_sim", "linearize", "--dist", str(dist_dir), "vehicle", "--speed", "20", "--ay", "3"]
+    run = [sys.executable, "-m", "sbw4ws_sim", "linearize", "--dist", str(dist_dir), "vehicle", "--speed", "72", "--ay", "3"]
     done = subprocess.run([*run, "--steering", "horiuchi"], capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
-    assert lines[0].startswith("Vehicle4WS, steady cornering at ay = 3 m/s2, 20 m/s, Horiuchi")
+    assert lines[0].startswith("Vehicle4WS, steady cornering at ay = 3 m/s2, 20 m/s (72 km/h), Horiuchi")
     marked = [line for line in lines if line.endswith("*")]
     assert len(marked) == 2 and {"vy", "yaw_rate"} <= {line.split()[-2] for line in marked}
     assert lines[-1].startswith("bicycle model (Horiuchi):")
@@ -457,7 +457,7 @@ def test_cli_prints_the_operating_point_and_the_modes(dist_dir: Path) -> None:
         (OperatingPoint(0.0), "at least 1 m/s"),
         (OperatingPoint(20.0, steering="Rear"), "steering 'Rear' is not one of"),
         (OperatingPoint(20.0, drive="middle"), "drive 'middle' is not one of"),
-        (OperatingPoint(20.0, ay=8.2), "no steady state for steady cornering at ay = 8.2 m/s2, 20 m/s"),
+        (OperatingPoint(20.0, ay=8.2), "no steady state for steady cornering at ay = 8.2 m/s2, 20 m/s \\(72 km/h\\)"),
     ],
 )
 def test_impossible_points_are_one_line_errors(car_fmu: Path, point: OperatingPoint, message: str) -> None:
@@ -470,12 +470,12 @@ def test_cli_refuses_a_mistake_in_one_line(dist_dir: Path) -> None:
     run = [sys.executable, "-m", "sbw4ws_sim", "linearize", "--dist", str(dist_dir)]
     for args, message in (
         (["vehicle"], "--speed"),
-        (["vehicle", "--speed", "20", "--ay", "12"], "beyond mu g"),
-        (["vehicle", "--speed", "20", "--steering", "rear"], "unknown steering"),
+        (["vehicle", "--speed", "72", "--ay", "12"], "beyond mu g"),
+        (["vehicle", "--speed", "72", "--steering", "rear"], "unknown steering"),
         (["SteerByWire", "--speed", "20"], "options of the car"),
-        (["vehicle", "--speed", "20", "--set", "m=-5"], "m = -5 refused: below its minimum"),
-        (["vehicle", "--speed", "20", "--input", "mu_fl=3"], "mu_fl = 3 refused: above its maximum"),
-        (["vehicle", "--speed", "20", "--input", "T_fl=1"], "T_fl is solved by the trim"),
+        (["vehicle", "--speed", "72", "--set", "m=-5"], "m = -5 refused: below its minimum"),
+        (["vehicle", "--speed", "72", "--input", "mu_fl=3"], "mu_fl = 3 refused: above its maximum"),
+        (["vehicle", "--speed", "72", "--input", "T_fl=1"], "T_fl is solved by the trim"),
         (["SteerByWire", "--input", "T_hum=nan"], "T_hum = NaN refused"),
     ):
         bad = subprocess.run([*run, *args], capture_output=True, text=True, check=False)
