@@ -23,6 +23,7 @@ from typing import NoReturn
 import numpy as np
 
 from .errors import InputError, SimulationError
+from .fmus import check_degrees, open_model
 from .outputs import OutputFolder
 from .results import Result, table
 from .roads import ROADS
@@ -213,6 +214,8 @@ def _car_lines(result: Result) -> list[str]:
 def _run_all(args: argparse.Namespace) -> int:
     runs = scenarios(args)
     where = setup(args.dist, args.backend, args.ssd)
+    if args.amplitude is not None:  # an option in degrees, checked in degrees
+        check_degrees(args.amplitude, open_model(where.dist / "Driver.fmu", "Driver"), "amplitude", "--amplitude")
     out = OutputFolder(args.out)
     results: list[Result] = []
     with out:

@@ -11,6 +11,7 @@ which outputs are sampled commands (discrete variability).
 from __future__ import annotations
 
 import ctypes
+import math
 import os
 import shutil
 import tempfile
@@ -141,3 +142,26 @@ def check_loadable(model: Model) -> None:
         raise library_error(model.path, error) from None
     finally:
         shutil.rmtree(folder, ignore_errors=True)
+
+
+def declared_range(model: Model, name: str) -> tuple[float, float]:
+    """The ``[min, max]`` a Real variable declares (its own or its declared type's; an
+    absent bound is infinite)."""
+    for v in model.md.modelVariables:
+        if v.name == name:
+            declared = v.declaredType
+            low = v.min if v.min is not None else (declared.min if declared is not None else None)
+            high = v.max if v.max is not None else (declared.max if declared is not None else None)
+            return (float(low) if low is not None else -math.inf, float(high) if high is not None else math.inf)
+    raise InputError(f"{model.path} has no variable {name!r}")
+
+
+def check_degrees(value_deg: float, model: Model, name: str, option: str) -> None:
+    """An option given in degrees for the radian variable ``name`` of ``model``: inside the
+    variable's declared range, else an InputError stating the range in degrees."""
+    low, high = declared_range(model, name)
+    if not low <= math.radians(value_deg) <= high:
+        raise InputError(
+            f"{option} {value_deg:g} deg is outside the range {model.md.modelName} takes for {name}, "
+            f"{math.degrees(low):.4g} to {math.degrees(high):.4g} deg"
+        )

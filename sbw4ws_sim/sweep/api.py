@@ -10,8 +10,12 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
-from ..paths import dist_dir
-from .axes import Grid
+from ..enumerations import enumeration_items, item_value
+from ..errors import InputError
+from ..fmus import check_degrees, open_model
+from ..paths import SSP_NAME, dist_dir
+from ..ssd import read_ssd
+from .axes import Grid, GridError, ParamValue, Resolve
 from .cases import Case
 from .execute import Execution, Row, execute
 from .progress import Progress
@@ -66,11 +70,60 @@ def runner_spec(runner: str, dist: Path) -> RunnerSpec:
     raise ValueError(f"unknown runner {runner!r}; choose composite, five or auto")
 
 
-def cases_of(grid: Grid | Mapping[str, object] | Sequence[Case]) -> list[Case]:
+def check_amplitudes(spec: RunnerSpec, amplitudes_deg: set[float]) -> None:
+    """Every ``--amplitudes`` value [deg] inside the Driver's declared range, else an
+    InputError stating the range in degrees, before any case runs."""
+    if not amplitudes_deg:
+        return
+    if spec.kind == "composite":
+        model, name = open_model(Path(spec.path), "SbwVehicle"), "driver.amplitude"
+    else:
+        model, name = open_model(Path(spec.path) / "Driver.fmu", "Driver"), "amplitude"
+    for value in sorted(amplitudes_deg):
+        check_degrees(value, model, name, "--amplitudes")
+
+
+def enumeration_resolver(spec: RunnerSpec) -> Resolve:
+    """``(component.parameter, item name) -> value`` for the Enumeration parameters of the
+    runner's FMUs, read from their TypeDefinitions (any letter case)."""
+    if spec.kind == "composite":
+        items = enumeration_items(open_model(Path(spec.path), "SbwVehicle").md)
+    else:
+        folder = Path(spec.path)
+        items = {}
+        for component, model in read_ssd(folder / SSP_NAME).components.items():
+            for name, table in enumeration_items(open_model(folder / f"{model}.fmu", model).md).items():
+                items[f"{component}.{name}"] = table
+
+    def resolve(name: str, value: ParamValue) -> float:
+        if isinstance(value, str):
+            if name not in items:
+                raise GridError(f"{name}: {value!r} is not a number (only an Enumeration parameter takes item names)")
+            try:
+                return float(item_value(name, items[name], value))
+            except InputError as error:
+                raise GridError(str(error)) from None
+        return float(value)
+
+    return resolve
+
+
+def resolver(runner: str = "auto", dist: Path | str | None = None) -> Resolve:
+    """:func:`enumeration_resolver` of the runner :func:`run` would use (for a command line
+    that reads a case list before running it)."""
+    folder = dist_dir(Path(dist) if dist is not None else None)
+    if runner == "auto":
+        runner = "composite" if (folder / COMPOSITE).is_file() else "five"
+    kind = "composite" if runner == "composite" else "five"
+    path = folder / COMPOSITE if kind == "composite" else folder
+    return enumeration_resolver(RunnerSpec(kind, str(path), "", ""))
+
+
+def cases_of(grid: Grid | Mapping[str, object] | Sequence[Case], resolve: Resolve | None = None) -> list[Case]:
     if isinstance(grid, Grid):
-        return grid.cases()
+        return grid.cases(resolve)
     if isinstance(grid, Mapping):
-        return Grid.of(grid).cases()
+        return Grid.of(grid).cases(resolve)
     return list(grid)
 
 
@@ -103,8 +156,9 @@ def run(
     (with ``out``) or in the rows' ``trajectory`` entry (without)."""
     spec = runner_spec(runner, dist_dir(Path(dist) if dist is not None else None))
     how = Execution(serial=serial, workers=workers, scheduler=scheduler, upload=upload, retries=retries)
-    keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid)))
+    keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid, enumeration_resolver(spec))))
     check_parameters(spec, {name for _, case in keyed for name, _ in case.params})
+    check_amplitudes(spec, {case.amplitude_deg for _, case in keyed if case.amplitude_deg is not None})
     store = Store(Path(out)) if out is not None else None
     recorded = store.load() if store is not None else {}
     if retry_failed:

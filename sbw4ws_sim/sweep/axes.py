@@ -9,7 +9,7 @@ import difflib
 import itertools
 import math
 import tomllib
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
@@ -79,13 +79,51 @@ def parse_choices(text: str, what: str) -> list[str]:
     return chosen
 
 
-def parse_axis(text: str) -> tuple[str, list[float]]:
-    """``component.parameter=values``, e.g. ``vehicle.m=1400,1573,1800``."""
+#: A parameter's value in an axis or a case list: a number, or the item name of an
+#: Enumeration parameter (``sbw.architecture=Mechanical``), resolved by :data:`Resolve`.
+ParamValue = float | str
+#: ``(component.parameter, value) -> number``: an enumeration item name's value, read from
+#: the FMU (:func:`sbw4ws_sim.sweep.api.enumeration_resolver`).
+Resolve = Callable[[str, ParamValue], float]
+
+
+def is_name(text: str) -> bool:
+    """A word such as ``Mechanical`` (letters and underscores), not a number (``nan``, ``inf``)."""
+    try:
+        float(text)
+    except ValueError:
+        return bool(text) and text.replace("_", "").isalpha()
+    return False
+
+
+def parse_values(text: str, what: str) -> list[ParamValue]:
+    """:func:`parse_numbers`, where an item that is a name (``Mechanical``) stays a name."""
+    values: list[ParamValue] = []
+    for item in (part.strip() for part in text.split(",")):
+        if is_name(item):
+            values.append(item)
+        else:
+            values.extend(parse_numbers(item, what))
+    return values
+
+
+def numeric(name: str, value: ParamValue, resolve: Resolve | None) -> float:
+    """``value`` as the number a case holds: an item name through ``resolve``."""
+    if isinstance(value, str):
+        if resolve is None:
+            raise GridError(f"{name}: {value!r} is not a number")
+        return float(resolve(name, value))
+    return float(value)
+
+
+def parse_axis(text: str) -> tuple[str, list[ParamValue]]:
+    """``component.parameter=values``, e.g. ``vehicle.m=1400,1573,1800`` or
+    ``sbw.architecture=Mechanical,SteerByWire`` (an Enumeration's items by name)."""
     name, sep, values = text.partition("=")
     name = name.strip()
     if not sep or "." not in name or not values.strip():
         raise GridError(f"--axis {text!r}: write it as component.parameter=values, e.g. vehicle.m=1400,1573")
-    return name, parse_numbers(values, name)
+    return name, parse_values(values, name)
 
 
 @dataclass
@@ -94,7 +132,7 @@ class Grid:
     defaults of :class:`Case`; ``params`` spans parameters by structured name."""
 
     axes: dict[str, list[object]] = field(default_factory=dict)
-    params: dict[str, list[float]] = field(default_factory=dict)
+    params: dict[str, list[ParamValue]] = field(default_factory=dict)
 
     @classmethod
     def of(cls, spec: Mapping[str, object]) -> Grid:
@@ -104,21 +142,23 @@ class Grid:
         for name, value in spec.items():
             values = _values(name, value)
             if "." in name:
-                grid.params[name] = [float(v) for v in values]  # type: ignore[arg-type]
+                grid.params[name] = [v if isinstance(v, str) else float(v) for v in values]  # type: ignore[arg-type]
             elif name in NAMED:
                 grid.axes[name] = values
             else:
                 raise GridError(f"unknown axis {name!r}; axes: {', '.join(NAMED)} or component.parameter")
         return grid
 
-    def cases(self) -> list[Case]:
+    def cases(self, resolve: Resolve | None = None) -> list[Case]:
+        """Every combination; ``resolve`` turns enumeration item names into numbers."""
         names = list(self.axes)
         params = list(self.params)
         if "mu" in self.axes and "road" not in self.axes:
             fixed: dict[str, object] = {"road": None}
         else:
             fixed = {}
-        combos = itertools.product(*(self.axes[n] for n in names), *(self.params[p] for p in params))
+        numbers = {p: [numeric(p, v, resolve) for v in self.params[p]] for p in params}
+        combos = itertools.product(*(self.axes[n] for n in names), *(numbers[p] for p in params))
         cases = []
         for combo in combos:
             named = dict(zip(names, combo[: len(names)]))
@@ -133,7 +173,7 @@ def _values(name: str, value: object) -> list[object]:
     if isinstance(value, str):
         if name in CHOICES:
             return list(parse_choices(value, name))
-        values: list[object] = list(parse_numbers(value, name))
+        values: list[object] = list(parse_values(value, name) if "." in name else parse_numbers(value, name))
     elif isinstance(value, Iterable):
         values = list(value)
     else:
@@ -145,10 +185,11 @@ def _values(name: str, value: object) -> list[object]:
     return values
 
 
-def read_cases(path: Path) -> list[Case]:
+def read_cases(path: Path, resolve: Resolve | None = None) -> list[Case]:
     """An explicit case list: a CSV file with a header row of axis names (``speed_kmh``,
     ``road``, ``mode``, ..., or ``component.parameter``), or a TOML file of ``[[case]]``
-    tables with the same keys. Empty cells keep the defaults."""
+    tables with the same keys. Empty cells keep the defaults; ``resolve`` turns an
+    Enumeration parameter's item names into numbers."""
     try:
         if path.suffix.lower() == ".toml":
             with path.open("rb") as f:
@@ -160,15 +201,19 @@ def read_cases(path: Path) -> list[Case]:
         raise GridError(f"case list {path}: {error}") from None
     if not records:
         raise GridError(f"case list {path}: no cases (CSV rows, or TOML [[case]] tables)")
-    return [_case(record, f"{path} case {k + 1}") for k, record in enumerate(records)]
+    return [_case(record, f"{path} case {k + 1}", resolve) for k, record in enumerate(records)]
 
 
-def _case(record: Mapping[str, object], where: str) -> Case:
+def _case(record: Mapping[str, object], where: str, resolve: Resolve | None = None) -> Case:
     named: dict[str, object] = {}
     params: list[tuple[str, float]] = []
     for name, value in record.items():
         if "." in name:
-            params.append((name, _number(str(value), f"{where}: {name}")))
+            text = str(value).strip()
+            if resolve is not None and is_name(text):
+                params.append((name, numeric(name, text, resolve)))
+            else:
+                params.append((name, _number(text, f"{where}: {name}")))
         elif name in CHOICES:
             named[name] = parse_choices(str(value), name)[0]
         elif name in NUMBERS:

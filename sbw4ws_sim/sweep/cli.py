@@ -8,7 +8,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .api import SweepInterrupted, run
+from .api import SweepInterrupted, resolver, run
 from .axes import CHOICES, Grid, GridError, parse_axis, read_cases
 
 EXAMPLES = """examples:
@@ -79,7 +79,8 @@ def main(argv: list[str] | None = None) -> int:
             raise GridError(f"--workers {a.workers}: give at least 1")
         if not a.timeout > 0:
             raise GridError(f"--timeout {a.timeout}: give a positive number of seconds")
-        cases = read_cases(a.cases) if a.cases else grid_of(a).cases()
+        names = resolver(a.runner, a.dist)  # enumeration items by name, from the FMU
+        cases = read_cases(a.cases, names) if a.cases else grid_of(a).cases(names)
         print(f"{len(cases)} cases -> {a.out}/", file=sys.stderr)
         result = run(cases, a.out, serial=a.serial, workers=a.workers, scheduler=a.scheduler,
                      upload=False if a.shared_fmu else None, runner=a.runner, dist=a.dist, timeout=a.timeout,

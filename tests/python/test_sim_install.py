@@ -32,6 +32,7 @@ def fresh(tmp_path_factory: pytest.TempPathFactory) -> Path:
     (purelib / "zz_project_dependencies.pth").write_text("\n".join(site.getsitepackages()) + "\n")
     source = root / "source"  # a copy, so the build leaves nothing in the checkout
     shutil.copytree(REPO_ROOT / "sbw4ws_sim", source / "sbw4ws_sim", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(REPO_ROOT / "tools", source / "tools", ignore=shutil.ignore_patterns("__pycache__"))
     for name in ("pyproject.toml", "README.md"):
         shutil.copy(REPO_ROOT / name, source / name)
     done = subprocess.run(
