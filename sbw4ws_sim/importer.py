@@ -299,8 +299,9 @@ def fmu_reason(inst: Instance) -> str:
 
 def refused(inst: Instance, what: str) -> InputError:
     """The user's mistake of a value ``inst`` refused when it was set or when
-    initialization ended, as one line: ``what`` (the parameter), then the FMU's reason."""
-    return InputError(f"{what}: refused by {inst.md.modelName} ({fmu_reason(inst)})")
+    initialization ended, as one line: ``what`` (naming the parameter), then the FMU's
+    reason."""
+    return InputError(f"{what} ({fmu_reason(inst)})")
 
 
 def set_parameter(inst: Instance, name: str, value: float | int | bool | str, label: str, who: str = "") -> None:
@@ -309,7 +310,7 @@ def set_parameter(inst: Instance, name: str, value: float | int | bool | str, la
     try:
         set_value(inst, name, value, who)
     except FMICallException:
-        raise refused(inst, label) from None
+        raise refused(inst, f"{label}: refused by {inst.md.modelName}") from None
 
 
 def initialize(inst: Instance, start: float = 0.0, stop: float | None = None) -> None:
@@ -322,4 +323,4 @@ def initialize(inst: Instance, start: float = 0.0, stop: float | None = None) ->
         inst.fmu.enterInitializationMode()
         inst.fmu.exitInitializationMode()
     except FMICallException:
-        raise refused(inst, "the parameters") from None
+        raise refused(inst, f"a parameter was refused when {inst.md.modelName} initialized") from None

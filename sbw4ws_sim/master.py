@@ -23,7 +23,7 @@ from __future__ import annotations
 import ctypes
 import shutil
 import sys
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
@@ -214,7 +214,10 @@ class Master:
         parameters: Parameters,
         step: float = 1e-3,
         models: dict[str, Model] | None = None,
+        origins: Mapping[str, str] | None = None,
     ) -> None:
+        #: ``component.parameter`` -> where its value comes from (a tie), named when refused
+        self.origins = dict(origins or {})
         unknown = set(parameters) - set(system.components)
         if unknown:
             raise InputError(f"parameters for components the system does not have: {', '.join(sorted(unknown))}")
@@ -259,13 +262,15 @@ class Master:
             part = self.parts[name]
             part.instance.fmu.setupExperiment(startTime=0.0)
             for variable, value in parameters.get(name, {}).items():
-                set_parameter(part.instance, variable, value, f"{name}.{variable} = {value}", part.name)
+                origin = self.origins.get(f"{name}.{variable}")
+                label = f"{name}.{variable} = {value:g}" if isinstance(value, float) else f"{name}.{variable} = {value}"
+                set_parameter(part.instance, variable, value, f"{label} ({origin})" if origin else label, part.name)
             part.instance.fmu.enterInitializationMode()
         for name in self.order:
             try:
                 self.parts[name].instance.fmu.exitInitializationMode()
             except FMICallException:
-                raise refused(self.parts[name].instance, f"the parameters of {name}") from None
+                raise refused(self.parts[name].instance, f"a parameter of {name} was refused when {self.parts[name].instance.md.modelName} initialized") from None
         for part in self.coupling.parts:
             part.read_outputs(0.0)
 

@@ -155,7 +155,8 @@ def run(scenario: Scenario, where: Setup | None = None, progress: bool = False) 
                             values[tie.target] = evaluate(tie, values)
                             master.set(tie.target, values[tie.target])
 
-        with Master(system, paths, resolved, where.step, models) as master:
+        origins = {o.tie.target: f"following the car's tie {o.tie.target} = {o.tie.expression}" for o in outcomes if not o.overridden}
+        with Master(system, paths, resolved, where.step, models, origins) as master:
             data = master.run(stop, record, every=where.every, events=apply if events else None, progress=progress)
             units = {p: master.unit(p) for p in record}
     units["time"] = "s"

@@ -29,8 +29,10 @@ def _value(kind: str, text: str, where: str) -> Value:
     try:
         if kind == "Real":
             return float(text)
-        if kind in ("Integer", "Enumeration"):
+        if kind == "Integer":
             return int(text)
+        if kind == "Enumeration":  # SSP: the item's name; its number is accepted too
+            return int(text) if text.strip().lstrip("+-").isdigit() else text.strip()
         if kind == "Boolean":
             if text not in ("true", "false", "1", "0"):
                 raise ValueError(text)

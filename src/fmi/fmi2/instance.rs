@@ -145,8 +145,10 @@ impl<M: Model> Instance<M> {
             .ok_or_else(|| format!("unknown value reference {vr}"))?;
         if !kinds.contains(&v.kind) {
             return Err(format!(
-                "value reference {vr} ({}) is a {:?}, not a {:?}",
-                v.name, v.kind, kinds[0]
+                "value reference {vr} ({}) is {}, not {}",
+                v.name,
+                with_article(v.kind),
+                with_article(kinds[0])
             ));
         }
         Ok(v)
@@ -709,4 +711,13 @@ fn restorable<M: Model>(interface: Interface, snapshot: &Snapshot<M>) -> Result<
         ModelState::Instantiated | ModelState::InitializationMode
     );
     checks::restored_content(snapshot, initialized)
+}
+
+/// A variable type with its indefinite article: "a Real", "an Integer".
+fn with_article(kind: Kind) -> String {
+    let article = match kind {
+        Kind::Integer | Kind::Enumeration => "an",
+        Kind::Real | Kind::Boolean | Kind::String => "a",
+    };
+    format!("{article} {kind:?}")
 }
