@@ -13,6 +13,7 @@ That also checks that the FMU hands ``componentEnvironment`` back unchanged.
 from __future__ import annotations
 
 import itertools
+import os
 from collections.abc import Sequence
 from ctypes import byref
 from dataclasses import dataclass, field
@@ -176,6 +177,7 @@ class Importer:
     ) -> Instance:
         """``fmi2Instantiate`` only (state Instantiated)."""
         cls = FMU2Slave if interface == "CoSimulation" else FMU2Model
+        cwd = os.getcwd()  # fmpy changes into the library's folder to load it
         try:
             fmu = cls(
                 guid=self.md.guid,
@@ -185,7 +187,8 @@ class Importer:
                 unzipDirectory=str(self.unzipped),
                 instanceName=name,
             )
-        except (OSError, AttributeError) as error:  # dlopen, or a missing fmi2 function
+        except Exception as error:  # noqa: BLE001 - fmpy raises a bare Exception when dlopen fails
+            os.chdir(cwd)  # ... and stays there when loading fails
             raise library_error(self.source or self.unzipped, error) from None
         environment = next(_ENVIRONMENTS)
         log: list[LogRecord] = []

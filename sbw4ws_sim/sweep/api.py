@@ -3,6 +3,7 @@ with each case's row kept in ``--out`` as it comes back, resumed on a rerun."""
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -164,6 +165,10 @@ def run(
     if retry_failed:
         recorded = {k: r for k, r in recorded.items() if r["status"] != "failed"}
     todo = [(key, case) for key, case in keyed if key not in recorded]
+
+    def started() -> None:  # every check passed and the workers are there
+        if progress:
+            print(f"{len(keyed)} cases -> {store.out if store else 'memory'}/", file=sys.stderr)
     order = {key: n for n, (key, _) in enumerate(keyed)}
     bar = Progress(len(todo), skipped=len(keyed) - len(todo), enabled=progress)
     ran: list[str] = []
@@ -195,7 +200,7 @@ def run(
 
     try:
         if todo:
-            execute(todo, spec, CaseOptions(timeout, int(trajectories)), finished, how)
+            execute(todo, spec, CaseOptions(timeout, int(trajectories)), finished, how, started)
     except KeyboardInterrupt:
         bar.finish()
         if ran:

@@ -81,7 +81,6 @@ def main(argv: list[str] | None = None) -> int:
             raise GridError(f"--timeout {a.timeout}: give a positive number of seconds")
         names = resolver(a.runner, a.dist)  # enumeration items by name, from the FMU
         cases = read_cases(a.cases, names) if a.cases else grid_of(a).cases(names)
-        print(f"{len(cases)} cases -> {a.out}/", file=sys.stderr)
         result = run(cases, a.out, serial=a.serial, workers=a.workers, scheduler=a.scheduler,
                      upload=False if a.shared_fmu else None, runner=a.runner, dist=a.dist, timeout=a.timeout,
                      retries=a.retries, trajectories=5 if a.trajectories else 0, retry_failed=a.retry_failed, progress=True)

@@ -100,8 +100,13 @@ def close_on_workers(client: Client) -> None:
         pass
 
 
+def _nothing() -> None:
+    pass
+
+
 def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
-               on_row: Callable[[Row], None]) -> None:
+               on_row: Callable[[Row], None], started: Callable[[], None] = _nothing) -> None:
+    started()
     try:
         for key, case in tasks:
             on_row(run_case(spec, case, key, options))
@@ -110,7 +115,7 @@ def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOpt
 
 
 def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
-             on_row: Callable[[Row], None], how: Execution) -> None:
+             on_row: Callable[[Row], None], how: Execution, started: Callable[[], None] = _nothing) -> None:
     import dask
     from distributed import LocalCluster, as_completed
 
@@ -128,6 +133,7 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptio
                 if cluster is None:
                     check_environment(client, how.scheduler)  # type: ignore[arg-type]
                 payload = client.scatter(Path(spec.path).read_bytes(), broadcast=True) if upload else None
+                started()
                 futures = {
                     client.submit(run_case, spec, case, key, options, payload,
                                   key=f"sbw4ws-case-{key}", pure=False, retries=how.retries): (key, case)
@@ -150,9 +156,10 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptio
 
 
 def execute(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
-            on_row: Callable[[Row], None], how: Execution) -> None:
-    """Runs every task and calls ``on_row`` with each row as it comes back."""
+            on_row: Callable[[Row], None], how: Execution, started: Callable[[], None] = _nothing) -> None:
+    """Runs every task and calls ``on_row`` with each row as it comes back; ``started``
+    once the workers are there, before the first task."""
     if how.serial:
-        run_serial(tasks, spec, options, on_row)
+        run_serial(tasks, spec, options, on_row, started)
     else:
-        run_dask(tasks, spec, options, on_row, how)
+        run_dask(tasks, spec, options, on_row, how, started)
