@@ -37,9 +37,10 @@ def _silence_stdout() -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     try:
-        status = dispatch(SUBCOMMANDS, sys.argv[1:] if argv is None else argv)
-        sys.stdout.flush()
-        return status
+        try:
+            return dispatch(SUBCOMMANDS, sys.argv[1:] if argv is None else argv)
+        finally:  # also after --help's SystemExit: what is buffered must reach the pipe now
+            sys.stdout.flush()
     except BrokenPipeError:
         _silence_stdout()
         return EXIT_BROKEN_PIPE

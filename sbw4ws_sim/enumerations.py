@@ -43,10 +43,11 @@ def item_value(name: str, items: Mapping[str, int], text: str) -> int:
     raise InputError(f"{name}: {text!r} is not one of its items{hint} (items: {choices})")
 
 
-def by_name(name: str, value: object, items: Items) -> object:
-    """``value``, or for text given to an Enumeration variable ``name`` the item's number."""
+def by_name(name: str, value: object, items: Items, label: str = "") -> object:
+    """``value``, or for text given to an Enumeration variable ``name`` the item's number
+    (``label`` names the variable in errors, e.g. ``sbw.architecture``)."""
     if isinstance(value, str) and name in items:
-        return item_value(name, items[name], value)
+        return item_value(label or name, items[name], value)
     return value
 
 
@@ -57,5 +58,5 @@ def resolve(parameters: Mapping[str, Mapping[str, object]], models: Mapping[str,
     out: dict[str, dict[str, object]] = {}
     for component, group in parameters.items():
         items = enumeration_items(models[component]) if component in models else {}
-        out[component] = {n: by_name(f"{component}.{n}", v, items) for n, v in group.items()}
+        out[component] = {n: by_name(n, v, items, f"{component}.{n}") for n, v in group.items()}
     return out

@@ -721,3 +721,17 @@ fn with_article(kind: Kind) -> String {
     };
     format!("{article} {kind:?}")
 }
+
+#[cfg(test)]
+mod article_tests {
+    use super::{Kind, with_article};
+
+    #[test]
+    fn type_names_take_their_article() {
+        assert_eq!(with_article(Kind::Integer), "an Integer");
+        assert_eq!(with_article(Kind::Enumeration), "an Enumeration");
+        assert_eq!(with_article(Kind::Real), "a Real");
+        assert_eq!(with_article(Kind::Boolean), "a Boolean");
+        assert_eq!(with_article(Kind::String), "a String");
+    }
+}
