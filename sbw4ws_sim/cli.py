@@ -29,6 +29,7 @@ import numpy as np
 
 from .enums import ARCHITECTURE, MANEUVER, MODE, Enumerations, default_names, listing
 from .errors import InputError, SimulationError
+from .fmus import check_degrees, open_model
 from .outputs import OutputFolder
 from .results import Result, table
 from .roads import ROADS, road
@@ -147,18 +148,21 @@ def enum_choice(parameter: str, what: str, extra: Sequence[str] = ()) -> Callabl
     return choice([*names, *extra], what)
 
 
-def parser(subcommands: Sequence[str] = ()) -> argparse.ArgumentParser:
+def parser(subcommands: Sequence[str] = (), prog: str = PROG) -> argparse.ArgumentParser:
+    """The main command's options; ``prog`` is how it was called (``sbw4ws-sim`` or its
+    alias ``sbw4ws-sim run``)."""
     defaults = Scenario()
+    alias = f"`{prog}` is `{PROG}` without a subcommand. " if prog != PROG else ""
     p = _Parser(
-        prog=PROG,
+        prog=prog,
         formatter_class=_Help,
-        description="Runs the steer-by-wire, four-wheel-steered car: by default the ISO 3888-1 lane change "
+        description=f"{alias}Runs the steer-by-wire, four-wheel-steered car: by default the ISO 3888-1 lane change "
         "at 60 km/h on dry asphalt for the 4WS modes FrontOnly, Horiuchi and HoriuchiGuard, through "
         "SbwVehicle.fmu when the FMU folder holds it, else through the five FMUs wired by SbwVehicle.ssd. "
         "Names of manoeuvres, roads, architectures and modes may be written in any letter case. "
         "A --set or --params value that an option given here contradicts is refused; one for an option "
         "left at its default decides what runs, and the table and the files say so.",
-        epilog=(f"subcommands: {', '.join(subcommands)} (`{PROG} NAME --help`)" if subcommands else None),
+        epilog=(f"subcommands: {', '.join(subcommands)} (`{PROG} NAME --help`)" if subcommands and prog == PROG else None),
     )
     add = p.add_argument
     add("--maneuver", type=enum_choice(MANEUVER, "maneuver"), metavar="NAME", default=None, help=f"the manoeuvre: {listing(MANEUVER)} (default: {defaults.maneuver})")
@@ -203,6 +207,14 @@ def _enum(enums: Enumerations, parameter: str, value: Value) -> int:
     return int(value)
 
 
+def _valid(enums: Enumerations, parameter: str, value: Value) -> bool:
+    """Whether ``value`` is an item of ``parameter`` (one that is not is the FMU's to refuse)."""
+    try:
+        return enums.name(parameter, _enum(enums, parameter, value)) != ""
+    except (InputError, ValueError):
+        return False
+
+
 def _refuse(option: str, name: str, value: Value, origin: str, unit: str = "") -> None:
     shown = f"{value:g}" if isinstance(value, float) else str(value)
     raise InputError(f"{option} contradicts {name} = {shown}{unit} from {origin}: give one of the two")
@@ -219,7 +231,7 @@ def _check_conflicts(args: argparse.Namespace, given: Given, enums: Enumerations
                     _refuse(f"--speed {args.speed:g}", name, speed, given[name][1], f" m/s ({3.6 * speed:g} km/h)")
     for option, text, parameter in (("--maneuver", args.maneuver, MANEUVER), ("--architecture", args.architecture, ARCHITECTURE),
                                     ("--mode", args.mode, MODE)):
-        if text is not None and parameter in given:
+        if text is not None and parameter in given and _valid(enums, parameter, given[parameter][0]):
             value, origin = given[parameter]
             if text.casefold() == "all" or enums.value(parameter, text) != _enum(enums, parameter, value):
                 _refuse(f"{option} {text}", parameter, value, origin)
@@ -251,7 +263,7 @@ def scenarios(args: argparse.Namespace, enums: Enumerations) -> list[Scenario]:
         preview_time=args.preview_time if args.preview_time is not None else defaults.preview_time,
         overrides=tuple((*name.split(".", 1), value) for name, (value, _) in given.items()),  # type: ignore[misc]
     )
-    if MODE in given:
+    if MODE in given and _valid(enums, MODE, given[MODE][0]):
         modes = [enums.name(MODE, _enum(enums, MODE, given[MODE][0]))]
     elif args.mode is None or args.mode.casefold() == "all":
         modes = enums.names(MODE)
@@ -277,22 +289,31 @@ def _car_lines(result: Result) -> list[str]:
     return lines
 
 
+def _run_into(car: Car, runs: list[Scenario], out: OutputFolder, results: list[Result], no_plots: bool) -> None:
+    """Runs ``runs`` on ``car`` into ``results``, stages their files in ``out`` and commits
+    them once every run completed."""
+    for scenario in runs:
+        print(f"running {scenario.label} ({car.where.label})", file=sys.stderr)
+        result = car.run(scenario, progress=True)
+        out.stage_csv(result, f"{result.scenario.label}.csv")
+        results.append(result)
+    if not no_plots:
+        from .plots import plot_runs
+
+        out.stage(figure_name([r.scenario for r in results]), lambda path: plot_runs(results, path))
+    out.commit()
+
+
 def _run_all(args: argparse.Namespace) -> int:
     where = setup(args.dist, args.backend, args.ssd)
-    out = OutputFolder(args.out)
+    if args.amplitude is not None:  # an option in degrees, checked in degrees
+        check_degrees(args.amplitude, open_model(where.dist / "Driver.fmu", "Driver"), "amplitude", "--amplitude")
     results: list[Result] = []
-    with Car(where) as car, out:
+    with Car(where) as car:
         runs = [car.as_run(s) for s in scenarios(args, car.enums)]
-        for scenario in runs:
-            print(f"running {scenario.label} ({where.label})", file=sys.stderr)
-            result = car.run(scenario, progress=True)
-            out.stage_csv(result, f"{result.scenario.label}.csv")
-            results.append(result)
-        if not args.no_plots:
-            from .plots import plot_runs
-
-            out.stage(figure_name([r.scenario for r in results]), lambda path: plot_runs(results, path))
-        out.commit()
+        out = OutputFolder(args.out)
+        with out:
+            _run_into(car, runs, out, results, args.no_plots)
     for line in _car_lines(results[0]):
         print(line)
     print(table(results))
@@ -319,8 +340,8 @@ def _run_all(args: argparse.Namespace) -> int:
     return 0
 
 
-def main(argv: Sequence[str] | None = None, subcommands: Sequence[str] = ()) -> int:
-    args = parser(subcommands).parse_args(argv)
+def main(argv: Sequence[str] | None = None, subcommands: Sequence[str] = (), prog: str = PROG) -> int:
+    args = parser(subcommands, prog).parse_args(argv)
     if args.list_roads:
         for r in ROADS.values():
             print(f"{r.name:<24} mu {r.mu_low:.2f}-{r.mu_high:.2f} (uses {r.mu:.3f})  {r.description}")
@@ -346,5 +367,6 @@ def dispatch(subcommands: dict[str, str], argv: Sequence[str]) -> int:
     if argv and argv[0] in subcommands and subcommands[argv[0]] != __name__:
         module = importlib.import_module(subcommands[argv[0]])
         return int(module.main(list(argv[1:])) or 0)
-    rest = list(argv[1:]) if argv and argv[0] in subcommands else list(argv)
-    return main(rest, list(subcommands))
+    if argv and argv[0] in subcommands:  # an alias of the main command, e.g. `run`
+        return main(list(argv[1:]), list(subcommands), prog=f"{PROG} {argv[0]}")
+    return main(list(argv), list(subcommands))

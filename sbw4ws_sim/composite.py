@@ -18,7 +18,7 @@ from fmpy.fmi1 import FMICallException
 
 from .errors import InputError, SimulationError
 from .fmus import Model
-from .importer import Importer, Instance, set_value
+from .importer import Importer, Instance, initialize, set_parameter, set_value
 from .master import Part, Progress, Recorder
 from .ssv import Parameters, Value
 
@@ -57,7 +57,7 @@ class CompositeSession:
     def __init__(self, model: Model) -> None:
         self.model = model
         self.folder = extract(str(model.path))
-        self.importer = Importer(Path(self.folder), model.md)
+        self.importer = Importer(Path(self.folder), model.md, model.path)
         self.instance: Instance | None = None
         self.used = False
 
@@ -92,10 +92,9 @@ class CompositeSession:
         try:
             for component, values in parameters.items():
                 for name, value in values.items():
-                    set_value(instance, composite_name(f"{component}.{name}", variables), value, "SbwVehicle")
-            instance.fmu.setupExperiment(startTime=0.0, stopTime=stop)
-            instance.fmu.enterInitializationMode()
-            instance.fmu.exitInitializationMode()
+                    variable = composite_name(f"{component}.{name}", variables)
+                    set_parameter(instance, variable, value, f"{component}.{name} = {value}", "SbwVehicle")
+            initialize(instance, 0.0, stop)
             reader = Recorder([(part, composite_name(p, variables)) for p in record])
             rows = [reader.read(0.0)]
             pending = sorted(events, key=lambda e: e[0])

@@ -87,7 +87,18 @@ def enumerations(where: Path) -> Enumerations:
     """The enumerations of the FMUs at ``where``: a folder of FMUs (``SbwVehicle.fmu``, or
     the components of its ``SbwVehicle.ssp``) or a whole-car ``.fmu`` file; an FMU that
     cannot be read is an InputError naming it."""
+    from .fmus import open_model
+
     try:
+        if where.is_file():
+            open_model(where)
+        elif not (where / COMPOSITE_NAME).is_file():
+            from .ssd import read_ssd
+
+            for identifier in read_ssd(where / SSP_NAME).components.values():
+                open_model(where / f"{identifier}.fmu", identifier)
+        else:
+            open_model(where / COMPOSITE_NAME, "SbwVehicle")
         return _enumerations(where)
     except InputError:
         raise

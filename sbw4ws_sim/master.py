@@ -23,7 +23,7 @@ from __future__ import annotations
 import ctypes
 import shutil
 import sys
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +31,7 @@ from fmpy.fmi1 import FMICallException
 
 from .errors import InputError, SimulationError
 from .fmus import Model, check_connectors, open_model, unpack
-from .importer import Importer, Instance, get_value, set_value, variable_table
+from .importer import Importer, Instance, get_value, refused, set_parameter, set_value, variable_table
 from .order import signal_flow_order
 from .ssd import SystemDescription
 from .ssv import Parameters, Value
@@ -215,7 +215,10 @@ class Master:
         parameters: Parameters,
         step: float = 1e-3,
         models: dict[str, Model] | None = None,
+        origins: Mapping[str, str] | None = None,
     ) -> None:
+        #: ``component.parameter`` -> where its value comes from (a tie), named when refused
+        self.origins = dict(origins or {})
         unknown = set(parameters) - set(system.components)
         if unknown:
             raise InputError(f"parameters for components the system does not have: {', '.join(sorted(unknown))}")
@@ -249,7 +252,7 @@ class Master:
         for name in self.order:
             folder = unpack(models[name].path, shared)
             self._folders.append(folder)
-            importer = Importer(Path(folder), models[name].md)
+            importer = Importer(Path(folder), models[name].md, models[name].path)
             self._importers.append(importer)
             self.parts[name] = Part(name, importer.instantiate("CoSimulation", name))
         links = [(c.start_element, c.start_connector, c.end_element, c.end_connector) for c in system.connections]
@@ -260,10 +263,15 @@ class Master:
             part = self.parts[name]
             part.instance.fmu.setupExperiment(startTime=0.0)
             for variable, value in parameters.get(name, {}).items():
-                set_value(part.instance, variable, value, part.name)
+                origin = self.origins.get(f"{name}.{variable}")
+                label = f"{name}.{variable} = {value:g}" if isinstance(value, float) else f"{name}.{variable} = {value}"
+                set_parameter(part.instance, variable, value, f"{label} ({origin})" if origin else label, part.name)
             part.instance.fmu.enterInitializationMode()
         for name in self.order:
-            self.parts[name].instance.fmu.exitInitializationMode()
+            try:
+                self.parts[name].instance.fmu.exitInitializationMode()
+            except FMICallException:
+                raise refused(self.parts[name].instance, f"a parameter of {name} was refused when {self.parts[name].instance.md.modelName} initialized") from None
         for part in self.coupling.parts:
             part.read_outputs(0.0)
 

@@ -250,7 +250,8 @@ class Car:
 
         paths = {n: m.path for n, m in self.models.items()}
         hook = apply if run.events or tick is not None else None
-        with Master(self.system, paths, run.resolved, where.step, self.models) as master:
+        origins = {o.tie.target: f"following the car's tie {o.tie.target} = {o.tie.expression}" for o in run.outcomes if not o.overridden}
+        with Master(self.system, paths, run.resolved, where.step, self.models, origins) as master:
             data = master.run(run.stop, self.record, every=where.every, events=hook, progress=progress)
             units = {p: master.unit(p) for p in self.record}
         return data, units

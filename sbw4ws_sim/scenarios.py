@@ -25,9 +25,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 
 from .course import course_end_x
+from .enumerations import item_value
 from .enums import ARCHITECTURE, MANEUVER, MODE, Enumerations
 from .errors import InputError
-from .roads import ROADS, road
+from .roads import MU_RANGE, ROADS, check_mu, road
 from .ssv import Parameters, Value
 
 WHEELS = ("fl", "fr", "rl", "rr")
@@ -176,8 +177,11 @@ class Scenario:
                 raise InputError(str(error)) from None
         elif self.mu is None and any(n not in self.given for n in FRICTION):
             raise InputError("a scenario needs a road preset, a friction mu, or all four vehicle.mu_* overrides")
-        if self.mu is not None and not 0.0 <= _finite(self.mu, "the friction") <= 2.0:
-            raise InputError(f"the friction must be in [0, 2], got {self.mu:g}")
+        if self.mu is not None:
+            try:
+                check_mu(self.mu, "mu")
+            except ValueError as error:
+                raise InputError(str(error)) from None
         low, high = SPEED_RANGE
         if not low < _finite(self.speed_kmh, "the speed") <= high and not self.starts_from_rest:
             raise InputError(
@@ -192,8 +196,9 @@ class Scenario:
             _finite(self.amplitude_deg, "the amplitude")
         if self.mu_change is not None:
             at, mu = self.mu_change
-            if not 0.0 <= _finite(at, "the friction change time") or not 0.0 <= _finite(mu, "the new friction") <= 2.0:
-                raise InputError(f"the friction change needs a time >= 0 and a friction in [0, 2], got {at:g} s, {mu:g}")
+            low, high = MU_RANGE
+            if not 0.0 <= _finite(at, "the friction change time") or not low <= _finite(mu, "the new friction") <= high:
+                raise InputError(f"the friction change needs a time >= 0 and a friction in [{low:g}, {high:g}], got {at:g} s, {mu:g}")
         _finite(self.preview_time, "the preview time")
 
     # -- the one parameter mapping ------------------------------------------------------
@@ -222,7 +227,7 @@ class Scenario:
             parameters["lqg"] = {"seed": self.seed}
         for component, name, value in self.overrides:
             if isinstance(value, str) and f"{component}.{name}" in enums.tables:
-                value = enums.value(f"{component}.{name}", value)
+                value = item_value(f"{component}.{name}", enums.tables[f"{component}.{name}"], value)
             parameters.setdefault(component, {})[name] = value
         return parameters
 
@@ -278,11 +283,18 @@ def as_run(scenario: Scenario, values: Mapping[str, float], enums: Enumerations)
     amplitude = scenario.amplitude_deg
     if isinstance(given.get("driver.amplitude"), (int, float)):
         amplitude = math.degrees(float(given["driver.amplitude"]))
+    def named(parameter: str, fallback: str) -> str:
+        """The item the run's value names; a value that is none is the FMU's to refuse."""
+        try:
+            return enums.name(parameter, values[parameter])
+        except (InputError, KeyError):
+            return fallback
+
     return replace(
         scenario,
-        maneuver=enums.name(MANEUVER, values[MANEUVER]),
-        architecture=enums.name(ARCHITECTURE, values[ARCHITECTURE]),
-        mode=enums.name(MODE, values[MODE]),
+        maneuver=named(MANEUVER, scenario.maneuver),
+        architecture=named(ARCHITECTURE, scenario.architecture),
+        mode=named(MODE, scenario.mode),
         speed_kmh=round(3.6 * float(values["driver.v_target"]), 9),
         preview_time=float(values["driver.preview_time"]),
         amplitude_deg=amplitude,

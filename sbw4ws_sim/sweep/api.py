@@ -3,6 +3,7 @@ with each case's row kept in ``--out`` as it comes back, resumed on a rerun."""
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -12,6 +13,7 @@ import pyarrow as pa
 
 from ..enums import Enumerations
 from ..errors import InputError
+from ..fmus import check_degrees, open_model
 from ..paths import dist_dir
 from ..scenarios import Scenario
 from .axes import Grid
@@ -68,6 +70,19 @@ def runner_spec(runner: str, dist: Path) -> RunnerSpec:
     raise InputError(f"unknown runner {runner!r}; choose composite, five or auto")
 
 
+def check_amplitudes(spec: RunnerSpec, amplitudes_deg: set[float]) -> None:
+    """Every ``--amplitudes`` value [deg] inside the Driver's declared range, else an
+    InputError stating the range in degrees, before any case runs."""
+    if not amplitudes_deg:
+        return
+    if spec.kind == "composite":
+        model, name = open_model(Path(spec.dist) / COMPOSITE, "SbwVehicle"), "driver.amplitude"
+    else:
+        model, name = open_model(Path(spec.dist) / "Driver.fmu", "Driver"), "amplitude"
+    for value in sorted(amplitudes_deg):
+        check_degrees(value, model, name, "--amplitudes")
+
+
 def cases_of(grid: Grid | Mapping[str, object] | Sequence[Scenario], enums: Enumerations) -> list[Scenario]:
     if isinstance(grid, Grid):
         return grid.cases()
@@ -112,11 +127,16 @@ def run(
         keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid, car.enums)))
         for _, case in keyed:
             car.resolve(case)
+    check_amplitudes(spec, {case.amplitude_deg for _, case in keyed if case.amplitude_deg is not None})
     store = Store(Path(out)) if out is not None else None
     recorded = store.load() if store is not None else {}
     if retry_failed:
         recorded = {k: r for k, r in recorded.items() if r["status"] != "failed"}
     todo = [(key, case) for key, case in keyed if key not in recorded]
+
+    def started() -> None:  # every check passed and the workers are there
+        if progress:
+            print(f"{len(keyed)} cases -> {store.out if store else 'memory'}/", file=sys.stderr)
     order = {key: n for n, (key, _) in enumerate(keyed)}
     bar = Progress(len(todo), skipped=len(keyed) - len(todo), enabled=progress)
     ran: list[str] = []
@@ -127,6 +147,8 @@ def run(
                 "complete": complete, "runner": spec.kind, "fmu_guid": spec.guid, "where": how.describe()}
 
     def finished(row: Row) -> None:
+        if store is not None and not ran:  # the first case back: the sweep is under way
+            store.write(sorted(recorded.values(), key=lambda r: str(r["key"])), manifest(False))
         if store is not None:
             trajectory = row.pop("trajectory", None)
             if trajectory is not None:
@@ -144,16 +166,16 @@ def run(
         rows = sorted(recorded.values(), key=lambda r: (order.get(str(r["key"]), len(order)), str(r["key"])))
         store.write(rows, manifest(complete))
 
-    if store is not None and todo:
-        store.write(sorted(recorded.values(), key=lambda r: str(r["key"])), manifest(False))
     try:
         if todo:
-            execute(todo, spec, CaseOptions(timeout, int(trajectories)), finished, how)
+            execute(todo, spec, CaseOptions(timeout, int(trajectories)), finished, how, started)
     except KeyboardInterrupt:
         bar.finish()
-        save(False)
+        if ran:
+            save(False)
         raise SweepInterrupted(len(keyed) - len(todo) + len(ran), len(keyed), store.out if store else None) from None
     bar.finish()
-    save(True)
+    if ran or not todo:
+        save(True)
     rows = [recorded[key] for key, _ in keyed]
     return SweepResult(rows, ran, [k for k, _ in keyed if k not in ran], store.out if store else None, spec.kind)

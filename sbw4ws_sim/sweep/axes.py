@@ -87,13 +87,53 @@ def parse_choices(text: str, what: str, enums: Enumerations | None = None) -> li
     return chosen
 
 
-def parse_axis(text: str) -> tuple[str, list[float]]:
-    """``component.parameter=values``, e.g. ``vehicle.m=1400,1573,1800``."""
+#: A parameter's value in an axis or a case list: a number, or the item name of an
+#: Enumeration parameter (``sbw.architecture=Mechanical``), read from the FMUs.
+ParamValue = float | str
+
+
+def is_name(text: str) -> bool:
+    """A word such as ``Mechanical`` (letters and underscores), not a number (``nan``, ``inf``)."""
+    try:
+        float(text)
+    except ValueError:
+        return bool(text) and text.replace("_", "").isalpha()
+    return False
+
+
+def parse_values(text: str, what: str) -> list[ParamValue]:
+    """:func:`parse_numbers`, where an item that is a name (``Mechanical``) stays a name."""
+    values: list[ParamValue] = []
+    for item in (part.strip() for part in text.split(",")):
+        if is_name(item):
+            values.append(item)
+        else:
+            values.extend(parse_numbers(item, what))
+    return values
+
+
+def numeric(name: str, value: ParamValue, enums: Enumerations | None) -> float:
+    """``value`` as the number a case holds: an item name as its value in the FMUs'
+    enumeration (``enums``; by default those of the FMUs found by default)."""
+    if not isinstance(value, str):
+        return float(value)
+    tables = (enums or default_enumerations()).tables
+    if name not in tables:
+        raise GridError(f"{name}: {value!r} is not a number (only an Enumeration parameter takes item names)")
+    try:
+        return float((enums or default_enumerations()).value(name, value))
+    except InputError as error:
+        raise GridError(str(error)) from None
+
+
+def parse_axis(text: str) -> tuple[str, list[ParamValue]]:
+    """``component.parameter=values``, e.g. ``vehicle.m=1400,1573,1800`` or
+    ``sbw.architecture=Mechanical,SteerByWire`` (an Enumeration's items by name)."""
     name, sep, values = text.partition("=")
     name = name.strip()
     if not sep or "." not in name or not values.strip():
         raise GridError(f"--axis {text!r}: write it as component.parameter=values, e.g. vehicle.m=1400,1573")
-    return name, parse_numbers(values, name)
+    return name, parse_values(values, name)
 
 
 @dataclass
@@ -103,20 +143,21 @@ class Grid:
     structured name."""
 
     axes: dict[str, list[object]] = field(default_factory=dict)
-    params: dict[str, list[float]] = field(default_factory=dict)
+    params: dict[str, list[ParamValue]] = field(default_factory=dict)
+    enums: Enumerations | None = None
 
     @classmethod
     def of(cls, spec: Mapping[str, object], enums: Enumerations | None = None) -> Grid:
         """A grid from a mapping such as ``{"speed_kmh": "40:80:10", "mode": "all",
         "vehicle.m": [1400, 1800]}``: strings are parsed as on the command line, names
         against the FMUs' enumerations ``enums``."""
-        grid = cls()
+        grid = cls(enums=enums)
         if "road" in spec and "mu" in spec:
             raise GridError("give a road axis or a friction (mu) axis, not both")
         for name, value in spec.items():
             values = _values(name, value, enums)
             if "." in name:
-                grid.params[name] = [float(v) for v in values]  # type: ignore[arg-type]
+                grid.params[name] = [v if isinstance(v, str) else float(v) for v in values]  # type: ignore[arg-type]
             elif name in AXES:
                 grid.axes[name] = values
             else:
@@ -124,9 +165,12 @@ class Grid:
         return grid
 
     def cases(self) -> list[Scenario]:
+        """Every combination; enumeration item names (``sbw.architecture=Mechanical``)
+        become the FMUs' numbers, so a case is the same however it was written."""
         names = list(self.axes)
         params = list(self.params)
-        combos = itertools.product(*(self.axes[n] for n in names), *(self.params[p] for p in params))
+        numbers = {p: [numeric(p, v, self.enums) for v in self.params[p]] for p in params}
+        combos = itertools.product(*(self.axes[n] for n in names), *(numbers[p] for p in params))
         cases = []
         for combo in combos:
             named = dict(zip(names, combo[: len(names)]))
@@ -141,7 +185,7 @@ def _values(name: str, value: object, enums: Enumerations | None) -> list[object
     if isinstance(value, str):
         if name in CHOICE_AXES:
             return list(parse_choices(value, name, enums))
-        values: list[object] = list(parse_numbers(value, name))
+        values: list[object] = list(parse_values(value, name) if "." in name else parse_numbers(value, name))
     elif isinstance(value, Iterable):
         values = list(value)
     else:
@@ -156,7 +200,8 @@ def _values(name: str, value: object, enums: Enumerations | None) -> list[object
 def read_cases(path: Path, enums: Enumerations | None = None) -> list[Scenario]:
     """An explicit case list: a CSV file with a header row of axis names (``speed_kmh``,
     ``road``, ``mode``, ..., or ``component.parameter``), or a TOML file of ``[[case]]``
-    tables with the same keys. Empty cells keep the defaults."""
+    tables with the same keys. Empty cells keep the defaults; ``resolve`` turns an
+    Enumeration parameter's item names into numbers."""
     try:
         if path.suffix.lower() == ".toml":
             with path.open("rb") as f:
@@ -176,7 +221,11 @@ def _case(record: Mapping[str, object], where: str, enums: Enumerations | None) 
     params: list[tuple[str, float]] = []
     for name, value in record.items():
         if "." in name:
-            params.append((name, _number(str(value), f"{where}: {name}")))
+            text = str(value).strip()
+            if is_name(text):
+                params.append((name, numeric(name, text, enums)))
+            else:
+                params.append((name, _number(text, f"{where}: {name}")))
         elif name in CHOICE_AXES:
             named[name] = parse_choices(str(value), name, enums)[0]
         elif name in NUMBERS:

@@ -84,7 +84,6 @@ def main(argv: list[str] | None = None) -> int:
             raise GridError(f"--timeout {a.timeout}: give a positive number of seconds")
         enums = enumerations(dist_dir(a.dist))
         cases = read_cases(a.cases, enums) if a.cases else grid_of(a, enums).cases()
-        print(f"{len(cases)} cases -> {a.out}/", file=sys.stderr)
         result = run(cases, a.out, serial=a.serial, workers=a.workers, scheduler=a.scheduler,
                      upload=False if a.shared_fmu else None, runner=a.runner, dist=a.dist, timeout=a.timeout,
                      retries=a.retries, trajectories=5 if a.trajectories else 0, retry_failed=a.retry_failed, progress=True)

@@ -19,9 +19,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from fmpy import read_model_description
-
 from ..errors import InputError, SimulationError
+from ..fmus import check_loadable, open_model
 from ..paths import COMPOSITE_NAME, SSP_NAME
 from ..results import Result
 from ..runner import Car, Setup
@@ -65,30 +64,28 @@ def file_sha256(path: Path) -> str:
     return digest.hexdigest()
 
 
+def _checked(fmu: Path, model: str) -> str:
+    """The GUID of ``fmu``, a complete ``model`` FMU whose library loads here (an
+    InputError naming the file otherwise, before any case runs)."""
+    checked = open_model(fmu, model)
+    check_loadable(checked)
+    return checked.md.guid
+
+
 def _spec(kind: str, dist: Path, files: list[str], guid: str) -> RunnerSpec:
-    for name in files:
-        if not (dist / name).is_file():
-            raise InputError(f"{dist / name} is missing: run `make fmus`")
     joined = hashlib.sha256("".join(file_sha256(dist / n) for n in files).encode()).hexdigest()
     return RunnerSpec(kind, str(dist.resolve()), guid, joined, tuple(files))
 
 
 def composite_spec(dist: Path) -> RunnerSpec:
     """``SbwVehicle.fmu`` and its SSP (the wiring the records follow and the car's ties)."""
-    fmu = dist / COMPOSITE
-    if not fmu.is_file():
-        raise InputError(f"{fmu} is missing: run `make fmus`")
-    return _spec("composite", dist, [COMPOSITE, SSP_NAME], read_model_description(str(fmu), validate=False).guid)
+    return _spec("composite", dist, [COMPOSITE, SSP_NAME], _checked(dist / COMPOSITE, "SbwVehicle"))
 
 
 def five_fmu_spec(dist: Path) -> RunnerSpec:
     components = sorted(read_ssd(dist / SSP_NAME).components.items())
-    files = [f"{model}.fmu" for _, model in components]
-    for name in files:
-        if not (dist / name).is_file():
-            raise InputError(f"{dist / name} is missing: run `make fmus`")
-    guid = "+".join(read_model_description(str(dist / n), validate=False).guid for n in files)
-    return _spec("five", dist, [*files, SSP_NAME], guid)
+    guid = "+".join(_checked(dist / f"{model}.fmu", model) for _, model in components)
+    return _spec("five", dist, [*(f"{model}.fmu" for _, model in components), SSP_NAME], guid)
 
 
 def open_car(spec: RunnerSpec, dist: Path | None = None) -> Car:
@@ -107,8 +104,10 @@ def simulate(car: Car, case: Scenario, deadline: float) -> Result:
 
     try:
         return car.run(case, tick=tick)
-    except (SimulationError, InputError) as error:
+    except SimulationError as error:
         reason, *log = str(error).splitlines()
         raise CaseFailed(reason, log) from error
+    except InputError as error:  # a value the FMU refused: the line holds its reason
+        raise CaseFailed(str(error), [str(error)]) from error
     except TimeoutError as error:
         raise CaseFailed(str(error), []) from error

@@ -32,6 +32,11 @@ class CaseOptions:
 
 
 _LOCAL = threading.local()
+#: Every runner of this process, of any thread, for :func:`close_all_runners`.
+_ALL: list[Car] = []
+_ALL_LOCK = threading.Lock()
+#: Bumped by :func:`close_all_runners`: a thread's runners of an older generation are closed.
+_GENERATION = [0]
 
 
 def _store(spec: RunnerSpec, payload: Mapping[str, bytes]) -> Path:
@@ -48,18 +53,41 @@ def _store(spec: RunnerSpec, payload: Mapping[str, bytes]) -> Path:
 
 
 def _car(spec: RunnerSpec, payload: Mapping[str, bytes] | None) -> Car:
-    cars: dict[RunnerSpec, Car] = getattr(_LOCAL, "cars", None) or {}
-    _LOCAL.cars = cars
+    if getattr(_LOCAL, "generation", None) != _GENERATION[0]:
+        _LOCAL.cars, _LOCAL.generation = {}, _GENERATION[0]
+    cars: dict[RunnerSpec, Car] = _LOCAL.cars
     if spec not in cars:
         cars[spec] = open_car(spec, _store(spec, payload) if payload is not None else None)
+        with _ALL_LOCK:
+            _ALL.append(cars[spec])
     return cars[spec]
+
+
+def _close(runner: Car) -> None:
+    with _ALL_LOCK:
+        if runner in _ALL:
+            _ALL.remove(runner)
+    runner.close()
 
 
 def close_runners() -> None:
     """Frees this thread's cars (the serial sweep calls it when it ends)."""
     for car in getattr(_LOCAL, "cars", {}).values():
-        car.close()
+        _close(car)
     _LOCAL.cars = {}
+
+
+def close_all_runners() -> None:
+    """Frees every car of this process, whichever thread opened it, and removes the FMU
+    folders they unpacked: run on each worker when a sweep ends (and when a local
+    cluster's worker closes), so that no extracted FMU stays in the temporary folder. A
+    thread's next case opens a new car."""
+    with _ALL_LOCK:
+        cars = list(_ALL)
+        _ALL.clear()
+    for car in cars:
+        car.close()
+    _GENERATION[0] += 1
 
 
 def empty_metrics() -> dict[str, object]:

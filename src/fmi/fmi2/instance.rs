@@ -145,8 +145,10 @@ impl<M: Model> Instance<M> {
             .ok_or_else(|| format!("unknown value reference {vr}"))?;
         if !kinds.contains(&v.kind) {
             return Err(format!(
-                "value reference {vr} ({}) is a {:?}, not a {:?}",
-                v.name, v.kind, kinds[0]
+                "value reference {vr} ({}) is {}, not {}",
+                v.name,
+                with_article(v.kind),
+                with_article(kinds[0])
             ));
         }
         Ok(v)
@@ -709,4 +711,27 @@ fn restorable<M: Model>(interface: Interface, snapshot: &Snapshot<M>) -> Result<
         ModelState::Instantiated | ModelState::InitializationMode
     );
     checks::restored_content(snapshot, initialized)
+}
+
+/// A variable type with its indefinite article: "a Real", "an Integer".
+fn with_article(kind: Kind) -> String {
+    let article = match kind {
+        Kind::Integer | Kind::Enumeration => "an",
+        Kind::Real | Kind::Boolean | Kind::String => "a",
+    };
+    format!("{article} {kind:?}")
+}
+
+#[cfg(test)]
+mod article_tests {
+    use super::{Kind, with_article};
+
+    #[test]
+    fn type_names_take_their_article() {
+        assert_eq!(with_article(Kind::Integer), "an Integer");
+        assert_eq!(with_article(Kind::Enumeration), "an Enumeration");
+        assert_eq!(with_article(Kind::Real), "a Real");
+        assert_eq!(with_article(Kind::Boolean), "a Boolean");
+        assert_eq!(with_article(Kind::String), "a String");
+    }
 }
