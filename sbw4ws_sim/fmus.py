@@ -78,7 +78,7 @@ def open_model(path: Path, model_name: str | None = None, interface: str = "CoSi
         raise InputError(f"{path}: unreadable modelDescription.xml ({error})") from None
     if interface == "ModelExchange":
         if md.modelExchange is None:
-            raise InputError(f"{path} has no Model Exchange interface")
+            raise InputError(f"{path} has no Model Exchange interface: it does not provide directional derivatives for Model Exchange")
         return Model(path, md)
     if md.coSimulation is None:
         raise InputError(f"{path} has no Co-Simulation interface")

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from conftest import REPO_ROOT
 
-from sbw4ws_sim import InputError, Scenario, SimulationError, cli, run, setup
+from sbw4ws_sim import InputError, Scenario, cli, run, setup
 from sbw4ws_sim.runner import car_ties
 from sbw4ws_sim.scenarios import MAX_DURATION
 
@@ -155,19 +155,20 @@ def test_an_unwritable_out_is_refused_before_the_run(tmp_path: Path, capsys: pyt
 
 @pytest.mark.parametrize("backend", ["fmus", "composite"])
 def test_a_refused_parameter_frees_everything(backend: str, tmp_path: Path) -> None:
-    """A failure inside the initialization: one line, exit 1, no unpacked FMU left."""
+    """A value the FMU refuses when it is set: the user's mistake, one line naming it with the
+    FMU's reason, exit 2, no unpacked FMU left."""
     temporary = tmp_path / "tmp"
     temporary.mkdir()
     done = subprocess.run(
         [sys.executable, "-m", "sbw4ws_sim", *SHORT, "--backend", backend, "--set", "vehicle.Iz=-5", "--out", str(tmp_path / "out")],
         capture_output=True, text=True, timeout=120, env={**os.environ, "TMPDIR": str(temporary)}, cwd=tmp_path,
     )  # fmt: skip
-    assert done.returncode == 1, done.stderr
+    assert done.returncode == 2, done.stderr
     assert "Traceback" not in done.stderr and "Iz" in done.stderr
     lines = [line for line in done.stderr.splitlines() if not line.startswith("running ")]
-    assert len(lines) == 1 and lines[0].startswith("sbw4ws-sim: simulation failed") and "below its minimum" in lines[0]
+    assert len(lines) == 1 and lines[0].startswith("sbw4ws-sim: error: vehicle.Iz = -5") and "below its minimum" in lines[0]
     assert list(temporary.iterdir()) == []
-    with pytest.raises(SimulationError, match="Iz"):
+    with pytest.raises(InputError, match="Iz"):
         run(Scenario(maneuver="StepSteer", duration=0.1, overrides=(("vehicle", "Iz", -5.0),)), setup(backend="composite"))
 
 
@@ -187,7 +188,7 @@ def test_ctrl_c_says_interrupted_and_leaves_nothing_that_looks_finished(tmp_path
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
-    assert list(out.iterdir()) == []  # no CSV, no figure, no temporary file
+    assert not out.exists()  # no CSV, no figure, no temporary file, and no folder it created
     assert list(temporary.iterdir()) == []
 
 
