@@ -3,6 +3,7 @@ with each case's row kept in ``--out`` as it comes back, resumed on a rerun."""
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,12 +11,15 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
+from ..enums import Enumerations
+from ..errors import InputError
+from ..fmus import check_degrees, open_model
 from ..paths import dist_dir
+from ..scenarios import Scenario
 from .axes import Grid
-from .cases import Case
 from .execute import Execution, Row, execute
 from .progress import Progress
-from .runners import COMPOSITE, RunnerSpec, check_parameters, composite_spec, five_fmu_spec
+from .runners import COMPOSITE, RunnerSpec, composite_spec, five_fmu_spec, open_car
 from .store import Store, table
 from .worker import CaseOptions
 
@@ -60,22 +64,35 @@ def runner_spec(runner: str, dist: Path) -> RunnerSpec:
     if runner == "auto":
         runner = "composite" if (dist / COMPOSITE).is_file() else "five"
     if runner == "composite":
-        return composite_spec(dist / COMPOSITE)
+        return composite_spec(dist)
     if runner == "five":
         return five_fmu_spec(dist)
-    raise ValueError(f"unknown runner {runner!r}; choose composite, five or auto")
+    raise InputError(f"unknown runner {runner!r}; choose composite, five or auto")
 
 
-def cases_of(grid: Grid | Mapping[str, object] | Sequence[Case]) -> list[Case]:
+def check_amplitudes(spec: RunnerSpec, amplitudes_deg: set[float]) -> None:
+    """Every ``--amplitudes`` value [deg] inside the Driver's declared range, else an
+    InputError stating the range in degrees, before any case runs."""
+    if not amplitudes_deg:
+        return
+    if spec.kind == "composite":
+        model, name = open_model(Path(spec.dist) / COMPOSITE, "SbwVehicle"), "driver.amplitude"
+    else:
+        model, name = open_model(Path(spec.dist) / "Driver.fmu", "Driver"), "amplitude"
+    for value in sorted(amplitudes_deg):
+        check_degrees(value, model, name, "--amplitudes")
+
+
+def cases_of(grid: Grid | Mapping[str, object] | Sequence[Scenario], enums: Enumerations) -> list[Scenario]:
     if isinstance(grid, Grid):
         return grid.cases()
     if isinstance(grid, Mapping):
-        return Grid.of(grid).cases()
+        return Grid.of(grid, enums).cases()
     return list(grid)
 
 
 def run(
-    grid: Grid | Mapping[str, object] | Sequence[Case],
+    grid: Grid | Mapping[str, object] | Sequence[Scenario],
     out: Path | str | None = None,
     *,
     serial: bool = False,
@@ -92,7 +109,10 @@ def run(
     on_row: Callable[[Row], None] | None = None,
 ) -> SweepResult:
     """Runs every case of ``grid`` (a :class:`Grid`, a mapping of axes as
-    :meth:`Grid.of` takes, or a list of :class:`Case`) and returns their rows.
+    :meth:`Grid.of` takes, or a list of :class:`~sbw4ws_sim.scenarios.Scenario`, the one
+    scenario type of single runs and sweeps) and returns their rows. Every case is
+    resolved on the car first (its names, enumerations, ties and stop time), so a mistake
+    in one is an :class:`~sbw4ws_sim.errors.InputError` before anything runs.
 
     With ``out``, each finished case is journalled there at once and the results are
     written to ``out/results.parquet`` and ``out/results.csv`` at the end (or when
@@ -103,13 +123,20 @@ def run(
     (with ``out``) or in the rows' ``trajectory`` entry (without)."""
     spec = runner_spec(runner, dist_dir(Path(dist) if dist is not None else None))
     how = Execution(serial=serial, workers=workers, scheduler=scheduler, upload=upload, retries=retries)
-    keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid)))
-    check_parameters(spec, {name for _, case in keyed for name, _ in case.params})
+    with open_car(spec) as car:
+        keyed = list(dict.fromkeys((case.key(spec.guid), case) for case in cases_of(grid, car.enums)))
+        for _, case in keyed:
+            car.resolve(case)
+    check_amplitudes(spec, {case.amplitude_deg for _, case in keyed if case.amplitude_deg is not None})
     store = Store(Path(out)) if out is not None else None
     recorded = store.load() if store is not None else {}
     if retry_failed:
         recorded = {k: r for k, r in recorded.items() if r["status"] != "failed"}
     todo = [(key, case) for key, case in keyed if key not in recorded]
+
+    def started() -> None:  # every check passed and the workers are there
+        if progress:
+            print(f"{len(keyed)} cases -> {store.out if store else 'memory'}/", file=sys.stderr)
     order = {key: n for n, (key, _) in enumerate(keyed)}
     bar = Progress(len(todo), skipped=len(keyed) - len(todo), enabled=progress)
     ran: list[str] = []
@@ -120,6 +147,8 @@ def run(
                 "complete": complete, "runner": spec.kind, "fmu_guid": spec.guid, "where": how.describe()}
 
     def finished(row: Row) -> None:
+        if store is not None and not ran:  # the first case back: the sweep is under way
+            store.write(sorted(recorded.values(), key=lambda r: str(r["key"])), manifest(False))
         if store is not None:
             trajectory = row.pop("trajectory", None)
             if trajectory is not None:
@@ -137,16 +166,16 @@ def run(
         rows = sorted(recorded.values(), key=lambda r: (order.get(str(r["key"]), len(order)), str(r["key"])))
         store.write(rows, manifest(complete))
 
-    if store is not None and todo:
-        store.write(sorted(recorded.values(), key=lambda r: str(r["key"])), manifest(False))
     try:
         if todo:
-            execute(todo, spec, CaseOptions(timeout, int(trajectories)), finished, how)
+            execute(todo, spec, CaseOptions(timeout, int(trajectories)), finished, how, started)
     except KeyboardInterrupt:
         bar.finish()
-        save(False)
+        if ran:
+            save(False)
         raise SweepInterrupted(len(keyed) - len(todo) + len(ran), len(keyed), store.out if store else None) from None
     bar.finish()
-    save(True)
+    if ran or not todo:
+        save(True)
     rows = [recorded[key] for key, _ in keyed]
     return SweepResult(rows, ran, [k for k, _ in keyed if k not in ran], store.out if store else None, spec.kind)

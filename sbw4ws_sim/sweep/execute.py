@@ -7,8 +7,8 @@ row. A worker process that dies has its cases rerun elsewhere by the scheduler (
 
 The FMU reaches the workers either by path (``upload=False``: the same file is visible to
 every worker, as on this machine or on a shared file system) or as bytes, broadcast once to
-every worker (``upload=True``, the default with a scheduler address), which each worker
-writes once into its temporary folder."""
+every worker (``upload=True``, the default with a scheduler address: ``SbwVehicle.fmu``
+and its SSP), which each worker writes once into its temporary folder."""
 
 from __future__ import annotations
 
@@ -17,12 +17,19 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from .cases import Case
+from ..errors import InputError
+from ..scenarios import Scenario
 from .runners import RunnerSpec
-from .worker import CaseOptions, close_runners, empty_metrics, run_case
+from .worker import CaseOptions, close_all_runners, close_runners, empty_metrics, run_case
+
+if TYPE_CHECKING:
+    from distributed import Client
 
 Row = dict[str, object]
+#: Seconds a sweep waits for the scheduler at ``--scheduler`` to answer.
+CONNECT_TIMEOUT = 5.0
 
 
 @dataclass(frozen=True)
@@ -44,7 +51,7 @@ class Execution:
         return f"on a local Dask cluster of {self.workers or os.cpu_count()} worker processes"
 
 
-def lost_row(key: str, case: Case, error: BaseException) -> Row:
+def lost_row(key: str, case: Scenario, error: BaseException) -> Row:
     """The row of a case whose task could not finish (its workers died, or it raised)."""
     return {"key": key, **case.inputs(), "status": "failed", "reason": f"worker error: {type(error).__name__}: {str(error).splitlines()[0] if str(error) else ''}",
             **empty_metrics(), "run_time_s": None, "log": ""}
@@ -56,7 +63,7 @@ def _importable() -> str:
     return "ok"
 
 
-def check_environment(client: Client, address: str) -> None:  # type: ignore[name-defined]  # noqa: F821
+def check_environment(client: Client, address: str) -> None:
     """The scheduler and every worker can import this package (the scheduler unpickles the
     tasks, the workers run them): a clear error now rather than a failed row per case."""
     problems = []
@@ -70,8 +77,37 @@ def check_environment(client: Client, address: str) -> None:  # type: ignore[nam
                            "install this package and requirements.txt on the scheduler and every worker")
 
 
-def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
-               on_row: Callable[[Row], None]) -> None:
+def connect(cluster: object | None, scheduler: str | None) -> Client:
+    """A client of the local ``cluster``, or of the scheduler at ``scheduler``; a scheduler
+    that does not answer within :data:`CONNECT_TIMEOUT` seconds is an OSError naming it."""
+    from distributed import Client
+
+    if cluster is not None:
+        return Client(cluster)
+    try:
+        return Client(scheduler, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError) as error:
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise OSError(f"--scheduler {scheduler}: no Dask scheduler answered within {CONNECT_TIMEOUT:g} s ({reason})") from None
+
+
+def close_on_workers(client: Client) -> None:
+    """Frees every worker's case runners and removes the FMU folders they unpacked (the
+    workers of a remote cluster outlive the sweep); a worker that cannot be reached is
+    left alone."""
+    try:
+        client.run(close_all_runners)
+    except Exception:  # noqa: BLE001 - a worker gone or the connection lost: nothing left to free there
+        pass
+
+
+def _nothing() -> None:
+    pass
+
+
+def run_serial(tasks: list[tuple[str, Scenario]], spec: RunnerSpec, options: CaseOptions,
+               on_row: Callable[[Row], None], started: Callable[[], None] = _nothing) -> None:
+    started()
     try:
         for key, case in tasks:
             on_row(run_case(spec, case, key, options))
@@ -79,14 +115,14 @@ def run_serial(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOpt
         close_runners()
 
 
-def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
-             on_row: Callable[[Row], None], how: Execution) -> None:
+def run_dask(tasks: list[tuple[str, Scenario]], spec: RunnerSpec, options: CaseOptions,
+             on_row: Callable[[Row], None], how: Execution, started: Callable[[], None] = _nothing) -> None:
     import dask
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import LocalCluster, as_completed
 
     upload = how.upload if how.upload is not None else how.scheduler is not None
     if upload and spec.kind != "composite":
-        raise ValueError("only SbwVehicle.fmu can be uploaded; the five-FMU runner needs the FMUs on a shared path")
+        raise InputError("only SbwVehicle.fmu can be uploaded; the five-FMU runner needs the FMUs on a shared path")
     with dask.config.set({"distributed.scheduler.allowed-failures": how.retries}):
         cluster = None
         if how.scheduler is None:
@@ -94,32 +130,38 @@ def run_dask(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptio
                                    dashboard_address=":0", silence_logs=logging.ERROR,
                                    preload=["sbw4ws_sim.sweep.quiet_worker"])
         try:
-            with Client(cluster if cluster is not None else how.scheduler) as client:
+            with connect(cluster, how.scheduler) as client:
                 if cluster is None:
                     check_environment(client, how.scheduler)  # type: ignore[arg-type]
-                payload = client.scatter(Path(spec.path).read_bytes(), broadcast=True) if upload else None
+                files = {name: (Path(spec.dist) / name).read_bytes() for name in spec.files}
+                payload = client.scatter([files], broadcast=True)[0] if upload else None
+                started()
                 futures = {
                     client.submit(run_case, spec, case, key, options, payload,
                                   key=f"sbw4ws-case-{key}", pure=False, retries=how.retries): (key, case)
                     for key, case in tasks
                 }
-                for future in as_completed(futures):
-                    key, case = futures[future]
-                    try:
-                        row = future.result()
-                    except Exception as error:  # a task that its retries did not save
-                        row = lost_row(key, case, error)
-                    future.release()
-                    on_row(row)
+                try:
+                    for future in as_completed(futures):
+                        key, case = futures[future]
+                        try:
+                            row = future.result()
+                        except Exception as error:  # a task that its retries did not save
+                            row = lost_row(key, case, error)
+                        future.release()
+                        on_row(row)
+                finally:
+                    close_on_workers(client)
         finally:
             if cluster is not None:
                 cluster.close()
 
 
-def execute(tasks: list[tuple[str, Case]], spec: RunnerSpec, options: CaseOptions,
-            on_row: Callable[[Row], None], how: Execution) -> None:
-    """Runs every task and calls ``on_row`` with each row as it comes back."""
+def execute(tasks: list[tuple[str, Scenario]], spec: RunnerSpec, options: CaseOptions,
+            on_row: Callable[[Row], None], how: Execution, started: Callable[[], None] = _nothing) -> None:
+    """Runs every task and calls ``on_row`` with each row as it comes back; ``started``
+    once the workers are there, before the first task."""
     if how.serial:
-        run_serial(tasks, spec, options, on_row)
+        run_serial(tasks, spec, options, on_row, started)
     else:
-        run_dask(tasks, spec, options, on_row, how)
+        run_dask(tasks, spec, options, on_row, how, started)

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from conftest import REPO_ROOT
 
-from sbw4ws_sim import InputError, Scenario, SimulationError, cli, run, setup
+from sbw4ws_sim import InputError, Scenario, cli, run, setup
 from sbw4ws_sim.runner import car_ties
 from sbw4ws_sim.scenarios import MAX_DURATION
 
@@ -52,12 +52,16 @@ def test_bad_speeds_are_refused(speed: str, tmp_path: Path, capsys: pytest.Captu
 
 def test_a_course_runs_until_it_is_done_at_any_speed() -> None:
     """16.7 km/h (a user thinking in m/s): the run lasts until the car is past the course."""
-    values = {"driver.course_x0": 30.0, "driver.vehicle_length": 4.6}
-    assert Scenario(speed_kmh=16.7).stop_time(values) == pytest.approx((30 + 125 + 2.3) / (16.7 / 3.6) + 1.0, abs=0.1)
-    assert Scenario(speed_kmh=60).stop_time(values) == pytest.approx(10.5)
-    assert Scenario(maneuver="StepSteer").stop_time(values) == 10.0
+    def values(kmh: float) -> dict[str, float]:
+        return {"driver.course_x0": 30.0, "driver.vehicle_length": 4.6, "driver.v_target": kmh / 3.6}
+
+    assert Scenario(speed_kmh=16.7).stop_time(values(16.7)) == pytest.approx((30 + 125 + 2.3) / (16.7 / 3.6) + 1.0, abs=0.1)
+    assert Scenario(speed_kmh=60).stop_time(values(60)) == pytest.approx(10.5)
+    assert Scenario(maneuver="StepSteer").stop_time(values(60)) == 10.0
     with pytest.raises(InputError, match="more than"):
-        Scenario(speed_kmh=0.1).stop_time(values)
+        Scenario(speed_kmh=0.1).stop_time(values(0.1))
+    # the target speed the run uses, not the scenario's field, sets the time (a --set driver.v_target)
+    assert Scenario(speed_kmh=60).stop_time(values(30)) == pytest.approx((30 + 125 + 2.3) / (30 / 3.6) + 1.0, abs=0.1)
     assert MAX_DURATION == 3600.0
 
 
@@ -70,7 +74,7 @@ def test_a_run_that_ends_before_the_course_end_is_reported_as_not_finished(tmp_p
     assert "not finished" in captured.out and "the course ends at X = 157.3 m" in captured.out
     assert "did not finish" in captured.err
     result = run(Scenario(speed_kmh=16.7, duration=10.0, mode="FrontOnly"))
-    assert not result.finished and result.summary()["finished"] == 0.0
+    assert not result.finished and result.summary()["finished"] is False
 
 
 def write(path: Path, text: str) -> Path:
@@ -108,7 +112,8 @@ def test_a_truncated_fmu_is_refused(tmp_path: Path, capsys: pytest.CaptureFixtur
     dist = dist_copy(tmp_path)
     data = (dist / "Driver.fmu").read_bytes()
     (dist / "Driver.fmu").write_bytes(data[: len(data) // 2])
-    assert cli.main([*SHORT, "--dist", str(dist), "--out", str(tmp_path / "out")]) == 2
+    # the composite does not read Driver.fmu; the five-FMU master does
+    assert cli.main([*SHORT, "--dist", str(dist), "--backend", "fmus", "--out", str(tmp_path / "out")]) == 2
     one_line_error(capsys, "Driver.fmu", "not a complete FMU archive")
 
 
@@ -155,19 +160,20 @@ def test_an_unwritable_out_is_refused_before_the_run(tmp_path: Path, capsys: pyt
 
 @pytest.mark.parametrize("backend", ["fmus", "composite"])
 def test_a_refused_parameter_frees_everything(backend: str, tmp_path: Path) -> None:
-    """A failure inside the initialization: one line, exit 1, no unpacked FMU left."""
+    """A value the FMU refuses when it is set: the user's mistake, one line naming it with the
+    FMU's reason, exit 2, no unpacked FMU left."""
     temporary = tmp_path / "tmp"
     temporary.mkdir()
     done = subprocess.run(
         [sys.executable, "-m", "sbw4ws_sim", *SHORT, "--backend", backend, "--set", "vehicle.Iz=-5", "--out", str(tmp_path / "out")],
         capture_output=True, text=True, timeout=120, env={**os.environ, "TMPDIR": str(temporary)}, cwd=tmp_path,
     )  # fmt: skip
-    assert done.returncode == 1, done.stderr
+    assert done.returncode == 2, done.stderr
     assert "Traceback" not in done.stderr and "Iz" in done.stderr
     lines = [line for line in done.stderr.splitlines() if not line.startswith("running ")]
-    assert len(lines) == 1 and lines[0].startswith("sbw4ws-sim: simulation failed") and "below its minimum" in lines[0]
+    assert len(lines) == 1 and lines[0].startswith("sbw4ws-sim: error: vehicle.Iz = -5") and "below its minimum" in lines[0]
     assert list(temporary.iterdir()) == []
-    with pytest.raises(SimulationError, match="Iz"):
+    with pytest.raises(InputError, match="Iz"):
         run(Scenario(maneuver="StepSteer", duration=0.1, overrides=(("vehicle", "Iz", -5.0),)), setup(backend="composite"))
 
 
@@ -187,7 +193,7 @@ def test_ctrl_c_says_interrupted_and_leaves_nothing_that_looks_finished(tmp_path
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
-    assert list(out.iterdir()) == []  # no CSV, no figure, no temporary file
+    assert not out.exists()  # no CSV, no figure, no temporary file, and no folder it created
     assert list(temporary.iterdir()) == []
 
 
