@@ -2,11 +2,13 @@
 runs one scenario in one or all three 4WS modes, writes a CSV per run and one figure per
 command, and prints a summary table.
 
-A user's mistake (an option, a file, the output folder) ends the command with one line
-naming it and exit status 2; a run that did not finish its course is reported as such and
-gives exit status 3; an FMU failure exit status 1; Ctrl-C exit status 130. Nothing is
-written unless every run completed: the files are written under temporary names and
-renamed at the end, so a folder never shows a partial set that looks complete.
+A user's mistake (an option, a file, the output folder, a value an FMU refuses when it is
+set or when its initialization ends) ends the command with one line naming it and exit
+status 2; a run that did not finish its course is reported as such and gives exit status 3;
+an FMU failure later in the run exit status 1; Ctrl-C exit status 130. Nothing is written
+unless every run completed: the files are written under temporary names and renamed at the
+end, so a folder never shows a partial set that looks complete, and an output folder the
+command created is removed again when nothing was written.
 """
 
 from __future__ import annotations

@@ -9,7 +9,8 @@ speed in km/h as in the other commands, on the main command's road by default (d
 pair marked, beside the bicycle model's (:mod:`sbw4ws_sim.linearize_vehicle`).
 
 A user's mistake (an infeasible operating point included) ends with one line and exit
-status 2; an FMU that refuses a call with exit status 1.
+status 2, as do a broken FMU file and a parameter the FMU refuses; an FMU that refuses a
+later call exits with status 1.
 """
 
 from __future__ import annotations

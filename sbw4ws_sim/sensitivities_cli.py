@@ -5,7 +5,8 @@ by default every Real parameter) and a column per InitialUnknown (``of``, by def
 below a row of the unknowns' values.
 
 A user's mistake (a name that is not an InitialUnknown or a known) ends with one line and
-exit status 2; an FMU that refuses a call with exit status 1.
+exit status 2, as do a broken FMU file and a parameter the FMU refuses; an FMU that
+refuses a later call exits with status 1.
 """
 
 from __future__ import annotations

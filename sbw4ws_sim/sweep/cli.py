@@ -8,8 +8,10 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..roads import MU_RANGE
 from .api import SweepInterrupted, resolver, run
 from .axes import CHOICES, Grid, GridError, parse_axis, read_cases
+from .execute import CONNECT_TIMEOUT
 
 EXAMPLES = """examples:
   sbw4ws-sim sweep --speeds 40:120:10 --roads all --modes all --out out/limits
@@ -28,7 +30,7 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
                                 "SteerByWire, DoubleLaneChange)")
     grid.add_argument("--speeds", metavar="KMH", help="speeds [km/h]")
     grid.add_argument("--roads", metavar="NAMES", help="Table 4.3 road presets, or all (python -m sbw4ws_sim --list-roads)")
-    grid.add_argument("--mu", metavar="VALUES", help="friction on every wheel, instead of --roads")
+    grid.add_argument("--mu", metavar="VALUES", help=f"friction on every wheel, in [{MU_RANGE[0]:g}, {MU_RANGE[1]:g}], instead of --roads")
     grid.add_argument("--modes", metavar="NAMES", help=f"4WS modes ({', '.join(CHOICES['mode'])}) or all")
     grid.add_argument("--architectures", metavar="NAMES", help=f"{', '.join(CHOICES['architecture'])} or all")
     grid.add_argument("--maneuvers", metavar="NAMES", help=f"{', '.join(CHOICES['maneuver'])} or all")
@@ -37,11 +39,14 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
     grid.add_argument("--duration", metavar="S", type=float,
                       help="simulated time [s] (default: a lane change runs past the course's end, others 10 s)")
     grid.add_argument("--axis", action="append", default=[], metavar="COMPONENT.PARAM=VALUES",
-                      help="any parameter by structured name, e.g. vehicle.m=1400,1573,1800 (repeatable)")
+                      help="any parameter by structured name, e.g. vehicle.m=1400,1573,1800, an enumeration's by item name "
+                      "too, e.g. sbw.architecture=Mechanical,SteerByWire (repeatable)")
     grid.add_argument("--cases", type=Path, metavar="FILE", help="an explicit case list (CSV or TOML) instead of a grid")
     run_ = p.add_argument_group("where and how")
     run_.add_argument("--out", type=Path, required=True, help="folder of the results (resumed when it has some)")
-    run_.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, e.g. tcp://host:8786")
+    run_.add_argument("--scheduler", metavar="ADDRESS",
+                      help=f"a running Dask scheduler, e.g. tcp://host:8786 (connect timeout {CONNECT_TIMEOUT:g} s: "
+                      "a scheduler that does not answer by then ends the sweep, nothing written)")
     run_.add_argument("--workers", type=int, metavar="N", help="worker processes of the local cluster (default: one per core)")
     run_.add_argument("--serial", action="store_true", help="run in this process (debugging)")
     run_.add_argument("--shared-fmu", action="store_true",
