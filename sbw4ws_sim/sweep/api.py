@@ -169,6 +169,7 @@ def run(
     def started() -> None:  # every check passed and the workers are there
         if progress:
             print(f"{len(keyed)} cases -> {store.out if store else 'memory'}/", file=sys.stderr)
+
     order = {key: n for n, (key, _) in enumerate(keyed)}
     bar = Progress(len(todo), skipped=len(keyed) - len(todo), enabled=progress)
     ran: list[str] = []
@@ -205,7 +206,8 @@ def run(
         bar.finish()
         if ran:
             save(False)
-        raise SweepInterrupted(len(keyed) - len(todo) + len(ran), len(keyed), store.out if store else None) from None
+        kept = store.out if store is not None and store.out.is_dir() else None
+        raise SweepInterrupted(len(keyed) - len(todo) + len(ran), len(keyed), kept) from None
     bar.finish()
     if ran or not todo:
         save(True)

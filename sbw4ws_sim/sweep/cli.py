@@ -90,7 +90,8 @@ def main(argv: list[str] | None = None) -> int:
                      upload=False if a.shared_fmu else None, runner=a.runner, dist=a.dist, timeout=a.timeout,
                      retries=a.retries, trajectories=5 if a.trajectories else 0, retry_failed=a.retry_failed, progress=True)
     except SweepInterrupted as stop:
-        print(f"interrupted: {stop.done} of {stop.total} cases done and kept in {stop.out}/; "
+        kept = f"kept in {stop.out}/" if stop.out is not None else "nothing written"
+        print(f"interrupted: {stop.done} of {stop.total} cases done and {kept}; "
               "rerun the same command to run the rest", file=sys.stderr)
         return 130
     except (GridError, ValueError, OSError, RuntimeError) as error:
