@@ -27,6 +27,15 @@ from .errors import InputError
 from .importer import library_error
 
 
+def _ctypes_dlclose(handle: int) -> None:
+    """Unloads a library loaded only to check it (POSIX; elsewhere it stays loaded)."""
+    import _ctypes
+
+    close = getattr(_ctypes, "dlclose", None)
+    if close is not None:
+        close(handle)
+
+
 @dataclass(frozen=True)
 class Model:
     """The checked description of one FMU file."""
@@ -137,8 +146,12 @@ def check_loadable(model: Model) -> None:
                 raise InputError(f"{model.path} has no {member}: it was not built for this platform")
             archive.extract(member, folder)
         library = ctypes.CDLL(str(Path(folder, member)))
-        library.fmi2Instantiate  # noqa: B018 - the lookup is the check
-    except (OSError, AttributeError, zipfile.BadZipFile) as error:
+        try:
+            if not hasattr(library, "fmi2Instantiate"):
+                raise OSError(f"{member}: it exports no fmi2Instantiate")
+        finally:
+            _ctypes_dlclose(library._handle)
+    except (OSError, zipfile.BadZipFile) as error:
         raise library_error(model.path, error) from None
     finally:
         shutil.rmtree(folder, ignore_errors=True)
