@@ -3,14 +3,16 @@ runs one scenario in one or all three 4WS modes, writes a CSV per run and one fi
 command, and prints a summary table.
 
 A user's mistake (an option, a file, the output folder, an option that a ``--set`` or
-``--params`` value contradicts) ends the command with one line naming it and exit status 2;
-a run that missed a gate of the course gives exit status 4, one that did not finish its
-course exit status 3 (each reported in a line of its own); an FMU failure exit status 1;
-Ctrl-C exit status 130. The table, the file names and the figure name what ran: a
-parameter given by ``--set`` or ``--params`` decides what an option left at its default
-would have (``fourws.mode`` in the file runs that mode only). Nothing is
-written unless every run completed: the files are written under temporary names and
-renamed at the end, so a folder never shows a partial set that looks complete.
+``--params`` value contradicts, a value an FMU refuses when it is set or when its
+initialization ends) ends the command with one line naming it and exit status 2; a run that
+missed a gate of the course gives exit status 4, one that did not finish its course exit
+status 3 (each reported in a line of its own); an FMU failure later in the run exit status 1;
+Ctrl-C exit status 130. The table, the file names and the figure name what ran: a parameter
+given by ``--set`` or ``--params`` decides what an option left at its default would have
+(``fourws.mode`` in the file runs that mode only). Nothing is written unless every run
+completed: the files are written under temporary names and renamed at the end, so a folder
+never shows a partial set that looks complete, and an output folder the command created is
+removed again when nothing was written.
 """
 
 from __future__ import annotations
