@@ -35,9 +35,10 @@ def csvs(out: Path) -> dict[str, np.ndarray]:
 
 
 def header(out: Path) -> list[str]:
+    """The CSV's column names without their ``[unit]``."""
     (path,) = sorted(out.glob("*.csv"))
     with path.open() as f:
-        return next(csv.reader(f))
+        return [column.split(" [", 1)[0] for column in next(csv.reader(f))]
 
 
 def shipped_ssv(tmp_path: Path) -> Path:
