@@ -69,7 +69,8 @@ def run_composite(
             for component, values in parameters.items():
                 for name, value in values.items():
                     variable = composite_name(f"{component}.{name}", variables)
-                    set_parameter(instance, variable, value, f"{component}.{name} = {value}", "SbwVehicle")
+                    shown = f"{value:g}" if isinstance(value, float) else str(value)
+                    set_parameter(instance, variable, value, f"{component}.{name} = {shown}", "SbwVehicle")
             initialize(instance, 0.0, stop)
             columns = [(part, composite_name(p, variables)) for p in record]
             reader = Recorder(columns)

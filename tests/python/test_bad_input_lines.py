@@ -300,7 +300,8 @@ def test_no_a_integer_anywhere() -> None:
     it formats (the FMUs' value-reference type error, src/fmi/fmi2/instance.rs, takes its
     article from the type: with_article, unit-tested there; the Python setter's message is
     checked by test_an_unknown_item_name_lists_the_items)."""
-    tracked = subprocess.run(["git", "grep", "-n", "-I", "a Integer"], cwd=REPO_ROOT, capture_output=True, text=True)
+    tracked = subprocess.run(["git", "grep", "-n", "-I", "a Integer", "--", ".", f":!{Path(__file__).relative_to(REPO_ROOT)}"],
+                             cwd=REPO_ROOT, capture_output=True, text=True)  # fmt: skip
     assert tracked.stdout == ""
     formats = subprocess.run(["git", "grep", "-n", "-E", r"\ba \{(:\?|kind|[a-z_.]*kind)\}", "--", "src", "sbw4ws_sim", "codegen", "build"],
                              cwd=REPO_ROOT, capture_output=True, text=True)  # fmt: skip

@@ -11,7 +11,7 @@ from conftest import REPO_ROOT
 from fmpy import read_model_description
 from fmpy.ssp.simulation import simulate_ssp
 
-from sbw4ws_sim import InputError, Scenario, SimulationError, run
+from sbw4ws_sim import InputError, Scenario, run
 from sbw4ws_sim.master import Master, fmu_paths
 from sbw4ws_sim.roads import ROADS, road
 from sbw4ws_sim.ssd import read_ssd
@@ -60,9 +60,10 @@ def test_the_master_runs_a_step_steer_with_the_chain_following_the_driver() -> N
 
 
 def test_a_refused_parameter_stops_the_run_with_the_fmu_message() -> None:
-    with pytest.raises(SimulationError) as info:
+    """A value the FMU refuses is the user's mistake: an InputError with the FMU's reason."""
+    with pytest.raises(InputError) as info:
         run(Scenario(road="ice", duration=0.1, maneuver="Straight", overrides=(("vehicle", "Iz", -5.0),)))
-    assert "Iz" in str(info.value)
+    assert "vehicle.Iz = -5" in str(info.value) and "below its minimum" in str(info.value)
 
 
 def test_a_negative_speed_is_refused_before_any_fmu_is_loaded() -> None:
