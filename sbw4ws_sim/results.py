@@ -82,13 +82,18 @@ class Result:
             writer.writerows(self.data.tolist())
 
 
+def _same_signals(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether two recordings hold the same signals with the same values."""
+    return a.dtype.names == b.dtype.names and np.array_equal(a, b)
+
+
 def twins(results: list[Result]) -> dict[int, int]:
     """Runs that coincide with an earlier one (every recorded signal equal): the index of
     each such run -> the index of the first run it equals. The command prints them under
     its table, the figure says them in its legend."""
     out: dict[int, int] = {}
     for i, r in enumerate(results):
-        twin = next((j for j, o in enumerate(results[:i]) if j not in out and np.array_equal(o.data, r.data)), None)
+        twin = next((j for j, o in enumerate(results[:i]) if j not in out and _same_signals(o.data, r.data)), None)
         if twin is not None:
             out[i] = twin
     return out

@@ -151,12 +151,15 @@ class Scenario:
 
     @property
     def road_label(self) -> str:
-        """The road preset, or ``mu0.3``, or each wheel's friction (``mu0.3-0.3-0.675-0.675``)."""
+        """The road preset, or ``mu0.3``, or each wheel's friction (``mu0.3-0.3-0.675-0.675``)
+        when the overrides give a wheel a friction of its own."""
+        base = self.friction
+        wheels = [self.given.get(n, base) for n in FRICTION]
+        if any(isinstance(w, (int, float)) and w != base for w in wheels) or base is None:
+            return "mu" + "-".join(f"{float(w):g}" for w in wheels)  # type: ignore[arg-type]
         if self.road is not None:
             return self.road
-        if self.mu is not None:
-            return f"mu{self.mu:g}"
-        return "mu" + "-".join(f"{float(self.given[n]):g}" for n in FRICTION)
+        return f"mu{self.mu:g}"
 
     @property
     def label(self) -> str:
@@ -274,11 +277,8 @@ def as_run(scenario: Scenario, values: Mapping[str, float], enums: Enumerations)
     wheels. ``values`` maps ``component.parameter`` to the values of the run."""
     mus = [float(values[n]) for n in FRICTION]
     friction: dict[str, object] = {"road": scenario.road, "mu": scenario.mu}
-    if len(set(mus)) == 1:
-        if scenario.friction != mus[0]:
-            friction = {"road": None, "mu": mus[0]}
-    else:
-        friction = {"road": None, "mu": None}
+    if len(set(mus)) == 1 and scenario.friction != mus[0]:
+        friction = {"road": None, "mu": mus[0]}
     given = scenario.given
     amplitude = scenario.amplitude_deg
     if isinstance(given.get("driver.amplitude"), (int, float)):
