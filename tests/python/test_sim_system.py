@@ -106,7 +106,7 @@ def test_simulate_ssp_with_the_bound_parameters_runs_the_documented_lane_change(
     result = simulate_ssp(str(SSP), stop_time=10.5, step_size=1e-3, parameter_set=bound)
     y, x = result["vehicle.y"], result["vehicle.x"]
     assert x[-1] > 157.3  # past the course end
-    assert 3.0 < np.max(y) < 4.5 and abs(y[-1]) < 0.5
+    assert 4.0 < np.max(y) < 5.5 and abs(y[-1]) < 0.5
     assert result["vehicle.vx"][-1] == pytest.approx(60 / 3.6, rel=0.01)
     ours = run(Scenario()).data
     peak = np.max(np.abs(ours["vehicle.y"]))

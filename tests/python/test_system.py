@@ -78,13 +78,17 @@ def test_road_presets_lie_inside_their_range() -> None:
         road("moon dust")
 
 
-def test_the_lane_change_at_60_kmh_on_dry_asphalt_hits_no_cone_in_any_mode() -> None:
-    for mode in ["FrontOnly", "Horiuchi", "HoriuchiGuard"]:
-        result = run(Scenario(mode=mode))
-        summary = result.summary()
-        assert result.finished, result.note
-        assert summary["cone hit"] is False, (mode, summary)
-        assert summary["path error [m]"] < 0.5, (mode, summary)
+def test_the_lane_change_on_dry_asphalt_is_clean_at_55_kmh_and_touches_a_cone_at_60() -> None:
+    """The default driver's limit on the ISO 3888-1 course (docs/results.md section 8): every
+    gate driven through in every mode, no cone at 55 km/h, a cone of section 3 at 60 km/h."""
+    for speed, cone in ((55.0, False), (60.0, True)):
+        for mode in ["FrontOnly", "Horiuchi", "HoriuchiGuard"]:
+            result = run(Scenario(mode=mode, speed_kmh=speed))
+            summary = result.summary()
+            assert result.finished, result.note
+            assert summary["gate missed"] == 0, (speed, mode, summary)
+            assert summary["cone hit"] is cone, (speed, mode, summary)
+            assert summary["path error [m]"] < 0.5, (speed, mode, summary)
 
 
 def _mirrored(left: np.ndarray, right: np.ndarray, name: str) -> None:
