@@ -31,8 +31,8 @@ sys.path.insert(0, str(REPO))
 from fmpy import extract, simulate_fmu  # noqa: E402
 
 from sbw4ws_sim import Scenario, sweep  # noqa: E402
-from sbw4ws_sim.composite import composite_name  # noqa: E402
-from sbw4ws_sim.runner import Car, Resolved, setup  # noqa: E402
+from sbw4ws_sim.car.runner import Car, Resolved, setup  # noqa: E402
+from sbw4ws_sim.fmu.composite import composite_name  # noqa: E402
 
 OUTPUT_STEP = 0.01
 

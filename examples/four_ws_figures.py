@@ -6,7 +6,7 @@ The manoeuvre (the same as ``tests/python/test_four_ws.py``): an FMVSS 126-style
 dwell on the front wheels — 0.7 Hz from 0.5 s, held for 500 ms at its second (negative)
 peak, then the last quarter period — of amplitude 0.06 rad (3.4 deg at the road wheels),
 at 20 m/s on mu = 0.5, speed held by a proportional controller with a feed-forward of the
-straight-line resistances on all four wheels (``sbw4ws_sim.vehicle.SpeedHold``). Co-Simulation
+straight-line resistances on all four wheels (``sbw4ws_sim.analysis.vehicle.SpeedHold``). Co-Simulation
 at 1 ms through ``sbw4ws_sim/cosim.py`` (the car stepped first, then the controller).
 
 Figures (docs/figures/):
@@ -45,10 +45,10 @@ import numpy as np  # noqa: E402
 from fmpy import read_model_description  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-from sbw4ws_sim.cosim import CoSim, Trace, open_stage, sine_with_dwell  # noqa: E402
-from sbw4ws_sim.importer import Importer  # noqa: E402
+from sbw4ws_sim.analysis.vehicle import WHEELS, Vehicle, speed_hold, unzip_fmu  # noqa: E402
+from sbw4ws_sim.fmu.cosim import CoSim, Trace, open_stage, sine_with_dwell  # noqa: E402
+from sbw4ws_sim.fmu.importer import Importer  # noqa: E402
 from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
-from sbw4ws_sim.vehicle import WHEELS, Vehicle, speed_hold, unzip_fmu  # noqa: E402
 
 H = 1e-3
 MODES = {"FrontOnly": 1, "Horiuchi": 2, "HoriuchiGuard": 3}

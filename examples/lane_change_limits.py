@@ -18,8 +18,8 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from sbw4ws_sim import sweep  # noqa: E402
+from sbw4ws_sim.car.roads import ROADS  # noqa: E402
 from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
-from sbw4ws_sim.roads import ROADS  # noqa: E402
 from sbw4ws_sim.sweep.figures import passed, write_figures  # noqa: E402
 
 Row = dict[str, object]

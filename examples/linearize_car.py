@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The car's yaw/sideslip eigenvalues versus speed, from Vehicle4WS.fmu's own directional
-derivatives (``sbw4ws_sim.linearize_vehicle``): 2WS against Horiuchi's 4WS (the
+derivatives (``sbw4ws_sim.analysis.linearize_vehicle``): 2WS against Horiuchi's 4WS (the
 FourWsController's law closed as a state feedback), beside the bicycle model's analytic
-eigenvalues (``sbw4ws_sim.bicycle``), straight running at 10-50 m/s.
+eigenvalues (``sbw4ws_sim.analysis.bicycle``), straight running at 10-50 m/s.
 
 The car is linearized twice: with its XML parameters (aligning moments, rolling resistance
 and drag on) and in the bicycle model's linear range (those three off), so the figure shows
@@ -30,8 +30,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from sbw4ws_sim.analysis.linearize_vehicle import OperatingPoint, linearize_car  # noqa: E402
 from sbw4ws_sim.errors import InputError, SimulationError  # noqa: E402
-from sbw4ws_sim.linearize_vehicle import OperatingPoint, linearize_car  # noqa: E402
 from sbw4ws_sim.paths import add_output_options, dist_dir, output_folders  # noqa: E402
 
 NAME = "eigenvalues_vs_speed"

@@ -52,8 +52,8 @@ from fmpy import read_model_description  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-from sbw4ws_sim.cosim import CoSim, Trace, open_stage  # noqa: E402
-from sbw4ws_sim.importer import Importer  # noqa: E402
+from sbw4ws_sim.fmu.cosim import CoSim, Trace, open_stage  # noqa: E402
+from sbw4ws_sim.fmu.importer import Importer  # noqa: E402
 from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 
 DESIGN = REPO / "target" / "release" / "examples" / "lqg_design"

@@ -15,9 +15,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from sbw4ws_sim.results import Result, table
-from sbw4ws_sim.runner import run, setup
-from sbw4ws_sim.scenarios import Scenario
+from sbw4ws_sim.car.results import Result, table
+from sbw4ws_sim.car.runner import run, setup
+from sbw4ws_sim.car.scenarios import Scenario
 
 #: label -> (front file, rear file), relative to the FMU's resources folder; "" keeps the paper tyre
 TYRES: dict[str, tuple[str, str]] = {

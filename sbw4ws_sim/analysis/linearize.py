@@ -7,7 +7,7 @@ derivatives, with the FMU's Jacobian) for the given parameters and inputs, then 
 state and input), and the modes of ``A``: eigenvalue, natural frequency, damping ratio and
 the states that take part most.
 
-The parts, for operating points of one's own (:mod:`sbw4ws_sim.linearize_vehicle` builds the
+The parts, for operating points of one's own (:mod:`sbw4ws_sim.analysis.linearize_vehicle` builds the
 car's on them): :class:`Session` (one instance: trim, linearize), :class:`TrimSpec` (which
 derivatives must vanish, over which states and input directions), :func:`modal_analysis`
 (modes with participation factors ``|v_i w_i|`` of the right and left eigenvectors, without
@@ -28,9 +28,9 @@ from fmpy import extract
 from fmpy.fmi1 import FMICallException
 from fmpy.model_description import ModelDescription
 
-from .errors import InputError, SimulationError
-from .fmus import open_model
-from .importer import Importer, set_value
+from ..errors import InputError, SimulationError
+from ..fmu.importer import Importer, set_value
+from ..fmu.model import open_model
 
 T = TypeVar("T")
 
@@ -180,7 +180,7 @@ class Session:
     log names what a refused call was refused for), freed on :meth:`close` (or as a context
     manager): trim it, then linearize it, as often as needed. With ``initialization=True``
     it stays in Initialization Mode, where the directional derivatives are those of the
-    InitialUnknowns with respect to parameters too (:mod:`sbw4ws_sim.sensitivities`)."""
+    InitialUnknowns with respect to parameters too (:mod:`sbw4ws_sim.analysis.sensitivities`)."""
 
     def __init__(self, fmu: Path, parameters: Mapping[str, float], initialization: bool = False) -> None:
         self.md = open_model(fmu, interface="ModelExchange").md

@@ -1,6 +1,6 @@
 """The car (Vehicle4WS.fmu) linearized at a trimmed operating point from its own exact
-directional derivatives (:mod:`sbw4ws_sim.linearize`), with its yaw/sideslip modes, 2WS or
-with Horiuchi's rear-steer law closed as a state feedback (:mod:`sbw4ws_sim.horiuchi`).
+directional derivatives (:mod:`sbw4ws_sim.analysis.linearize`), with its yaw/sideslip modes, 2WS or
+with Horiuchi's rear-steer law closed as a state feedback (:mod:`sbw4ws_sim.analysis.horiuchi`).
 
 Operating points (docs/results.md §10):
 
@@ -34,13 +34,13 @@ from pathlib import Path
 import numpy as np
 from fmpy import read_model_description
 
+from ..car.runner import TIES_IN_CHECKOUT, car_ties
+from ..errors import InputError, SimulationError
+from ..paths import SSP_NAME
+from ..ssp.ties import Tie, evaluate, read_ties
 from .bicycle import Bicycle
-from .errors import InputError, SimulationError
 from .horiuchi import HoriuchiLaw, close_loop
 from .linearize import Linearization, Mode, Session, TrimSpec, dominant_modes, modal_analysis
-from .paths import SSP_NAME
-from .runner import TIES_IN_CHECKOUT, car_ties
-from .ties import Tie, evaluate, read_ties
 from .vehicle import GRAVITY, WHEELS, start_values
 
 #: rear steering: front steer only, or Horiuchi's law as a state feedback

@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 from fmpy.model_description import ModelDescription, ScalarVariable
 
-from .errors import InputError
-from .importer import set_value
+from ..errors import InputError
+from ..fmu.importer import set_value
 from .linearize import Session
 
 

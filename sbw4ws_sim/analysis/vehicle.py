@@ -19,8 +19,8 @@ import numpy as np
 from fmpy import read_model_description
 from fmpy.model_description import ModelDescription
 
-from .importer import Importer, Instance
-from .paths import CHECKOUT
+from ..fmu.importer import Importer, Instance
+from ..paths import CHECKOUT
 
 #: The checkout the package sits in.
 REPO_ROOT: Path = CHECKOUT

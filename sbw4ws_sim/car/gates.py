@@ -1,14 +1,14 @@
 """How close a recorded run's body came to the cones of each ISO 3888-1 gate: the body is a
 rectangle of ``driver.vehicle_length`` x ``driver.vehicle_width`` centred on the recorded
 centre of gravity, at the recorded heading ``vehicle.psi`` (else the path's tangent); each
-gate is one bounded lane of :func:`sbw4ws_sim.course.lanes` (sections 1, 3 and 5–6), its
+gate is one bounded lane of :func:`sbw4ws_sim.car.course.lanes` (sections 1, 3 and 5–6), its
 cone lines the lane's two edges, taken as continuous rows of cones over the lane's length
 as the Driver's cone check takes them.
 
 The clearance at a sample is the lateral gap between the part of the body outline inside
 the gate's X range and the nearer cone line, negative when the outline reaches over it;
 samples whose body has no part inside the gate do not count. The closest approach is the
-sample of smallest clearance. Used by the figure (:mod:`sbw4ws_sim.plots`).
+sample of smallest clearance. Used by the figure (:mod:`sbw4ws_sim.car.plots`).
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import numpy as np
 
 from .course import Lane, lanes
 
-#: The ISO 3888-1 section each lane of :func:`sbw4ws_sim.course.lanes` is the gate of, as
+#: The ISO 3888-1 section each lane of :func:`sbw4ws_sim.car.course.lanes` is the gate of, as
 #: ``driver.gate_missed`` numbers them, and how the figure names it.
 GATE_SECTIONS = (1, 3, 5)
 GATE_NAMES = ("1", "3", "5–6")

@@ -3,7 +3,7 @@ and a sweep's rows alike, computed from the recorded signals and the values the 
 
 - ``finished``: the trajectory is finite and, on a course, the car's body is past the last
   cones (the CG past the course end plus half the vehicle length,
-  :func:`sbw4ws_sim.course.course_end_x`);
+  :func:`sbw4ws_sim.car.course.course_end_x`);
 - ``gate_missed``: the Driver's ``gate_missed`` output at the end, 0 when every gate so far
   was driven through, else the section (1, 3 or 5) of the first gate the car's body was
   never between the cones of (ISO 3888-1 counts that as a failed run); ``gates_passed``

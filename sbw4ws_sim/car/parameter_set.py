@@ -20,13 +20,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from .enums import enumerations
-from .paths import SSP_NAME, dist_dir
+from ..fmu.enumerations import enumerations
+from ..paths import SSP_NAME, dist_dir
+from ..ssp.ssd import read_ssd
+from ..ssp.ssv import Parameters, format_ssv
+from ..ssp.ties import apply_ties
 from .runner import car_ties, integer_parameters, models_of
 from .scenarios import Scenario
-from .ssd import read_ssd
-from .ssv import Parameters, format_ssv
-from .ties import apply_ties
 
 
 def default_parameters(dist: Path) -> Parameters:

@@ -4,15 +4,15 @@ systems that ran:
 - the path of the centre of gravity on the ISO 3888-1 course (cones and lane edges), its
   lateral axis stretched by a stated factor so the paths can be told apart;
 - one panel per gate (the three coned sections 1, 3 and 5–6 of
-  :func:`sbw4ws_sim.course.lanes`) at true scale: each run's body outline at its closest
-  approach to a cone line and the clearance in cm (:mod:`sbw4ws_sim.gates`); a gate the
+  :func:`sbw4ws_sim.car.course.lanes`) at true scale: each run's body outline at its closest
+  approach to a cone line and the clearance in cm (:mod:`sbw4ws_sim.car.gates`); a gate the
   Driver reports missed (``driver.gate_missed``, when recorded) is marked;
 - the body's response (lateral acceleration, sideslip, yaw rate, speed) and the steering
   chain (hand-wheel angle and the driver's torque, front and rear road-wheel angles, the
   4WS guard's activity) over time.
 
 One legend for the figure, above the panels. A run whose every recorded signal equals an
-earlier run's (:func:`sbw4ws_sim.results.twins`, as the command's table says) is named so
+earlier run's (:func:`sbw4ws_sim.car.results.twins`, as the command's table says) is named so
 in the legend, e.g. "HoriuchiGuard (= Horiuchi)", and drawn dashed over it so both show;
 curves that coincide in one panel only (within :data:`COINCIDE`) are dashed too and named
 in that panel's title. The title names the road and the friction that ran.

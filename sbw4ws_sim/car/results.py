@@ -14,15 +14,15 @@ from pathlib import Path
 
 import numpy as np
 
+from ..ssp.ssv import Parameters
+from ..ssp.ties import TiedValue
 from .metrics import Metrics, finished_note, measure
 from .scenarios import Scenario
-from .ssv import Parameters
-from .ties import TiedValue
 
 
 @dataclass
 class Result:
-    """One run. ``scenario`` names what ran (:func:`sbw4ws_sim.scenarios.as_run`: the
+    """One run. ``scenario`` names what ran (:func:`sbw4ws_sim.car.scenarios.as_run`: the
     parameters given win over the scenario's fields, and the labels follow them);
     ``finished`` is False when a course manoeuvre ended before the car's body was past the
     course (``note`` says where it was); such a run is never a pass, nor is one that missed
@@ -44,7 +44,7 @@ class Result:
 
     @property
     def metrics(self) -> Metrics:
-        """The run's metrics (:mod:`sbw4ws_sim.metrics`, the same as a sweep's row)."""
+        """The run's metrics (:mod:`sbw4ws_sim.car.metrics`, the same as a sweep's row)."""
         s = self.scenario
         return measure(self.data, self.values, s.maneuver, s.is_course, s.is_closed_loop)
 
@@ -70,7 +70,7 @@ class Result:
     def header(self) -> list[str]:
         """CSV column names with units: ``time [s]``, ``vehicle.x [m]``, ``vehicle.mu_fl [1]``
         (dimensionless), ``fourws.guard_fl [bool]`` (a flag, 0 or 1); the runner gives every
-        recorded column a unit (:meth:`sbw4ws_sim.fmus.Model.column_unit`)."""
+        recorded column a unit (:meth:`sbw4ws_sim.fmu.model.Model.column_unit`)."""
         names = self.data.dtype.names or ()
         return [f"{n} [{self.units[n]}]" if self.units.get(n) else n for n in names]
 

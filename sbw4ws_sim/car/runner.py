@@ -1,14 +1,14 @@
-"""Runs a :class:`~sbw4ws_sim.scenarios.Scenario` of the whole car, one of two ways with
+"""Runs a :class:`~sbw4ws_sim.car.scenarios.Scenario` of the whole car, one of two ways with
 the same result:
 
 - ``composite``: ``SbwVehicle.fmu``, the whole car as one FMU (the default when ``dist/``
   holds it);
-- ``fmus``: the five FMUs of ``SbwVehicle.ssd`` under :class:`~sbw4ws_sim.master.Master`
+- ``fmus``: the five FMUs of ``SbwVehicle.ssd`` under :class:`~sbw4ws_sim.fmu.master.Master`
   (the reference, and the way to run a custom wiring: ``ssd=``).
 
 Either way the parameters are resolved the same: the scenario's values (overrides
 included), then the car's ties of ``SbwVehicle.ties`` by the one rule of
-:mod:`sbw4ws_sim.ties` (a tied Real given 0 follows; a tied Integer or input always
+:mod:`sbw4ws_sim.ssp.ties` (a tied Real given 0 follows; a tied Integer or input always
 follows), over the FMUs' start values. :class:`Car` opens a car once for many runs (a
 sweep's worker keeps one); :func:`run` runs one scenario.
 """
@@ -23,17 +23,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .composite import CompositeSession, Event, composite_name
-from .enums import enumerations
-from .errors import InputError
-from .fmus import Model, open_model
-from .master import Master, connected_signals
-from .paths import CHECKOUT, COMPOSITE_NAME, SSP_NAME, dist_dir
+from ..errors import InputError
+from ..fmu.composite import CompositeSession, Event, composite_name
+from ..fmu.enumerations import enumerations
+from ..fmu.master import Master, connected_signals
+from ..fmu.model import Model, open_model
+from ..paths import CHECKOUT, COMPOSITE_NAME, SSP_NAME, dist_dir
+from ..ssp.ssd import SystemDescription, read_ssd
+from ..ssp.ssv import Parameters
+from ..ssp.ties import Tie, TiedValue, apply_ties, evaluate, followers_of, parse_ties, read_ties
 from .results import Result
 from .scenarios import WHEELS, Scenario, as_run
-from .ssd import SystemDescription, read_ssd
-from .ssv import Parameters
-from .ties import Tie, TiedValue, apply_ties, evaluate, followers_of, parse_ties, read_ties
 
 #: Backends: the whole-car FMU, the five FMUs under the Python master.
 BACKENDS = ("auto", "composite", "fmus")
@@ -124,7 +124,7 @@ def models_of(system: SystemDescription, dist: Path) -> dict[str, Model]:
 
 
 def always_following(ties: list[Tie], models: dict[str, Model]) -> frozenset[str]:
-    """The followers that always follow (:mod:`sbw4ws_sim.ties`): a tied Integer or
+    """The followers that always follow (:mod:`sbw4ws_sim.ssp.ties`): a tied Integer or
     Enumeration parameter, or a tied input."""
     out = set()
     for tie in ties:

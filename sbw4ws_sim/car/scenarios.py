@@ -5,7 +5,7 @@ mode and any further parameter, checked and turned into FMU parameters by compon
 (:meth:`Scenario.stop_time`).
 
 The names of manoeuvres, architectures and modes are the items of the FMUs' own
-enumerations (:mod:`sbw4ws_sim.enums`); a scenario keeps the name and the FMUs give the
+enumerations (:mod:`sbw4ws_sim.fmu.enumerations`); a scenario keeps the name and the FMUs give the
 number. A course manoeuvre (the ISO 3888-1 double lane change) runs until the car's body
 has left the course: without an explicit duration, the run lasts the time to the course end
 at the target speed plus :data:`RUN_OUT`.
@@ -24,12 +24,11 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 
+from ..errors import InputError
+from ..fmu.enumerations import ARCHITECTURE, MANEUVER, MODE, Enumerations
+from ..ssp.ssv import Parameters, Value
 from .course import course_end_x
-from .enumerations import item_value
-from .enums import ARCHITECTURE, MANEUVER, MODE, Enumerations
-from .errors import InputError
 from .roads import MU_RANGE, ROADS, check_mu, road
-from .ssv import Parameters, Value
 
 WHEELS = ("fl", "fr", "rl", "rr")
 #: The friction inputs of the road, per wheel.
@@ -88,7 +87,7 @@ class Scenario:
     ``overrides`` are further FMU parameters, as ``(component, parameter, value)`` or
     ``("component.parameter", value)``, e.g. ``overrides=(("vehicle.m", 2000.0),)``; they
     win over the scenario's own values; a tied parameter follows the rule of
-    :mod:`sbw4ws_sim.ties`."""
+    :mod:`sbw4ws_sim.ssp.ties`."""
 
     maneuver: str = "DoubleLaneChange"
     speed_kmh: float = 60.0
@@ -229,9 +228,7 @@ class Scenario:
         if self.seed is not None:
             parameters["lqg"] = {"seed": self.seed}
         for component, name, value in self.overrides:
-            if isinstance(value, str) and f"{component}.{name}" in enums.tables:
-                value = item_value(f"{component}.{name}", enums.tables[f"{component}.{name}"], value)
-            parameters.setdefault(component, {})[name] = value
+            parameters.setdefault(component, {})[name] = enums.number(f"{component}.{name}", value)
         return parameters
 
     # -- the one stop time --------------------------------------------------------------

@@ -1,12 +1,12 @@
 """``sbw4ws-sim linearize FMU [--set NAME=VALUE] [--input NAME=VALUE] ...``: trims an FMU of
 ``dist/`` to a steady state, linearizes it from its own directional derivatives
-(:mod:`sbw4ws_sim.linearize`) and prints its modes (eigenvalue, natural frequency, damping,
+(:mod:`sbw4ws_sim.analysis.linearize`) and prints its modes (eigenvalue, natural frequency, damping,
 the states taking part), optionally the matrices.
 
 ``sbw4ws-sim linearize vehicle --speed KMH [--ay AY] [--road NAME | --mu MU] [--steering
 2WS|Horiuchi]``: the car (Vehicle4WS) trimmed in straight running or a steady turn, at a
 speed in km/h as in the other commands, on the main command's road by default (dry asphalt), its modes with the yaw/sideslip
-pair marked, beside the bicycle model's (:mod:`sbw4ws_sim.linearize_vehicle`).
+pair marked, beside the bicycle model's (:mod:`sbw4ws_sim.analysis.linearize_vehicle`).
 
 A user's mistake (an infeasible operating point included) ends with one line and exit
 status 2, as do a broken FMU file and a parameter the FMU refuses; an FMU that refuses a
@@ -22,37 +22,25 @@ from pathlib import Path
 
 import numpy as np
 
-from .cli import _Parser, choice, print_report
-from .errors import InputError
-from .fmus import open_model
-from .linearize import Linearization, Mode, linearize
-from .linearize_vehicle import DRIVES, ROAD_INPUTS, STEERINGS, YAW_SIDESLIP, CarLinearization, OperatingPoint, linearize_car
-from .paths import dist_dir
-from .roads import ROADS, check_mu
+from ..analysis.linearize import Linearization, Mode, linearize
+from ..analysis.linearize_vehicle import DRIVES, ROAD_INPUTS, STEERINGS, YAW_SIDESLIP, CarLinearization, OperatingPoint, linearize_car
+from ..car.roads import ROADS, check_mu
+from ..errors import InputError
+from .common import Parser, choice, fmu_file, named_number, print_report
 
 PROG = "sbw4ws-sim linearize"
 #: the FMU argument that selects the car's operating points
 CAR = "vehicle"
-#: the car's road by default: the main command's (sbw4ws_sim.scenarios.Scenario)
+#: the car's road by default: the main command's (sbw4ws_sim.car.scenarios.Scenario)
 DEFAULT_ROAD = "dry_asphalt"
 
 
-def _named_number(text: str) -> tuple[str, float]:
-    name, equals, value = text.partition("=")
-    try:
-        if not equals or not name.strip():
-            raise ValueError
-        return name.strip(), float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected NAME=NUMBER, got {text!r}") from None
-
-
 def parser() -> argparse.ArgumentParser:
-    p = _Parser(prog=PROG, description="Linearize an FMU at a steady state and print its modes.")
+    p = Parser(prog=PROG, description="Linearize an FMU at a steady state and print its modes.")
     p.add_argument("fmu", help=f"an FMU of the dist folder by name (e.g. SteerByWire) or a path to a .fmu; {CAR!r}: the car at an operating point")
-    p.add_argument("--set", action="append", type=_named_number, default=[], metavar="NAME=VALUE", help="a parameter")
-    p.add_argument("--input", action="append", type=_named_number, default=[], metavar="NAME=VALUE", help="an input")
-    p.add_argument("--state", action="append", type=_named_number, default=[], metavar="NAME=VALUE", help="a state (the trim's first guess)")
+    p.add_argument("--set", action="append", type=named_number, default=[], metavar="NAME=VALUE", help="a parameter")
+    p.add_argument("--input", action="append", type=named_number, default=[], metavar="NAME=VALUE", help="an input")
+    p.add_argument("--state", action="append", type=named_number, default=[], metavar="NAME=VALUE", help="a state (the trim's first guess)")
     p.add_argument("--no-trim", action="store_true", help="linearize where the states are, without trimming")
     p.add_argument("--matrices", action="store_true", help="also print A, B, C, D")
     car = p.add_argument_group(f"the car ({CAR})")
@@ -65,21 +53,6 @@ def parser() -> argparse.ArgumentParser:
     car.add_argument("--drive", type=choice(DRIVES, "drive"), default="all", help=f"wheels driven: {', '.join(DRIVES)}")
     p.add_argument("--dist", type=Path, default=None, metavar="DIR", help="folder of the FMUs (default: $SBW4WS_DIST, else the checkout's dist/)")
     return p
-
-
-def _fmu_path(name: str, dist: Path | None) -> Path:
-    """The FMU a name or path gives, checked: a complete archive whose Model Exchange
-    library loads (:func:`sbw4ws_sim.fmus.check_loadable`)."""
-    path = Path(name)
-    if path.suffix == ".fmu":
-        if not path.is_file():
-            raise InputError(f"{path}: no such FMU file")
-    else:
-        path = dist_dir(dist) / f"{name}.fmu"
-        if not path.is_file():
-            raise InputError(f"no FMU named {name!r} in {path.parent}")
-    open_model(path, interface="ModelExchange")
-    return path
 
 
 MODE_HEADER = f"{'eigenvalue [1/s]':>28}  {'f_n [Hz]':>9}  {'damping':>8}  states"
@@ -153,14 +126,14 @@ def _run(a: argparse.Namespace) -> str:
         given = [o for o, on in (("--speed", a.speed is not None), ("--ay", a.ay != 0.0), ("--road", a.road != DEFAULT_ROAD), ("--mu", a.mu is not None)) if on]
         if given:
             raise InputError(f"{' and '.join(given)}: options of the car ({CAR!r}), not of {a.fmu}")
-        lin = linearize(_fmu_path(a.fmu, a.dist), parameters=dict(a.set), inputs=dict(a.input), states=dict(a.state), trim=not a.no_trim)
+        lin = linearize(fmu_file(a.fmu, a.dist), parameters=dict(a.set), inputs=dict(a.input), states=dict(a.state), trim=not a.no_trim)
         return report(lin, a.matrices)
     if a.speed is None:
         raise InputError(f"{CAR}: give the operating point's forward speed with --speed KMH")
     if a.state or a.no_trim:
         raise InputError(f"{CAR}: the operating point is trimmed from --speed and --ay; --state and --no-trim do not apply")
     point = OperatingPoint(a.speed / 3.6, a.ay, a.steering, a.drive)
-    car = linearize_car(_fmu_path("Vehicle4WS", a.dist), point, parameters=dict(a.set), inputs={**road_inputs(a), **dict(a.input)})
+    car = linearize_car(fmu_file("Vehicle4WS", a.dist), point, parameters=dict(a.set), inputs={**road_inputs(a), **dict(a.input)})
     return report_car(car, a.matrices)
 
 

@@ -13,8 +13,8 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
-from .errors import InputError
-from .results import Result
+from ..car.results import Result
+from ..errors import InputError
 
 
 class OutputFolder:

@@ -18,105 +18,35 @@ removed again when nothing was written.
 from __future__ import annotations
 
 import argparse
-import difflib
-import importlib
 import math
 import sys
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
-from typing import NoReturn
 
-from .enums import ARCHITECTURE, MANEUVER, MODE, Enumerations, default_names, listing
-from .errors import InputError, SimulationError
-from .fmus import check_degrees, open_model
+from ..car.results import Result, table, twins
+from ..car.roads import ROADS, road
+from ..car.runner import BACKENDS, Car, setup
+from ..car.scenarios import FRICTION, Scenario
+from ..errors import InputError, SimulationError
+from ..fmu.enumerations import ARCHITECTURE, MANEUVER, MODE, Enumerations, default_names, listing
+from ..fmu.model import check_degrees, open_model
+from ..ssp.ssv import Value, read_ssv
+from .common import (
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    EXIT_MISSED_GATE,
+    EXIT_NOT_FINISHED,
+    EXIT_USAGE,
+    PROG,
+    HelpFormatter,
+    Parser,
+    choice,
+    numeric,
+    parse_value,
+    print_error,
+)
 from .outputs import OutputFolder
-from .results import Result, table, twins
-from .roads import ROADS, road
-from .runner import BACKENDS, Car, setup
-from .scenarios import FRICTION, Scenario
-from .ssv import Value, read_ssv
-
-PROG = "sbw4ws-sim"
-#: Exit statuses.
-EXIT_FAILED, EXIT_USAGE, EXIT_NOT_FINISHED, EXIT_MISSED_GATE, EXIT_INTERRUPTED = 1, 2, 3, 4, 130
-
-
-class _Help(argparse.ArgumentDefaultsHelpFormatter):
-    """Shows each option's default, unless its help says it or there is none to show."""
-
-    def _get_help_string(self, action: argparse.Action) -> str:
-        text = action.help or ""
-        if "(default" in text or action.default in (None, False, [], argparse.SUPPRESS):
-            return text
-        return f"{text} (default: %(default)s)"
-
-
-class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose errors are one line."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see --help)\n")
-
-
-def print_report(prog: str, report: Callable[[], str]) -> int:
-    """Prints the text `report` makes and returns 0, or prints its error in one line and
-    returns the exit code: EXIT_USAGE for the user's mistake, EXIT_FAILED for a failed run."""
-    try:
-        text = report()
-    except InputError as e:
-        print(f"{prog}: error: {e}", file=sys.stderr)
-        return EXIT_USAGE
-    except SimulationError as e:
-        print(f"{prog}: {e}", file=sys.stderr)
-        return EXIT_FAILED
-    print(text)
-    return 0
-
-
-def choice(names: Iterable[str], what: str) -> Callable[[str], str]:
-    """An argparse type: one of ``names``, in any letter case, with a "did you mean"."""
-    options = list(names)
-
-    def parse(text: str) -> str:
-        for name in options:
-            if name.casefold() == text.casefold():
-                return name
-        folded = {n.casefold(): n for n in options}
-        near = difflib.get_close_matches(text.casefold(), list(folded), n=1, cutoff=0.4)
-        hint = f"; did you mean {folded[near[0]]!r}?" if near else ""
-        raise argparse.ArgumentTypeError(f"unknown {what} {text!r}{hint} (choices: {', '.join(options)})")
-
-    parse.__name__ = what
-    return parse
-
-
-def _number(what: str) -> Callable[[str], float]:
-    def parse(text: str) -> float:
-        try:
-            return float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{what} must be a number, got {text!r}") from None
-
-    parse.__name__ = what
-    return parse
-
-
-def parse_value(text: str) -> Value:
-    """``true``/``false``, an integer, a real number, or else the text itself (for a String
-    parameter such as ``vehicle.tyre_file_front``; a Real or Integer parameter refuses it
-    when it is set)."""
-    lowered = text.strip().casefold()
-    if lowered in ("true", "false"):
-        return lowered == "true"
-    try:
-        return int(text)
-    except ValueError:
-        pass
-    try:
-        return float(text)
-    except ValueError:
-        return text
 
 
 def assignment(text: str) -> tuple[str, str, Value]:
@@ -153,9 +83,9 @@ def parser(subcommands: Sequence[str] = (), prog: str = PROG) -> argparse.Argume
     alias ``sbw4ws-sim run``)."""
     defaults = Scenario()
     alias = f"`{prog}` is `{PROG}` without a subcommand. " if prog != PROG else ""
-    p = _Parser(
+    p = Parser(
         prog=prog,
-        formatter_class=_Help,
+        formatter_class=HelpFormatter,
         description=f"{alias}Runs the steer-by-wire, four-wheel-steered car: by default the ISO 3888-1 lane change "
         "at 60 km/h on dry asphalt for the 4WS modes FrontOnly, Horiuchi and HoriuchiGuard, through "
         "SbwVehicle.fmu when the FMU folder holds it, else through the five FMUs wired by SbwVehicle.ssd. "
@@ -166,13 +96,13 @@ def parser(subcommands: Sequence[str] = (), prog: str = PROG) -> argparse.Argume
     )
     add = p.add_argument
     add("--maneuver", type=enum_choice(MANEUVER, "maneuver"), metavar="NAME", default=None, help=f"the manoeuvre: {listing(MANEUVER)} (default: {defaults.maneuver})")
-    add("--speed", type=_number("speed"), metavar="KMH", default=None, help=f"target and initial speed [km/h] (default: {defaults.speed_kmh:g})")
+    add("--speed", type=numeric("speed"), metavar="KMH", default=None, help=f"target and initial speed [km/h] (default: {defaults.speed_kmh:g})")
     add("--road", type=choice(ROADS, "road"), metavar="NAME", default=None, help=f"road of Table 4.3 (see --list-roads); sets the friction of every wheel (default: {defaults.road})")
     add("--architecture", type=enum_choice(ARCHITECTURE, "architecture"), metavar="NAME", default=None, help=f"steering: {listing(ARCHITECTURE)} (default: {defaults.architecture})")
     add("--mode", type=enum_choice(MODE, "mode", ["all"]), metavar="NAME", default=None, help=f"4WS mode: {listing(MODE)}, or all of them (default: all)")
-    add("--amplitude", type=_number("amplitude"), metavar="DEG", default=None, help="road-wheel amplitude of the open-loop manoeuvres [deg] (default: the Driver FMU's)")
-    add("--duration", type=_number("duration"), metavar="S", default=None, help="simulated time [s] (default: a course manoeuvre runs until its course is done, others 10 s)")
-    add("--preview-time", type=_number("preview time"), metavar="S", default=None, help=f"the driver's preview time [s] (default: {defaults.preview_time:g})")
+    add("--amplitude", type=numeric("amplitude"), metavar="DEG", default=None, help="road-wheel amplitude of the open-loop manoeuvres [deg] (default: the Driver FMU's)")
+    add("--duration", type=numeric("duration"), metavar="S", default=None, help="simulated time [s] (default: a course manoeuvre runs until its course is done, others 10 s)")
+    add("--preview-time", type=numeric("preview time"), metavar="S", default=None, help=f"the driver's preview time [s] (default: {defaults.preview_time:g})")
     add("--mu-change", type=mu_change, default=None, metavar="TIME:MU", help="switch every wheel's friction to MU at TIME [s] (default: none, the road's friction throughout)")
     add("--set", type=assignment, action="append", default=[], metavar="COMPONENT.PARAM=VALUE", help="any FMU parameter, e.g. vehicle.m=2000 (repeatable; wins over --params and the car's ties; a tied parameter set to 0 follows its tie; default: none)")
     add("--params", type=Path, default=None, metavar="FILE.ssv", help="FMU parameters from an SSP parameter set (.ssv, names component.param; default: none)")
@@ -298,7 +228,7 @@ def _run_into(car: Car, runs: list[Scenario], out: OutputFolder, results: list[R
         out.stage_csv(result, f"{result.scenario.label}.csv")
         results.append(result)
     if not no_plots:
-        from .plots import plot_runs
+        from ..car.plots import plot_runs
 
         out.stage(figure_name([r.scenario for r in results]), lambda path: plot_runs(results, path))
     out.commit()
@@ -347,7 +277,7 @@ def main(argv: Sequence[str] | None = None, subcommands: Sequence[str] = (), pro
     try:
         return _run_all(args)
     except InputError as error:
-        print(f"{PROG}: error: {error}", file=sys.stderr)
+        print_error(PROG, error)
         return EXIT_USAGE
     except SimulationError as error:
         lines = str(error).splitlines() or [""]
@@ -357,14 +287,3 @@ def main(argv: Sequence[str] | None = None, subcommands: Sequence[str] = (), pro
     except KeyboardInterrupt:
         print(f"\n{PROG}: interrupted; no results written", file=sys.stderr)
         return EXIT_INTERRUPTED
-
-
-def dispatch(subcommands: dict[str, str], argv: Sequence[str]) -> int:
-    """``argv[0]`` names a subcommand of ``subcommands`` (name -> module with
-    ``main(argv)``): run it with the rest; anything else runs :func:`main`."""
-    if argv and argv[0] in subcommands and subcommands[argv[0]] != __name__:
-        module = importlib.import_module(subcommands[argv[0]])
-        return int(module.main(list(argv[1:])) or 0)
-    if argv and argv[0] in subcommands:  # an alias of the main command, e.g. `run`
-        return main(list(argv[1:]), list(subcommands), prog=f"{PROG} {argv[0]}")
-    return main(list(argv), list(subcommands))

@@ -1,6 +1,6 @@
 """``sbw4ws-sim sensitivities FMU [--of NAME ...] [--wrt NAME ...] [--set NAME=VALUE]
 [--input NAME=VALUE]``: the sensitivities of an FMU of ``dist/`` at its start point in
-Initialization Mode (:mod:`sbw4ws_sim.sensitivities`) as a table, a row per known (``wrt``,
+Initialization Mode (:mod:`sbw4ws_sim.analysis.sensitivities`) as a table, a row per known (``wrt``,
 by default every Real parameter) and a column per InitialUnknown (``of``, by default all),
 below a row of the unknowns' values.
 
@@ -16,22 +16,21 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from .cli import _Parser, print_report
-from .linearize_cli import _fmu_path, _named_number
-from .sensitivities import Sensitivities, sensitivities
+from ..analysis.sensitivities import Sensitivities, sensitivities
+from .common import Parser, fmu_file, named_number, print_report
 
 PROG = "sbw4ws-sim sensitivities"
 
 
 def parser() -> argparse.ArgumentParser:
-    p = _Parser(prog=PROG, description="Print d(InitialUnknowns)/d(parameters) of an FMU at its start point, in Initialization Mode.")
+    p = Parser(prog=PROG, description="Print d(InitialUnknowns)/d(parameters) of an FMU at its start point, in Initialization Mode.")
     p.add_argument("fmu", help="an FMU of the dist folder by name (e.g. SteerByWire) or a path to a .fmu")
     p.add_argument("--of", nargs="+", action="extend", metavar="NAME", help="InitialUnknowns (default: all)")
     p.add_argument(
         "--wrt", nargs="+", action="extend", metavar="NAME", help="parameters, inputs or exact-start states (default: every Real parameter)"
     )
-    p.add_argument("--set", action="append", type=_named_number, default=[], metavar="NAME=VALUE", help="a parameter or a state's start")
-    p.add_argument("--input", action="append", type=_named_number, default=[], metavar="NAME=VALUE", help="an input")
+    p.add_argument("--set", action="append", type=named_number, default=[], metavar="NAME=VALUE", help="a parameter or a state's start")
+    p.add_argument("--input", action="append", type=named_number, default=[], metavar="NAME=VALUE", help="an input")
     p.add_argument(
         "--dist", type=Path, default=None, metavar="DIR", help="folder of the FMUs (default: $SBW4WS_DIST, else the checkout's dist/)"
     )
@@ -55,7 +54,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _run(a: argparse.Namespace) -> str:
-    path = _fmu_path(a.fmu, a.dist)
+    path = fmu_file(a.fmu, a.dist)
     return table(sensitivities(path, of=a.of, wrt=a.wrt, parameters=dict(a.set), inputs=dict(a.input)))
 
 

@@ -8,13 +8,14 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..enums import ARCHITECTURE, MANEUVER, MODE, Enumerations, enumerations, listing
+from ..car.roads import MU_RANGE
 from ..errors import InputError
+from ..fmu.enumerations import ARCHITECTURE, MANEUVER, MODE, Enumerations, enumerations, listing
 from ..paths import dist_dir
-from ..roads import MU_RANGE
-from .api import SweepInterrupted, run
-from .axes import Grid, GridError, parse_axis, read_cases
-from .execute import CONNECT_TIMEOUT
+from ..sweep.api import SweepInterrupted, run
+from ..sweep.axes import Grid, GridError, parse_axis, read_cases
+from ..sweep.execute import CONNECT_TIMEOUT
+from .common import EXIT_INTERRUPTED, EXIT_USAGE
 
 EXAMPLES = """examples:
   sbw4ws-sim sweep --speeds 40:120:10 --roads all --modes all --out out/limits
@@ -96,12 +97,12 @@ def main(argv: list[str] | None = None) -> int:
         kept = f"kept in {stop.out}/" if stop.out is not None else "nothing written"
         print(f"interrupted: {stop.done} of {stop.total} cases done and {kept}; "
               "rerun the same command to run the rest", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     except (GridError, InputError, ValueError, OSError, RuntimeError) as error:
         print(f"error: {error}", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
     if not a.no_figures:
-        from .figures import write_figures
+        from ..sweep.figures import write_figures
 
         for path in write_figures(result.rows, a.out):
             print(f"figure {path}", file=sys.stderr)

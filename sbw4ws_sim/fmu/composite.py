@@ -3,7 +3,7 @@ models in-process with the wiring of ``SbwVehicle.ssd`` (its parameters and outp
 ``component.name``, its road-friction inputs ``mu_fl`` .. ``mu_rr``).
 
 The run records the same ``component.variable`` names as the five-FMU master at the same
-communication points, so both give the same :class:`~sbw4ws_sim.results.Result`.
+communication points, so both give the same :class:`~sbw4ws_sim.car.results.Result`.
 """
 
 from __future__ import annotations
@@ -16,11 +16,11 @@ import numpy as np
 from fmpy import extract
 from fmpy.fmi1 import FMICallException
 
-from .errors import InputError, SimulationError
-from .fmus import Model
+from ..errors import InputError, SimulationError
+from ..ssp.ssv import Parameters, Value
 from .importer import Importer, Instance, initialize, set_parameter, set_value
 from .master import Part, Progress, Recorder
-from .ssv import Parameters, Value
+from .model import Model
 
 #: ``(time, {name: value})``: inputs set when the run reaches ``time``.
 Event = tuple[float, Mapping[str, Value]]

@@ -1,7 +1,7 @@
 """Gauss–Seidel coupling of instances wired by hand (a plant and its controller, the
 vehicle and the 4WS law): the tests' and the figure examples' way to run a part of the car.
-It steps through the same :class:`sbw4ws_sim.master.Coupling` as the whole car's
-:class:`~sbw4ws_sim.master.Master` (one ``fmi2SetReal``, ``fmi2DoStep`` and ``fmi2GetReal``
+It steps through the same :class:`sbw4ws_sim.fmu.master.Coupling` as the whole car's
+:class:`~sbw4ws_sim.fmu.master.Master` (one ``fmi2SetReal``, ``fmi2DoStep`` and ``fmi2GetReal``
 per instance and step); only the wiring comes from the caller instead of an SSD.
 
 Each *stage* is one Co-Simulation instance (``importer.Instance`` on fmpy's ``FMU2Slave``)

@@ -1,12 +1,14 @@
-"""The enumerations of the car's parameters, read from the FMUs' own TypeDefinitions (FMI 2.0
-section 2.2.3), never copied by hand: ``driver.maneuver`` (StepSteer, Sine, ...),
-``sbw.architecture`` (Mechanical, SteerByWire), ``fourws.mode`` (FrontOnly, Horiuchi,
-HoriuchiGuard) and every other Enumeration parameter the FMUs declare, under its
-``component.parameter`` name.
+"""The enumerations of the FMUs, read from their own TypeDefinitions (FMI 2.0 section 2.2.3),
+never copied by hand: ``driver.maneuver`` (StepSteer, Sine, ...), ``sbw.architecture``
+(Mechanical, SteerByWire), ``fourws.mode`` (FrontOnly, Horiuchi, HoriuchiGuard) and every
+other Enumeration parameter the FMUs declare. Items are named in any letter case, so
+``--set sbw.architecture=Mechanical`` is ``--set sbw.architecture=1``.
 
-The source is ``SbwVehicle.fmu`` when the folder holds it (its variables already carry the
-component names), else the components' FMUs of the system description. Read once per file
-and modification time.
+:func:`enumerations` gives the car's, under each parameter's ``component.parameter`` name:
+from ``SbwVehicle.fmu`` when the folder holds it (its variables already carry the component
+names), else from the components' FMUs of the system description; read once per file and
+modification time. :meth:`Enumerations.of_model` gives one model's, under its variables'
+own names (what the importer needs to set an item by name); read once per GUID.
 """
 
 from __future__ import annotations
@@ -16,12 +18,16 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import TypeVar
 
 from fmpy import read_model_description
 from fmpy.model_description import ModelDescription
 
-from .errors import InputError
-from .paths import COMPOSITE_NAME, SSP_NAME
+from ..errors import InputError
+from ..paths import COMPOSITE_NAME, SSP_NAME, dist_dir
+from ..ssp.ssd import read_ssd
+
+T = TypeVar("T")
 
 #: The scenario's named choices and the parameter each one sets.
 MANEUVER, ARCHITECTURE, MODE = "driver.maneuver", "sbw.architecture", "fourws.mode"
@@ -41,19 +47,38 @@ class Enumerations:
     def names(self, parameter: str) -> list[str]:
         return list(self.items(parameter))
 
-    def canonical(self, parameter: str, text: str, what: str) -> str:
+    @classmethod
+    def of_model(cls, md: ModelDescription) -> Enumerations:
+        """The enumerations of one model, under its variables' own names (computed once per
+        GUID)."""
+        if md.guid not in _BY_GUID:
+            _BY_GUID[md.guid] = cls(_tables(md, ""))
+        return _BY_GUID[md.guid]
+
+    def canonical(self, parameter: str, text: str, what: str | None = None) -> str:
         """The item of ``parameter`` named ``text`` in any letter case, or an InputError with
-        the nearest name and the choices."""
-        names = self.names(parameter)
-        folded = {n.casefold(): n for n in names}
-        if text.casefold() in folded:
-            return folded[text.casefold()]
-        near = difflib.get_close_matches(text.casefold(), list(folded), n=1, cutoff=0.4)
+        the nearest name and the items with their values (``what`` names the parameter in it,
+        by default ``<parameter> item``)."""
+        items = self.items(parameter)
+        folded = {n.casefold(): n for n in items}
+        wanted = text.strip().casefold()
+        if wanted in folded:
+            return folded[wanted]
+        near = difflib.get_close_matches(wanted, list(folded), n=1, cutoff=0.4)
         hint = f"; did you mean {folded[near[0]]!r}?" if near else ""
-        raise InputError(f"unknown {what} {text!r}{hint} (choices: {', '.join(names)})")
+        listed = ", ".join(f"{n} ({v})" for n, v in items.items())
+        raise InputError(f"unknown {what or parameter + ' item'} {text!r}{hint} (items: {listed})")
 
     def value(self, parameter: str, name: str, what: str | None = None) -> int:
-        return self.items(parameter)[self.canonical(parameter, name, what or parameter)]
+        """The value of the item ``name`` (any letter case) of ``parameter``."""
+        return self.items(parameter)[self.canonical(parameter, name, what)]
+
+    def number(self, parameter: str, value: T, what: str | None = None) -> T | int:
+        """``value``, or for text given to the Enumeration parameter ``parameter`` its
+        item's value (anything else is left for the setter to judge)."""
+        if isinstance(value, str) and parameter in self.tables:
+            return self.value(parameter, value, what)
+        return value
 
     def name(self, parameter: str, value: float) -> str:
         """The item of ``parameter`` whose value is ``value``."""
@@ -63,11 +88,14 @@ class Enumerations:
         raise InputError(f"{parameter} = {value:g} is not one of {', '.join(f'{n} ({v})' for n, v in self.items(parameter).items())}")
 
 
+_BY_GUID: dict[str, Enumerations] = {}
+
+
 def _tables(md: ModelDescription, prefix: str) -> dict[str, dict[str, int]]:
     out: dict[str, dict[str, int]] = {}
     for v in md.modelVariables:
         if v.type == "Enumeration" and v.declaredType is not None:
-            out[f"{prefix}{v.name}"] = {item.name: int(item.value) for item in v.declaredType.items}
+            out[f"{prefix}{v.name}"] = {str(item.name): int(str(item.value)) for item in v.declaredType.items}
     return out
 
 
@@ -87,14 +115,12 @@ def enumerations(where: Path) -> Enumerations:
     """The enumerations of the FMUs at ``where``: a folder of FMUs (``SbwVehicle.fmu``, or
     the components of its ``SbwVehicle.ssp``) or a whole-car ``.fmu`` file; an FMU that
     cannot be read is an InputError naming it."""
-    from .fmus import open_model
+    from .model import open_model  # the model's checks load the importer, which reads enumerations
 
     try:
         if where.is_file():
             open_model(where)
         elif not (where / COMPOSITE_NAME).is_file():
-            from .ssd import read_ssd
-
             for identifier in read_ssd(where / SSP_NAME).components.values():
                 open_model(where / f"{identifier}.fmu", identifier)
         else:
@@ -112,8 +138,6 @@ def _enumerations(where: Path) -> Enumerations:
     composite = where / COMPOSITE_NAME
     if composite.is_file():
         return _read(str(composite.resolve()), composite.stat().st_mtime, ())
-    from .ssd import read_ssd
-
     components = tuple(read_ssd(where / SSP_NAME).components.items())
     stamp = max((where / f"{i}.fmu").stat().st_mtime for _, i in components if (where / f"{i}.fmu").is_file())
     return _read(str(where.resolve()), stamp, components)
@@ -122,16 +146,12 @@ def _enumerations(where: Path) -> Enumerations:
 def default_enumerations() -> Enumerations:
     """The enumerations of the FMUs found by default (``$SBW4WS_DIST``, else the checkout's
     ``dist/``); an InputError when there are none."""
-    from .paths import dist_dir
-
     return enumerations(dist_dir(None))
 
 
 def default_names(parameter: str) -> list[str]:
     """The items of an enumeration of the FMUs found by default (``$SBW4WS_DIST`` or the
     checkout's ``dist/``); none when there are no FMUs there."""
-    from .paths import dist_dir
-
     try:
         return enumerations(dist_dir(None)).names(parameter)
     except (InputError, OSError, ValueError):

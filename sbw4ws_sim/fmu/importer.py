@@ -34,8 +34,8 @@ from fmpy.fmi2 import (
 from fmpy.logging import addLoggerProxy
 from fmpy.model_description import ModelDescription
 
-from .enumerations import enumeration_items, item_value
-from .errors import InputError
+from ..errors import InputError
+from .enumerations import Enumerations
 
 
 def library_error(fmu: Path, error: BaseException) -> InputError:
@@ -264,8 +264,7 @@ def set_value(inst: Instance, name: str, value: float | int | bool | str, who: s
     if kind == "String":
         inst.fmu.setString([vr], [str(value)])
         return
-    if isinstance(value, str) and name in enumeration_items(inst.md):
-        value = item_value(name, enumeration_items(inst.md)[name], value)
+    value = Enumerations.of_model(inst.md).number(name, value)
     if isinstance(value, str):
         article = "an" if kind[0] in "AEIOU" else "a"
         raise InputError(f"{name} is {article} {kind} variable: {value!r} is not a number or true/false")

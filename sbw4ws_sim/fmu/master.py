@@ -2,7 +2,7 @@
 ``SbwVehicle.ssd``, or any other wiring): instantiates every component, applies parameters
 and steps the FMUs at one macro step.
 
-Coupling scheme (Gauss–Seidel in signal-flow order, :mod:`sbw4ws_sim.order`): at each macro
+Coupling scheme (Gauss–Seidel in signal-flow order, :mod:`sbw4ws_sim.fmu.order`): at each macro
 step from ``t`` to ``t + h`` the components are stepped one after another; before its step
 each component's inputs are set from the latest outputs of the components it is connected
 to: the outputs at ``t + h`` of those already stepped in this macro step, the outputs at
@@ -29,12 +29,12 @@ from pathlib import Path
 import numpy as np
 from fmpy.fmi1 import FMICallException
 
-from .errors import InputError, SimulationError
-from .fmus import Model, check_connectors, open_model, unpack
+from ..errors import InputError, SimulationError
+from ..ssp.ssd import SystemDescription
+from ..ssp.ssv import Parameters, Value
 from .importer import Importer, Instance, get_value, refused, set_parameter, set_value, variable_table
+from .model import Model, check_connectors, open_model, unpack
 from .order import signal_flow_order
-from .ssd import SystemDescription
-from .ssv import Parameters, Value
 
 _STATUS_WARNING = 1
 #: fmi2True, for ``noSetFMUStatePriorToCurrentPoint``
@@ -206,7 +206,7 @@ class Master:
     ``fmus[component]`` is the FMU file of each component (or ``fmus`` a folder holding
     ``<model identifier>.fmu`` for each); ``parameters`` are set in the instantiated state
     (``{component: {parameter: value}}``), as given: the car's ties are the runner's job
-    (:func:`sbw4ws_sim.runner.run`)."""
+    (:func:`sbw4ws_sim.car.runner.run`)."""
 
     def __init__(
         self,

@@ -23,7 +23,7 @@ from fmpy import platform as fmpy_platform
 from fmpy import read_model_description, sharedLibraryExtension
 from fmpy.model_description import ModelDescription
 
-from .errors import InputError
+from ..errors import InputError
 from .importer import library_error
 
 

@@ -25,8 +25,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from .errors import InputError
-from .ssd import SystemDescription
+from ..errors import InputError
+from ..ssp.ssd import SystemDescription
 
 
 def signal_flow_order(system: SystemDescription, commands: Mapping[str, set[str]]) -> list[str]:

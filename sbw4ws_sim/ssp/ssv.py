@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from xml.sax.saxutils import escape
 
-from .errors import InputError
+from ..errors import InputError
 from .xmldoc import document_root
 
 Value = float | int | bool | str

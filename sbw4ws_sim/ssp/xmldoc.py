@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ElementTree
 
-from .errors import InputError
+from ..errors import InputError
 
 
 def document_root(text: str | bytes, where: str, kind: str, tag: str, shown: str) -> ElementTree.Element:

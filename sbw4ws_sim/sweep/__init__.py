@@ -6,10 +6,10 @@ manoeuvre, amplitude, noise seed, any parameter by structured name) run serially
     from sbw4ws_sim import sweep
     result = sweep.run({"speed_kmh": "40:120:10", "road": "all", "mode": "all"}, out="out/limits")
 
-Command line: ``sbw4ws-sim sweep --help`` (``python -m sbw4ws_sim sweep --help``).
+Command line: ``sbw4ws-sim sweep --help`` (``python -m sbw4ws_sim sweep --help``; :mod:`sbw4ws_sim.cli.sweep`).
 
-Its cases are :class:`sbw4ws_sim.scenarios.Scenario`, the same type as a single run's, with
-the same parameters, stop time and metrics (:mod:`sbw4ws_sim.metrics`).
+Its cases are :class:`sbw4ws_sim.car.scenarios.Scenario`, the same type as a single run's, with
+the same parameters, stop time and metrics (:mod:`sbw4ws_sim.car.metrics`).
 """
 
 from .api import SweepInterrupted, SweepResult, run

@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
-from ..enums import Enumerations
+from ..car.scenarios import Scenario
 from ..errors import InputError
-from ..fmus import check_degrees, open_model
+from ..fmu.enumerations import Enumerations
+from ..fmu.model import check_degrees, open_model
 from ..paths import dist_dir
-from ..scenarios import Scenario
 from .axes import Grid
 from .execute import Execution, Row, execute
 from .progress import Progress
@@ -109,7 +109,7 @@ def run(
     on_row: Callable[[Row], None] | None = None,
 ) -> SweepResult:
     """Runs every case of ``grid`` (a :class:`Grid`, a mapping of axes as
-    :meth:`Grid.of` takes, or a list of :class:`~sbw4ws_sim.scenarios.Scenario`, the one
+    :meth:`Grid.of` takes, or a list of :class:`~sbw4ws_sim.car.scenarios.Scenario`, the one
     scenario type of single runs and sweeps) and returns their rows. Every case is
     resolved on the car first (its names, enumerations, ties and stop time), so a mistake
     in one is an :class:`~sbw4ws_sim.errors.InputError` before anything runs.

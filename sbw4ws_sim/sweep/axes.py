@@ -13,10 +13,10 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..enums import ARCHITECTURE, MANEUVER, MODE, Enumerations, default_enumerations
+from ..car.roads import ROADS
+from ..car.scenarios import NAMED, Scenario
 from ..errors import InputError
-from ..roads import ROADS
-from ..scenarios import NAMED, Scenario
+from ..fmu.enumerations import ARCHITECTURE, MANEUVER, MODE, Enumerations, default_enumerations
 
 #: The named inputs of a case that an axis may span by name, and the enumeration parameter
 #: of the FMUs whose items they are (the roads are this package's presets).
@@ -139,7 +139,7 @@ def parse_axis(text: str) -> tuple[str, list[ParamValue]]:
 @dataclass
 class Grid:
     """A full grid: every combination of the values of every axis. Axes left out keep the
-    defaults of :class:`~sbw4ws_sim.scenarios.Scenario`; ``params`` spans parameters by
+    defaults of :class:`~sbw4ws_sim.car.scenarios.Scenario`; ``params`` spans parameters by
     structured name."""
 
     axes: dict[str, list[object]] = field(default_factory=dict)

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..car.scenarios import Scenario
 from ..errors import InputError
-from ..scenarios import Scenario
 from .runners import RunnerSpec
 from .worker import CaseOptions, close_all_runners, close_runners, empty_metrics, run_case
 

@@ -23,7 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..roads import ROADS  # noqa: E402
+from ..car.roads import ROADS  # noqa: E402
 
 Row = dict[str, Any]
 HEAT = (("peak_sideslip_deg", "peak sideslip [deg]", "sideslip"), ("peak_yaw_rate_degps", "peak yaw rate [deg/s]", "yaw_rate"))

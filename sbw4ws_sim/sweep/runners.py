@@ -1,5 +1,5 @@
 """Case runners: what a worker holds to simulate case after case. A runner is a
-:class:`sbw4ws_sim.runner.Car` (the one way the package runs the car: the one importer, the
+:class:`sbw4ws_sim.car.runner.Car` (the one way the package runs the car: the one importer, the
 one tie resolution, the one recording), built once per worker thread from a picklable
 :class:`RunnerSpec` and never sent anywhere itself.
 
@@ -19,13 +19,13 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..car.results import Result
+from ..car.runner import Car, Setup
+from ..car.scenarios import Scenario
 from ..errors import InputError, SimulationError
-from ..fmus import check_loadable, open_model
+from ..fmu.model import check_loadable, open_model
 from ..paths import COMPOSITE_NAME, SSP_NAME
-from ..results import Result
-from ..runner import Car, Setup
-from ..scenarios import Scenario
-from ..ssd import read_ssd
+from ..ssp.ssd import read_ssd
 
 COMPOSITE = COMPOSITE_NAME
 

@@ -27,8 +27,8 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ..metrics import COLUMNS as METRICS
-from ..scenarios import NAMED
+from ..car.metrics import COLUMNS as METRICS
+from ..car.scenarios import NAMED
 
 STRINGS = ("key", "road", "mode", "architecture", "maneuver", "mu_change", "status", "reason", "log")
 INTEGERS = ("seed", "gate_missed", "gates_passed", "guard_samples")

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..metrics import COLUMNS
-from ..runner import Car
-from ..scenarios import Scenario
+from ..car.metrics import COLUMNS
+from ..car.runner import Car
+from ..car.scenarios import Scenario
 from .runners import CaseFailed, RunnerSpec, open_car, simulate
 
 

@@ -19,9 +19,11 @@ import numpy as np
 import pytest
 from conftest import REPO_ROOT
 
-from sbw4ws_sim import Scenario, cli, linearize_cli, run, setup
+from sbw4ws_sim import Scenario, run, setup
+from sbw4ws_sim.cli import linearize as linearize_cli
+from sbw4ws_sim.cli import run as cli
+from sbw4ws_sim.cli.sweep import main as sweep_main
 from sbw4ws_sim.sweep import api as sweep_api
-from sbw4ws_sim.sweep.cli import main as sweep_main
 
 DIST = REPO_ROOT / "dist"
 SHORT = ["--maneuver", "StepSteer", "--mode", "FrontOnly", "--duration", "0.2", "--no-plots"]

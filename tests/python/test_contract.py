@@ -15,10 +15,11 @@ import numpy as np
 import pytest
 from conftest import REPO_ROOT
 
-from sbw4ws_sim import Scenario, cli, run, setup, sweep
-from sbw4ws_sim.enums import MANEUVER, enumerations
-from sbw4ws_sim.metrics import COLUMNS
-from sbw4ws_sim.ssv import format_ssv, read_ssv
+from sbw4ws_sim import Scenario, run, setup, sweep
+from sbw4ws_sim.car.metrics import COLUMNS
+from sbw4ws_sim.cli import run as cli
+from sbw4ws_sim.fmu.enumerations import MANEUVER, enumerations
+from sbw4ws_sim.ssp.ssv import format_ssv, read_ssv
 
 DIST = REPO_ROOT / "dist"
 SHORT = ["--maneuver", "StepSteer", "--mode", "FrontOnly", "--duration", "1.5", "--no-plots"]

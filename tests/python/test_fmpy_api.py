@@ -19,7 +19,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2LastSuccessfulTime
 from fmpy.model_description import ModelDescription
 
-from sbw4ws_sim.importer import UNROUTED, Importer, Instance
+from sbw4ws_sim.fmu.importer import UNROUTED, Importer, Instance
 
 FMI2_ERROR = 3
 H = 1e-3
@@ -555,7 +555,7 @@ def test_model_exchange_non_finite_states_refused(importer: Importer) -> None:
 def test_unknown_guid_is_refused(sbw_unzipped: Path, sbw_md: ModelDescription) -> None:
     from fmpy.fmi2 import FMU2Slave
 
-    from sbw4ws_sim.importer import _ROUTES, make_callbacks
+    from sbw4ws_sim.fmu.importer import _ROUTES, make_callbacks
 
     fmu = FMU2Slave(
         guid="{00000000-0000-0000-0000-000000000000}",

@@ -51,8 +51,8 @@ from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
 from vehicle_helpers import WHEELS, Vehicle, speed_hold, start_values, unzip_fmu
 
-from sbw4ws_sim.cosim import CoSim, Trace, open_stage, set_value, sine_with_dwell
-from sbw4ws_sim.importer import Importer, Instance
+from sbw4ws_sim.fmu.cosim import CoSim, Trace, open_stage, set_value, sine_with_dwell
+from sbw4ws_sim.fmu.importer import Importer, Instance
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 FOUR_WS_FMU = REPO_ROOT / "dist" / "FourWsController.fmu"

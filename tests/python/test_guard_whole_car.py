@@ -24,7 +24,7 @@ from conftest import REPO_ROOT
 sys.path.insert(0, str(REPO_ROOT))
 
 from sbw4ws_sim import Scenario, run  # noqa: E402
-from sbw4ws_sim.scenarios import WHEELS  # noqa: E402
+from sbw4ws_sim.car.scenarios import WHEELS  # noqa: E402
 
 WINDOW = 5.0  # s
 STEADY = {"dry_asphalt": 50.0, "wet_asphalt": 45.0}  # km/h on the 40 m circle

@@ -20,8 +20,8 @@ from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.model_description import ModelDescription, ScalarVariable
 
-from sbw4ws_sim.importer import Importer, Instance
-from sbw4ws_sim.sensitivities import initial_knowns, initial_unknowns, real_parameters
+from sbw4ws_sim.analysis.sensitivities import initial_knowns, initial_unknowns, real_parameters
+from sbw4ws_sim.fmu.importer import Importer, Instance
 
 #: The FMUs whose Model Exchange interface provides directional derivatives, from the
 #: model descriptions the registry packages.

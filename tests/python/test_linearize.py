@@ -1,4 +1,4 @@
-"""``sbw4ws_sim.linearize`` and ``sbw4ws-sim linearize`` on SteerByWire.fmu: the matrices
+"""``sbw4ws_sim.analysis.linearize`` and ``sbw4ws-sim linearize`` on SteerByWire.fmu: the matrices
 from the FMU's directional derivatives equal the independent reference model's and the
 model the LqgController designs with (``lqg_design``'s report), the trim
 finds the static deflection, a stiff Model Exchange run with scipy's BDF and the FMU's
@@ -17,9 +17,9 @@ import sbw_reference as ref
 from fmpy.model_description import ModelDescription
 from scipy.integrate import solve_ivp
 
+from sbw4ws_sim.analysis.linearize import linearize
 from sbw4ws_sim.errors import InputError
-from sbw4ws_sim.importer import Importer
-from sbw4ws_sim.linearize import linearize
+from sbw4ws_sim.fmu.importer import Importer
 
 HELD = {"K1": 3.0, "B1": 0.2, "K2": 2.0}
 

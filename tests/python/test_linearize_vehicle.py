@@ -1,6 +1,6 @@
 """The car linearized from Vehicle4WS.fmu's own directional derivatives through fmpy
-(``sbw4ws_sim.linearize_vehicle``): the trims, the 2WS car against the bicycle model of
-``sbw4ws_sim.bicycle``, Horiuchi's law as a state feedback against the FourWsController FMU
+(``sbw4ws_sim.analysis.linearize_vehicle``): the trims, the 2WS car against the bicycle model of
+``sbw4ws_sim.analysis.bicycle``, Horiuchi's law as a state feedback against the FourWsController FMU
 itself, the CLI, and one-line errors for points that do not exist.
 
 Tolerances and why:
@@ -44,14 +44,22 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from sbw4ws_sim import linearize
-from sbw4ws_sim.bicycle import Bicycle, eigenvalues, spin_inertia, with_spin_inertia, with_wheel_spin
+from sbw4ws_sim.analysis import linearize
+from sbw4ws_sim.analysis.bicycle import Bicycle, eigenvalues, spin_inertia, with_spin_inertia, with_wheel_spin
+from sbw4ws_sim.analysis.horiuchi import HoriuchiLaw
+from sbw4ws_sim.analysis.linearize_vehicle import (
+    POSE,
+    WHEELS,
+    YAW_SIDESLIP,
+    CarLinearization,
+    OperatingPoint,
+    horiuchi_of_car,
+    linearize_car,
+)
+from sbw4ws_sim.analysis.vehicle import CarGeometry, bicycle_yaw_gain, start_values
+from sbw4ws_sim.car.runner import car_ties
 from sbw4ws_sim.errors import InputError
-from sbw4ws_sim.horiuchi import HoriuchiLaw
-from sbw4ws_sim.importer import Importer, Instance
-from sbw4ws_sim.linearize_vehicle import POSE, WHEELS, YAW_SIDESLIP, CarLinearization, OperatingPoint, horiuchi_of_car, linearize_car
-from sbw4ws_sim.runner import car_ties
-from sbw4ws_sim.vehicle import CarGeometry, bicycle_yaw_gain, start_values
+from sbw4ws_sim.fmu.importer import Importer, Instance
 
 #: the linear range of the bicycle model: no aligning moment, no rolling resistance, no drag
 LINEAR_CAR = {"trail0": 0.0, "tyre_lat_stiffness": 1e12, "f_roll": 0.0, "Cd": 0.0}

@@ -56,8 +56,8 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
 
-from sbw4ws_sim.cosim import CoSim, Stage, Trace, open_stage, set_value
-from sbw4ws_sim.importer import Importer, Instance
+from sbw4ws_sim.fmu.cosim import CoSim, Stage, Trace, open_stage, set_value
+from sbw4ws_sim.fmu.importer import Importer, Instance
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 LQG_FMU = REPO_ROOT / "dist" / "LqgController.fmu"

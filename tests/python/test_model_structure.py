@@ -14,7 +14,7 @@ import pytest
 import sbw_reference as ref
 from fmpy.model_description import ModelDescription
 
-from sbw4ws_sim.importer import Importer, Instance
+from sbw4ws_sim.fmu.importer import Importer, Instance
 
 
 @pytest.fixture

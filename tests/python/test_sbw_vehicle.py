@@ -18,9 +18,9 @@ from fmpy.validation import validate_fmu
 from test_packaging import variable_rows
 
 from sbw4ws_sim import Scenario, run, setup
-from sbw4ws_sim.enums import ARCHITECTURE, MODE, default_enumerations
-from sbw4ws_sim.master import Master, fmu_paths
-from sbw4ws_sim.ssd import read_ssd
+from sbw4ws_sim.fmu.enumerations import ARCHITECTURE, MODE, default_enumerations
+from sbw4ws_sim.fmu.master import Master, fmu_paths
+from sbw4ws_sim.ssp.ssd import read_ssd
 
 FMU = REPO_ROOT / "dist" / "SbwVehicle.fmu"
 #: The FMUs' own enumerations (read from their TypeDefinitions).

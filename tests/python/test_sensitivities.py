@@ -1,4 +1,4 @@
-"""``sbw4ws_sim.sensitivities`` and ``sbw4ws-sim sensitivities`` on SteerByWire.fmu: the
+"""``sbw4ws_sim.analysis.sensitivities`` and ``sbw4ws-sim sensitivities`` on SteerByWire.fmu: the
 matrix ``d(InitialUnknowns)/d(knowns)`` of Initialization Mode equals the plant's equations
 differentiated by hand, the defaults are every InitialUnknown and every Real parameter, and
 a name that is not an InitialUnknown or a known is one line."""
@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 from fmpy.model_description import ModelDescription
 
+from sbw4ws_sim.analysis.sensitivities import sensitivities
 from sbw4ws_sim.errors import InputError
-from sbw4ws_sim.sensitivities import sensitivities
 
 #: exact starts and a parameter moved, and a road-wheel voltage beyond the supply limit
 POINT = {"theta2": 0.3, "omega2": 0.5, "i2": 2.0, "K2": 2.0}

@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 from conftest import REPO_ROOT
 
-from sbw4ws_sim import cli
 from sbw4ws_sim.__main__ import SUBCOMMANDS
 from sbw4ws_sim.__main__ import main as entry
-from sbw4ws_sim.ssv import format_ssv
+from sbw4ws_sim.cli import run as cli
+from sbw4ws_sim.ssp.ssv import format_ssv
 
 #: The short open-loop run each flag is compared with.
 BASE = ["--maneuver", "StepSteer", "--mode", "FrontOnly", "--duration", "1.5", "--no-plots"]

@@ -15,9 +15,10 @@ from pathlib import Path
 import pytest
 from conftest import REPO_ROOT
 
-from sbw4ws_sim import InputError, Scenario, cli, run, setup
-from sbw4ws_sim.runner import car_ties
-from sbw4ws_sim.scenarios import MAX_DURATION
+from sbw4ws_sim import InputError, Scenario, run, setup
+from sbw4ws_sim.car.runner import car_ties
+from sbw4ws_sim.car.scenarios import MAX_DURATION
+from sbw4ws_sim.cli import run as cli
 
 DIST = REPO_ROOT / "dist"
 SHORT = ["--maneuver", "StepSteer", "--mode", "FrontOnly", "--no-plots"]

@@ -1,5 +1,5 @@
-"""The main job's figure (sbw4ws_sim.plots) and the gate geometry it draws
-(sbw4ws_sim.gates): the figure is written with one true-scale panel per coned section of
+"""The main job's figure (sbw4ws_sim.car.plots) and the gate geometry it draws
+(sbw4ws_sim.car.gates): the figure is written with one true-scale panel per coned section of
 the course, its title names the road and the friction that ran (a --mu-change included),
 its one legend says when two steering systems coincide (and draws the twin dashed), a gate
 the Driver reports missed is marked; the clearance of a body to the cone lines, on bodies
@@ -16,11 +16,12 @@ import pytest
 from matplotlib.figure import Figure
 from numpy.lib import recfunctions
 
-from sbw4ws_sim import cli, plots
-from sbw4ws_sim.course import Lane, lanes
-from sbw4ws_sim.gates import GATE_NAMES, approach, approaches
-from sbw4ws_sim.plots import windows
-from sbw4ws_sim.results import Result
+from sbw4ws_sim.car import plots
+from sbw4ws_sim.car.course import Lane, lanes
+from sbw4ws_sim.car.gates import GATE_NAMES, approach, approaches
+from sbw4ws_sim.car.plots import windows
+from sbw4ws_sim.car.results import Result
+from sbw4ws_sim.cli import run as cli
 
 
 def _run_cli(args: list[str], out: Path) -> tuple[int, list[Result]]:

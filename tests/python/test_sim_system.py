@@ -15,13 +15,13 @@ from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd as fmpy_read_ssd
 
 from sbw4ws_sim import InputError, Scenario, run, setup
-from sbw4ws_sim.fmus import open_model
-from sbw4ws_sim.order import signal_flow_order
-from sbw4ws_sim.runner import car_ties, models_of
-from sbw4ws_sim.ssd import read_ssd
-from sbw4ws_sim.ssp import default_ssv
-from sbw4ws_sim.ssv import parse_ssv
-from sbw4ws_sim.ties import apply_ties, parse_ties
+from sbw4ws_sim.car.parameter_set import default_ssv
+from sbw4ws_sim.car.runner import car_ties, models_of
+from sbw4ws_sim.fmu.model import open_model
+from sbw4ws_sim.fmu.order import signal_flow_order
+from sbw4ws_sim.ssp.ssd import read_ssd
+from sbw4ws_sim.ssp.ssv import parse_ssv
+from sbw4ws_sim.ssp.ties import apply_ties, parse_ties
 
 DIST = REPO_ROOT / "dist"
 SSP = DIST / "SbwVehicle.ssp"

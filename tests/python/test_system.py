@@ -12,9 +12,9 @@ from fmpy import read_model_description
 from fmpy.ssp.simulation import simulate_ssp
 
 from sbw4ws_sim import InputError, Scenario, run
-from sbw4ws_sim.master import Master, fmu_paths
-from sbw4ws_sim.roads import ROADS, road
-from sbw4ws_sim.ssd import read_ssd
+from sbw4ws_sim.car.roads import ROADS, road
+from sbw4ws_sim.fmu.master import Master, fmu_paths
+from sbw4ws_sim.ssp.ssd import read_ssd
 
 SSD = REPO_ROOT / "modelDescription" / "SbwVehicle.ssd"
 SSP = REPO_ROOT / "dist" / "SbwVehicle.ssp"

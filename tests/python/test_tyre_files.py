@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from sbw4ws_sim import cli
-from sbw4ws_sim.importer import Instance
-from sbw4ws_sim.vehicle import Vehicle, unzip_fmu
+from sbw4ws_sim.analysis.vehicle import Vehicle, unzip_fmu
+from sbw4ws_sim.cli import run as cli
+from sbw4ws_sim.fmu.importer import Instance
 
 TYRES = ("paper_front.tir", "paper_rear.tir")
 RELATIVE = {"tyre_file_front": "tyres/paper_front.tir", "tyre_file_rear": "tyres/paper_rear.tir"}

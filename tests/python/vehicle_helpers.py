@@ -1,6 +1,6 @@
 """The tests' own references for Vehicle4WS, used by no example: the linear bicycle model's
 yaw-rate gains, the chatter metric, steer and control helpers, and the XML's tyre-model
-enumeration. The driving helpers themselves are :mod:`sbw4ws_sim.vehicle`."""
+enumeration. The driving helpers themselves are :mod:`sbw4ws_sim.analysis.vehicle`."""
 
 from __future__ import annotations
 
@@ -9,7 +9,19 @@ from pathlib import Path
 
 import numpy as np
 
-from sbw4ws_sim.vehicle import GRAVITY, REPO_ROOT, WHEELS, CarGeometry, Control, Trace, Vehicle, run, speed_hold, start_values, unzip_fmu
+from sbw4ws_sim.analysis.vehicle import (
+    GRAVITY,
+    REPO_ROOT,
+    WHEELS,
+    CarGeometry,
+    Control,
+    Trace,
+    Vehicle,
+    run,
+    speed_hold,
+    start_values,
+    unzip_fmu,
+)
 
 __all__ = [
     "DUGOFF", "GRAVITY", "MAGIC_FORMULA", "REPO_ROOT", "VEHICLE_FMU", "WHEELS", "CarGeometry", "Control", "Trace",
