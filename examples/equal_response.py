@@ -37,7 +37,7 @@ sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "examples"))
 import four_ws_figures as swd  # noqa: E402
 
-from sbw4ws_sim.car.scenarios import Scenario, run  # noqa: E402
+from sbw4ws_sim import Scenario, run  # noqa: E402
 
 AMPLITUDES = tuple(np.round(np.arange(0.03, 0.1001, 0.005), 3))
 MODES = ("Horiuchi", "HoriuchiGuard")

@@ -7,7 +7,7 @@ dwell on the front wheels — 0.7 Hz from 0.5 s, held for 500 ms at its second (
 peak, then the last quarter period — of amplitude 0.06 rad (3.4 deg at the road wheels),
 at 20 m/s on mu = 0.5, speed held by a proportional controller with a feed-forward of the
 straight-line resistances on all four wheels (``sbw4ws_sim.analysis.vehicle.SpeedHold``). Co-Simulation
-at 1 ms through ``sbw4ws_sim/cosim.py`` (the car stepped first, then the controller).
+at 1 ms through ``sbw4ws_sim/fmu/cosim.py`` (the car stepped first, then the controller).
 
 Figures (docs/figures/):
 

@@ -27,7 +27,8 @@ import numpy as np  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
-from sbw4ws_sim.car.scenarios import WHEELS, Scenario, run  # noqa: E402
+from sbw4ws_sim.car.runner import run  # noqa: E402
+from sbw4ws_sim.car.scenarios import WHEELS, Scenario  # noqa: E402
 
 SPEEDS = {"dry_asphalt": (30.0, 40.0, 50.0, 55.0, 58.0), "wet_asphalt": (30.0, 40.0, 45.0, 50.0)}
 MODES = ("Horiuchi", "HoriuchiGuard")

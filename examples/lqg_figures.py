@@ -13,7 +13,7 @@
 - Figures 4.9-4.10, "simulation with LQG", noisy sensors (sigma_theta = 1e-3 rad):
   ``lqg_noise_T_hum.png`` (a 1 N m hand-wheel torque step) and ``lqg_noise_T_ext.png``
   (a -10 N m kingpin torque step), LqgController.fmu + SteerByWire.fmu in Co-Simulation
-  at 1 ms (``sbw4ws_sim/cosim.py``: the plant stepped first, then the controller), the
+  at 1 ms (``sbw4ws_sim/fmu/cosim.py``: the plant stepped first, then the controller), the
   driver's arm as ``K1 = 10 N m/rad`` on the hand wheel. Each shows the angle measured in
   the loop without LQG (``theta + v(n)``, the raw loop's own state), the Kalman estimate of
   the loop with LQG and the true angle, for theta1 and theta2, and the road-wheel motor

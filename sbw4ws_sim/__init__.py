@@ -11,6 +11,11 @@ the same :class:`~sbw4ws_sim.car.results.Result` either way::
 
 The command line is ``sbw4ws-sim --help`` (or ``python -m sbw4ws_sim --help``).
 
+Its parts (ARCHITECTURE.md, "The Python package"): :mod:`sbw4ws_sim.fmu` (FMU access, the
+master), :mod:`sbw4ws_sim.ssp` (SSP files, the ties), :mod:`sbw4ws_sim.car` (whole-car
+runs), :mod:`sbw4ws_sim.analysis`, :mod:`sbw4ws_sim.sweep` (sweeps on Dask) and
+:mod:`sbw4ws_sim.cli` (the commands).
+
 Linearization from the FMUs' directional derivatives: :mod:`sbw4ws_sim.analysis.linearize` (any
 Model Exchange FMU), :mod:`sbw4ws_sim.analysis.linearize_vehicle` (the car at trimmed operating
 points, with :mod:`sbw4ws_sim.analysis.bicycle` and :mod:`sbw4ws_sim.analysis.horiuchi`).

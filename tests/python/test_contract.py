@@ -18,6 +18,7 @@ from conftest import REPO_ROOT
 from sbw4ws_sim import Scenario, run, setup, sweep
 from sbw4ws_sim.car.metrics import COLUMNS
 from sbw4ws_sim.cli import run as cli
+from sbw4ws_sim.cli.common import EXIT_MISSED_GATE
 from sbw4ws_sim.fmu.enumerations import MANEUVER, enumerations
 from sbw4ws_sim.ssp.ssv import format_ssv, read_ssv
 
@@ -146,7 +147,7 @@ def test_a_sweeps_rows_name_what_ran() -> None:
 # -- gates --------------------------------------------------------------------------------------
 def test_a_car_that_misses_a_gate_is_reported_and_exits_non_zero(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "out"
-    assert cli.main(["--mu-change", "0.5:0.0", "--mode", "FrontOnly", "--no-plots", "--out", str(out)]) == cli.EXIT_MISSED_GATE
+    assert cli.main(["--mu-change", "0.5:0.0", "--mode", "FrontOnly", "--no-plots", "--out", str(out)]) == EXIT_MISSED_GATE
     captured = capsys.readouterr()
     assert "FrontOnly: missed the gate of section 3" in captured.out
     assert "missed a gate" in captured.err

@@ -43,6 +43,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy import read_model_description
+from vehicle_helpers import bicycle_yaw_gain
 
 from sbw4ws_sim.analysis import linearize
 from sbw4ws_sim.analysis.bicycle import Bicycle, eigenvalues, spin_inertia, with_spin_inertia, with_wheel_spin
@@ -56,7 +57,7 @@ from sbw4ws_sim.analysis.linearize_vehicle import (
     horiuchi_of_car,
     linearize_car,
 )
-from sbw4ws_sim.analysis.vehicle import CarGeometry, bicycle_yaw_gain, start_values
+from sbw4ws_sim.analysis.vehicle import CarGeometry, start_values
 from sbw4ws_sim.car.runner import car_ties
 from sbw4ws_sim.errors import InputError
 from sbw4ws_sim.fmu.importer import Importer, Instance

@@ -67,7 +67,7 @@ def test_pip_install_leaves_the_checkout_clean(tmp_path: Path) -> None:
         cwd=source, capture_output=True, text=True, timeout=300,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
-    assert (tmp_path / "target" / "sbw4ws_sim" / "cli.py").is_file()
+    assert all((tmp_path / "target" / "sbw4ws_sim" / part / "__init__.py").is_file() for part in ("fmu", "ssp", "car", "analysis", "sweep", "cli"))
     status = subprocess.run(["git", "status", "--ignored", "--porcelain"], cwd=source, capture_output=True, text=True, check=True)
     assert status.stdout == "", status.stdout
     assert sorted(p.name for p in (source / "build").iterdir()) == sorted(p.name for p in (REPO_ROOT / "build").iterdir())
