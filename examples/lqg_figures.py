@@ -13,7 +13,7 @@
 - Figures 4.9-4.10, "simulation with LQG", noisy sensors (sigma_theta = 1e-3 rad):
   ``lqg_noise_T_hum.png`` (a 1 N m hand-wheel torque step) and ``lqg_noise_T_ext.png``
   (a -10 N m kingpin torque step), LqgController.fmu + SteerByWire.fmu in Co-Simulation
-  at 1 ms (``sbw4ws_sim/cosim.py``: the plant stepped first, then the controller), the
+  at 1 ms (``sbw4ws_sim/fmu/cosim.py``: the plant stepped first, then the controller), the
   driver's arm as ``K1 = 10 N m/rad`` on the hand wheel. Each shows the angle measured in
   the loop without LQG (``theta + v(n)``, the raw loop's own state), the Kalman estimate of
   the loop with LQG and the true angle, for theta1 and theta2, and the road-wheel motor
@@ -52,8 +52,8 @@ from fmpy import read_model_description  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-from sbw4ws_sim.cosim import CoSim, Trace, open_stage  # noqa: E402
-from sbw4ws_sim.importer import Importer  # noqa: E402
+from sbw4ws_sim.fmu.cosim import CoSim, Trace, open_stage  # noqa: E402
+from sbw4ws_sim.fmu.importer import Importer  # noqa: E402
 from sbw4ws_sim.paths import add_output_options, output_folders  # noqa: E402
 
 DESIGN = REPO / "target" / "release" / "examples" / "lqg_design"
