@@ -37,7 +37,7 @@ MAC_TARGETS := x86_64-apple-darwin aarch64-apple-darwin
 MISSING_MAC_TARGETS := $(strip $(shell installed="$$(rustup target list --installed 2>/dev/null)"; for t in $(MAC_TARGETS); do echo "$$installed" | grep -qx $$t || echo $$t; done))
 HAVE_MAC = $(if $(MISSING_MAC_TARGETS),,yes)
 # What is missing for the darwin64 binaries, said exactly in the build's note.
-MAC_MISSING = $(strip $(if $(HAVE_ZIG),,cargo-zigbuild and zig in $(VENV) (pip packages cargo-zigbuild and ziglang of requirements.txt)) $(if $(MISSING_MAC_TARGETS),$(if $(HAVE_ZIG),,and )the rustup targets $(MISSING_MAC_TARGETS) (rustup target add $(MISSING_MAC_TARGETS))))
+MAC_MISSING = $(strip $(if $(HAVE_ZIG),,cargo-zigbuild and zig in $(VENV) (pip packages cargo-zigbuild and ziglang of requirements.txt)) $(if $(MISSING_MAC_TARGETS),$(if $(HAVE_ZIG),,and )the rustup target$(if $(word 2,$(MISSING_MAC_TARGETS)),s) $(MISSING_MAC_TARGETS) (rustup target add $(MISSING_MAC_TARGETS))))
 RUSTC_VERSION = $(shell rustc --version)
 ZIG_TOOLS = $(shell $(VENV)/bin/cargo-zigbuild --version) with zig $(shell $(PY) -m ziglang version)
 LINUX_ZIG_ARGS = --linux64 $(LINUX_LIB) --built-with "linux64=$(ZIG_TOOLS), target $(LINUX_TARGET).$(GLIBC) (glibc $(GLIBC) symbols), Cargo profile fmu; $(RUSTC_VERSION)" --needs "linux64=x86_64 Linux with glibc $(GLIBC) or newer (libc, libm, libpthread, libdl)"
