@@ -21,7 +21,8 @@ use sbw4ws::models::tyre::AnyTyre;
 use sbw4ws::models::tyre::TyreModel;
 use sbw4ws::models::tyre::files::wheel_tyres;
 use sbw4ws::models::vehicle::{
-    N_STATES, OMEGA, R, STATE_NAMES, VX, VY, Vehicle, VehicleInputs, VehicleOutputs, VehicleParams,
+    N_STATES, OMEGA, PITCH, R, ROLL, STATE_NAMES, VX, VY, Vehicle, VehicleInputs, VehicleOutputs,
+    VehicleParams, initial_state,
 };
 use std::path::Path;
 
@@ -465,6 +466,264 @@ fn the_packaged_fmu_gives_the_same_derivatives_in_me_and_cs_and_they_are_exact()
         }
         eprintln!(
             "tire_model {tire_model} through the C ABI: worst relative difference {worst:.2e}"
+        );
+    }
+}
+
+// ------------------------------------------------------------ at the non-smooth points
+
+/// Agreement of an exact derivative with a one-sided difference (second order, step
+/// [`ONE_SIDED_STEP`] of the known's nominal), relative to the row's largest scaled entry.
+const ONE_SIDED_RTOL: f64 = 1e-5;
+/// The step of the one-sided differences, relative to the known's nominal.
+const ONE_SIDED_STEP: f64 = 1e-6;
+
+/// Column `c` by the second-order one-sided difference towards `side` (`+1` forward, `-1`
+/// backward): `(4 f(k + s h) - f(k + 2 s h) - 3 f(k)) / (2 s h)`.
+fn one_sided_column(car: &mut Vehicle, k: &[f64; N_KNOWNS], c: usize, side: f64) -> Vec<f64> {
+    let h = side * ONE_SIDED_STEP * NOMINALS[c];
+    let mut at = |v: f64| {
+        let mut moved = *k;
+        moved[c] += v;
+        evaluate_f64(car, &moved)
+    };
+    let (f0, f1, f2) = (at(0.0), at(h), at(2.0 * h));
+    (0..f0.len())
+        .map(|i| (4.0 * f1[i] - f2[i] - 3.0 * f0[i]) / (2.0 * h))
+        .collect()
+}
+
+/// The entries of the exact Jacobian at `k` that equal neither one-sided difference
+/// (row-relative [`ONE_SIDED_RTOL`], with the rounding of the differences allowed), as
+/// `(row, column, exact, forward, backward)`.
+fn not_one_sided(car: &mut Vehicle, k: &[f64; N_KNOWNS]) -> Vec<(usize, usize, f64, f64, f64)> {
+    let exact: Vec<Vec<f64>> = (0..N_KNOWNS).map(|c| dual_column(car, k, c)).collect();
+    let forward: Vec<Vec<f64>> = (0..N_KNOWNS)
+        .map(|c| one_sided_column(car, k, c, 1.0))
+        .collect();
+    let backward: Vec<Vec<f64>> = (0..N_KNOWNS)
+        .map(|c| one_sided_column(car, k, c, -1.0))
+        .collect();
+    let values = evaluate_f64(car, k);
+    let mut bad = Vec::new();
+    for (i, value) in values.iter().enumerate() {
+        let scale = (0..N_KNOWNS)
+            .flat_map(|c| {
+                [exact[c][i], forward[c][i], backward[c][i]].map(|v| (v * NOMINALS[c]).abs())
+            })
+            .fold(f64::MIN_POSITIVE, f64::max);
+        let noise = 8.0 * f64::EPSILON * value.abs() / ONE_SIDED_STEP;
+        for c in 0..N_KNOWNS {
+            let off = |side: &Vec<Vec<f64>>| ((exact[c][i] - side[c][i]) * NOMINALS[c]).abs();
+            let allowed = ONE_SIDED_RTOL * scale + noise;
+            if off(&forward) > allowed && off(&backward) > allowed {
+                bad.push((i, c, exact[c][i], forward[c][i], backward[c][i]));
+            }
+        }
+    }
+    bad
+}
+
+/// The names of the rows of [`flatten`] and of the knowns, for messages.
+fn row_name(i: usize) -> String {
+    const SCALARS: [&str; 4] = ["beta", "ax", "ay", "T_kingpin_f"];
+    const WHEELS: [&str; 7] = ["Fx", "Fy", "Fz", "alpha", "kappa", "Mz", "grip"];
+    const SIDES: [&str; 4] = ["fl", "fr", "rl", "rr"];
+    match i {
+        0..4 => SCALARS[i].to_string(),
+        4..32 => format!("{}_{}", WHEELS[(i - 4) / 4], SIDES[(i - 4) % 4]),
+        _ => format!("der({})", STATE_NAMES[i - 32]),
+    }
+}
+
+fn known_name(c: usize) -> String {
+    const SIDES: [&str; 4] = ["fl", "fr", "rl", "rr"];
+    match c {
+        0..N_STATES => STATE_NAMES[c].to_string(),
+        _ => {
+            let j = (c - N_STATES) % 4;
+            ["delta", "T", "mu"][(c - N_STATES) / 4].to_string() + "_" + SIDES[j]
+        }
+    }
+}
+
+/// The non-smooth points of the car: its start state (no slip: the norms at zero, the
+/// drive/brake switch at `T = 0`), standing still, a wheel at each slip floor, a locked
+/// wheel, a road without friction, a front wheel lifting while cornering and the rear
+/// wheels lifting under braking (the load caps, a tyre at zero load).
+fn non_smooth_points(params: &VehicleParams) -> Vec<(&'static str, [f64; N_KNOWNS])> {
+    let straight = |vx: f64, spin: f64| {
+        let mut x = [0.0; N_STATES];
+        x[VX] = vx;
+        for j in OMEGA {
+            x[j] = spin * vx / params.rw;
+        }
+        x
+    };
+    let dry = VehicleInputs::default();
+    let steered = VehicleInputs {
+        delta: [0.03, 0.03, 0.0, 0.0],
+        torque: [80.0; 4],
+        ..dry
+    };
+    let g = params.geometry();
+    let mut cornering = straight(15.0, 1.01);
+    cornering[VY] = -0.2;
+    cornering[R] = 0.3;
+    // The front lateral transfer equal to half the front axle's load: the inner wheel
+    // lifts.
+    cornering[ROLL] = 0.5 * g.axle_static[0] * 0.5 * params.track_f / params.k_roll_f;
+    let mut braking = straight(15.0, 0.98);
+    // The longitudinal transfer equal to the rear axle's static load.
+    braking[PITCH] = g.axle_static[1] * g.l / params.k_pitch;
+    vec![
+        ("the start state", knowns(&initial_state(params), &dry)),
+        ("standing still", knowns(&straight(0.0, 1.0), &dry)),
+        (
+            "at the floor v_eps_kappa",
+            knowns(&straight(params.v_eps_kappa, 1.05), &dry),
+        ),
+        (
+            "at the floor v_eps_alpha",
+            knowns(&straight(params.v_eps_alpha, 1.05), &dry),
+        ),
+        ("a locked wheel", knowns(&straight(15.0, 0.0), &dry)),
+        (
+            "no friction, steered",
+            knowns(
+                &cornering,
+                &VehicleInputs {
+                    mu: [0.0; 4],
+                    ..steered
+                },
+            ),
+        ),
+        ("a front wheel lifting", knowns(&cornering, &steered)),
+        ("the rear wheels lifting", knowns(&braking, &steered)),
+    ]
+}
+
+#[test]
+fn at_the_non_smooth_points_the_derivative_is_a_one_sided_one() {
+    let mut failures = Vec::new();
+    for (name, params, tyres) in tyre_sets() {
+        let mut car = car(params, tyres);
+        for (point, k) in non_smooth_points(&params) {
+            // MF 6.1's `B = K / (C D + 1e-6)` makes its force grow with the square of the
+            // load below about 1e-6 N but for the shift `SVx`: its exact derivative where a
+            // wheel touches down (the shift's) is finer than any difference step resolves.
+            if name == "MF 6.1" && point == "the rear wheels lifting" {
+                continue;
+            }
+            for (i, c, exact, forward, backward) in not_one_sided(&mut car, &k) {
+                failures.push(format!(
+                    "{name}, {point}: d {} / d {} = {exact:e} exact, {forward:e} forward, \
+                     {backward:e} backward",
+                    row_name(i),
+                    known_name(c)
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Through the packaged FMU's C ABI in Model Exchange at its start state (roll 0, straight
+/// ahead, no slip: the norms at zero, the drive/brake switch at `T = 0`), for both tyre
+/// models: every derivative of the state derivatives and outputs along every state and
+/// input equals a one-sided difference of `fmi2GetDerivatives` and `fmi2GetReal` (second
+/// order, step `1e-6` nominal), row by row relative to the row's largest scaled entry.
+#[test]
+fn the_packaged_fmu_at_its_start_state_gives_one_sided_derivatives() {
+    let fmu = fmu("Vehicle4WS");
+    let outputs: Vec<&str> = OUTPUTS
+        .iter()
+        .copied()
+        .chain(["grip_fl", "grip_fr", "grip_rl", "grip_rr", "Fz_fl"])
+        .collect();
+    let mut unknowns: Vec<u32> = STATE_NAMES
+        .iter()
+        .map(|n| vr(fmu, &format!("der({n})")))
+        .collect();
+    unknowns.extend(outputs.iter().map(|n| vr(fmu, n)));
+    let state_vrs: Vec<u32> = STATE_NAMES.iter().map(|n| vr(fmu, n)).collect();
+    let input_vrs: Vec<u32> = INPUTS.iter().map(|n| vr(fmu, n)).collect();
+    let knowns: Vec<u32> = state_vrs.iter().chain(&input_vrs).copied().collect();
+    let values = |i: &Instance| {
+        let mut v = vec![0.0; N_STATES];
+        // SAFETY: an array of N_STATES elements.
+        assert_eq!(
+            unsafe { (i.fmu.api.fmi2GetDerivatives)(i.c, v.as_mut_ptr(), N_STATES) },
+            OK
+        );
+        v.extend(outputs.iter().map(|n| i.real(n)));
+        v
+    };
+    for tire_model in [1, 2] {
+        let me = Instance::new(fmu, MODEL_EXCHANGE);
+        assert_eq!(me.setup(), OK);
+        assert_eq!(me.set_integer("tire_model", tire_model), OK);
+        me.initialize();
+        // SAFETY: a live instance in event mode.
+        assert_eq!(unsafe { (fmu.api.fmi2EnterContinuousTimeMode)(me.c) }, OK);
+        let x = me.reals(&state_vrs);
+        let u = me.reals(&input_vrs);
+        let exact: Vec<Vec<f64>> = knowns.iter().map(|&k| column(&me, &unknowns, k)).collect();
+        let one_sided = |c: usize, side: f64| -> Vec<f64> {
+            let h = side * ONE_SIDED_STEP * NOMINALS[c];
+            let at = |to: f64| {
+                if c < N_STATES {
+                    let mut moved = x.clone();
+                    moved[c] += to;
+                    set_states(&me, &moved);
+                } else {
+                    assert_eq!(me.set_real(INPUTS[c - N_STATES], u[c - N_STATES] + to), OK);
+                }
+                let v = values(&me);
+                set_states(&me, &x);
+                if c >= N_STATES {
+                    assert_eq!(me.set_real(INPUTS[c - N_STATES], u[c - N_STATES]), OK);
+                }
+                v
+            };
+            let (f0, f1, f2) = (at(0.0), at(h), at(2.0 * h));
+            (0..f0.len())
+                .map(|i| (4.0 * f1[i] - f2[i] - 3.0 * f0[i]) / (2.0 * h))
+                .collect()
+        };
+        let forward: Vec<Vec<f64>> = (0..knowns.len()).map(|c| one_sided(c, 1.0)).collect();
+        let backward: Vec<Vec<f64>> = (0..knowns.len()).map(|c| one_sided(c, -1.0)).collect();
+        let at_start = values(&me);
+        for row in 0..unknowns.len() {
+            let scale = (0..knowns.len())
+                .flat_map(|c| {
+                    [exact[c][row], forward[c][row], backward[c][row]]
+                        .map(|v| (v * NOMINALS[c]).abs())
+                })
+                .fold(f64::MIN_POSITIVE, f64::max);
+            let allowed =
+                ONE_SIDED_RTOL * scale + 8.0 * f64::EPSILON * at_start[row].abs() / ONE_SIDED_STEP;
+            for c in 0..knowns.len() {
+                let off =
+                    |side: &Vec<Vec<f64>>| ((exact[c][row] - side[c][row]) * NOMINALS[c]).abs();
+                assert!(
+                    off(&forward) <= allowed || off(&backward) <= allowed,
+                    "tire_model {tire_model}: d unknown {row} / d known {c} = {} exact, {} \
+                     forward, {} backward",
+                    exact[c][row],
+                    forward[c][row],
+                    backward[c][row]
+                );
+            }
+        }
+        let roll = knowns.iter().position(|&k| k == vr(fmu, "roll")).unwrap();
+        eprintln!(
+            "tire_model {tire_model}: d der(omega_fl) / d roll = {} exact, {} forward, {} \
+             backward; d der(vx) / d roll = {}",
+            exact[roll][OMEGA[0]],
+            forward[roll][OMEGA[0]],
+            backward[roll][OMEGA[0]],
+            exact[roll][VX]
         );
     }
 }

@@ -5,17 +5,28 @@
 //! (`a + b ε` with `ε² = 0`): evaluating `f(x + ε v)` gives `f(x) + ε J(x) v`, the
 //! directional derivative `J v` exactly (to rounding), in one pass and without a step size.
 //! The rules are the chain rule of each operation. Where an operation is not differentiable
-//! the derivative is defined (`docs/vehicle.md`, "Derivatives at the non-smooth points"):
+//! the derivative is the **forward one-sided directional derivative** along the dual part,
+//! `f'(x; v) = lim_{t -> 0+} (f(x + t v) - f(x)) / t` (`docs/vehicle.md`, "Derivatives at the
+//! non-smooth points"). It obeys the chain rule for the piecewise smooth, continuous
+//! functions the models are built from, so every output of one evaluation gets the forward
+//! one-sided derivative of the same direction, the limit of its forward difference, even
+//! where two kinks meet (two wheels at a slip floor, one going under it, one over):
 //!
-//! - a clamp, `max` or `min` against a constant passes the derivative of the branch whose
-//!   value it returns, the argument's where the argument wins or ties (the one-sided
-//!   derivative from inside the admitted range) and zero where the limit is active;
-//! - `abs` has the right derivative at zero (`d|x| = dx` at `x = 0`), as has `copysign`;
-//! - `sqrt` and `hypot` are the Euclidean norm in every use of the models (`sqrt` only of a
-//!   sum of squares); at the origin, where the norm has no derivative, it is zero (the one
-//!   derivative linear in the seed that the norm's directional derivatives `|v|` bound);
-//! - comparisons and branches look at the value only, so a model's branch at a point is
-//!   the same in both evaluations and the derivative is that of the branch taken.
+//! - a clamp, `max` or `min` passes the derivative of the branch whose value it returns;
+//!   where the argument ties with a limit, the branch the direction goes into:
+//!   `max(x, c)` has `max(dx, dc)` there, `min(x, c)` has `min(dx, dc)`;
+//! - `abs` has `|dx|` at zero, `copysign` `|dx|` with the sign's sign;
+//! - [`Scalar::norm`] and `hypot` are the Euclidean norm: at the origin `|(dx, dy)|`;
+//!   `sqrt` is only taken of what is not a sum of squares at zero (derivative zero there);
+//! - comparisons and branches look at the value, and where a value sits exactly on the
+//!   switch between two branches that meet continuously, at the sign it has just ahead,
+//!   [`Scalar::sign_ahead`]; so a model's branch at a point is the same in both
+//!   evaluations except on such a switch, where both give the same value.
+//!
+//! The price of a one-sided derivative is linearity: at a kink `f'(x; -v)` is not
+//! `-f'(x; v)` (it is the backward one-sided derivative, negated), and a seed that is a sum
+//! of two directions is not the sum of their derivatives. Away from the kinks, which is
+//! everywhere but on sets of measure zero, it is the Jacobian times the seed.
 //!
 //! Each method of [`Scalar`] on `f64` is the `f64` method of the same name, so the generic
 //! code on `f64` is the plain arithmetic it replaced, bit for bit.
@@ -49,24 +60,37 @@ pub trait Scalar:
 {
     /// The value (the real part of a dual number).
     fn value(self) -> f64;
+    /// The sign just ahead along the derivative: that of the value, and where the value is
+    /// zero that of the derivative (`0` where both are zero, NaN for NaN). On `f64` the sign
+    /// of the value. For a branch on the sign of a quantity whose two sides meet
+    /// continuously, so that the derivative on the switch is the forward one-sided one.
+    fn sign_ahead(self) -> f64;
     /// `self` limited to `[lo, hi]` as [`ClampSafe::clamp_safe`]; the derivative is zero
-    /// where the limit is active.
+    /// where the limit is active, and the forward one-sided one where `self` ties with it.
     fn clamp_safe(self, lo: f64, hi: f64) -> Self;
     /// `self` limited to `[lo, hi]`, bounds that vary too, as [`ClampSafe::clamp_safe`];
-    /// the derivative is that of the bound where one is active, `self`'s where it ties.
+    /// the derivative is that of the bound where one is active, and where `self` ties with
+    /// one, the larger (at `lo`) or smaller (at `hi`) of the two derivatives.
     fn clamp_safe_to(self, lo: Self, hi: Self) -> Self;
-    /// `max(self, lo)` as `f64::max`; the derivative is zero where `lo` is larger.
+    /// `max(self, lo)` as `f64::max`; the derivative is zero where `lo` is larger, and
+    /// `max(dself, 0)` where they tie.
     fn max(self, lo: f64) -> Self;
-    /// `min(self, hi)` as `f64::min`; the derivative is zero where `hi` is smaller.
+    /// `min(self, hi)` as `f64::min`; the derivative is zero where `hi` is smaller, and
+    /// `min(dself, 0)` where they tie.
     fn min(self, hi: f64) -> Self;
-    /// `|self|`, with the right derivative at zero.
+    /// `|self|`, with the derivative `|dself|` at zero.
     fn abs(self) -> Self;
-    /// `|self|` with the sign of `sign`; the derivative follows the sign flip.
+    /// `|self|` with the sign of `sign`; the derivative follows the sign flip, and at zero
+    /// is `|dself|` with the sign of `sign`.
     fn copysign(self, sign: f64) -> Self;
     /// `sqrt(self)`; the derivative is zero at zero (see the module documentation).
     fn sqrt(self) -> Self;
-    /// `sqrt(self^2 + other^2)` without overflow; the derivative is zero at the origin.
+    /// `sqrt(self^2 + other^2)` without overflow; at the origin the derivative is the norm
+    /// of the derivatives, `|(dself, dother)|`.
     fn hypot(self, other: Self) -> Self;
+    /// `sqrt(self * self + other * other)`, bit for bit that expression on `f64`; at the
+    /// origin the derivative is the norm of the derivatives, as for [`Scalar::hypot`].
+    fn norm(self, other: Self) -> Self;
     fn sin(self) -> Self;
     fn cos(self) -> Self;
     fn sin_cos(self) -> (Self, Self);
@@ -85,6 +109,10 @@ impl Scalar for f64 {
     #[inline(always)]
     fn value(self) -> f64 {
         self
+    }
+    #[inline(always)]
+    fn sign_ahead(self) -> f64 {
+        sign_of(self)
     }
     #[inline(always)]
     fn clamp_safe(self, lo: f64, hi: f64) -> Self {
@@ -117,6 +145,10 @@ impl Scalar for f64 {
     #[inline(always)]
     fn hypot(self, other: Self) -> Self {
         f64::hypot(self, other)
+    }
+    #[inline(always)]
+    fn norm(self, other: Self) -> Self {
+        (self * self + other * other).sqrt()
     }
     #[inline(always)]
     fn sin(self) -> Self {
@@ -193,7 +225,13 @@ impl<S: Scalar> Over<f64> for S {
 impl Over<Dual> for Dual {
     #[inline]
     fn max_of(self, lo: Dual) -> Self {
-        if self.re >= lo.re { self } else { lo }
+        if self.re > lo.re {
+            self
+        } else if self.re < lo.re {
+            lo
+        } else {
+            Self::new(self.re, if lo.du > self.du { lo.du } else { self.du })
+        }
     }
     #[inline]
     fn clamp_between(self, lo: Dual, hi: Dual) -> Self {
@@ -227,48 +265,80 @@ impl Scalar for Dual {
         self.re
     }
     #[inline]
-    fn clamp_safe(self, lo: f64, hi: f64) -> Self {
-        let re = ClampSafe::clamp_safe(self.re, lo, hi);
-        let du = if re == self.re { self.du } else { 0.0 };
-        Self {
-            re,
-            du: if re.is_nan() { f64::NAN } else { du },
+    fn sign_ahead(self) -> f64 {
+        if self.re == 0.0 {
+            sign_of(self.du)
+        } else {
+            sign_of(self.re)
         }
+    }
+    #[inline]
+    fn clamp_safe(self, lo: f64, hi: f64) -> Self {
+        self.clamp_safe_to(Self::from(lo), Self::from(hi))
     }
     #[inline]
     fn clamp_safe_to(self, lo: Self, hi: Self) -> Self {
         let re = ClampSafe::clamp_safe(self.re, lo.re, hi.re);
         let du = if re.is_nan() {
             f64::NAN
-        } else if re == self.re {
-            self.du
-        } else if re == lo.re {
+        } else if self.re < lo.re {
             lo.du
-        } else {
+        } else if self.re > hi.re {
             hi.du
+        } else {
+            let mut du = self.du;
+            if self.re == hi.re && hi.du < du {
+                du = hi.du;
+            }
+            if self.re == lo.re && lo.du > du {
+                du = lo.du;
+            }
+            du
         };
         Self { re, du }
     }
     #[inline]
     fn max(self, lo: f64) -> Self {
-        Self::new(self.re.max(lo), if self.re >= lo { self.du } else { 0.0 })
+        let du = if self.re > lo {
+            self.du
+        } else if self.re < lo || self.du < 0.0 {
+            0.0
+        } else {
+            self.du
+        };
+        Self::new(self.re.max(lo), du)
     }
     #[inline]
     fn min(self, hi: f64) -> Self {
-        Self::new(self.re.min(hi), if self.re <= hi { self.du } else { 0.0 })
+        let du = if self.re < hi {
+            self.du
+        } else if self.re > hi || self.du > 0.0 {
+            0.0
+        } else {
+            self.du
+        };
+        Self::new(self.re.min(hi), du)
     }
     #[inline]
     fn abs(self) -> Self {
-        Self::new(
-            self.re.abs(),
-            if self.re < 0.0 { -self.du } else { self.du },
-        )
+        let du = if self.re < 0.0 || (self.re == 0.0 && self.du < 0.0) {
+            -self.du
+        } else {
+            self.du
+        };
+        Self::new(self.re.abs(), du)
     }
     #[inline]
     fn copysign(self, sign: f64) -> Self {
         let re = self.re.copysign(sign);
-        let flipped = re.is_sign_negative() != self.re.is_sign_negative();
-        Self::new(re, if flipped { -self.du } else { self.du })
+        let du = if self.re == 0.0 {
+            self.du.abs().copysign(sign)
+        } else if re.is_sign_negative() != self.re.is_sign_negative() {
+            -self.du
+        } else {
+            self.du
+        };
+        Self::new(re, du)
     }
     #[inline]
     fn sqrt(self) -> Self {
@@ -278,12 +348,12 @@ impl Scalar for Dual {
     #[inline]
     fn hypot(self, other: Self) -> Self {
         let re = self.re.hypot(other.re);
-        let du = if re == 0.0 {
-            0.0
-        } else {
-            (self.re / re) * self.du + (other.re / re) * other.du
-        };
-        Self::new(re, du)
+        Self::new(re, norm_derivative(re, self, other))
+    }
+    #[inline]
+    fn norm(self, other: Self) -> Self {
+        let re = (self.re * self.re + other.re * other.re).sqrt();
+        Self::new(re, norm_derivative(re, self, other))
     }
     #[inline]
     fn sin(self) -> Self {
@@ -415,6 +485,32 @@ impl Div<f64> for Dual {
     }
 }
 
+/// `-1`, `0` or `1` as `x` is negative, zero or positive; NaN for NaN.
+#[inline(always)]
+fn sign_of(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else if x == 0.0 {
+        0.0
+    } else {
+        f64::NAN
+    }
+}
+
+/// The derivative of the norm `re = |(a, b)|`: the chain rule away from the origin, the
+/// norm of the derivatives at it (the forward one-sided derivative, `|(a, b)|` growing
+/// from zero at that rate along any direction).
+#[inline]
+fn norm_derivative(re: f64, a: Dual, b: Dual) -> f64 {
+    if re == 0.0 {
+        a.du.hypot(b.du)
+    } else {
+        (a.re / re) * a.du + (b.re / re) * b.du
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -450,5 +546,40 @@ mod tests {
                 .du
                 .is_nan()
         );
+    }
+
+    /// At a tie every rule gives the forward one-sided derivative: the limit of
+    /// `(f(x + t dx) - f(x)) / t` as `t` falls to zero, for both signs of `dx`.
+    #[test]
+    fn at_a_tie_the_derivative_is_the_forward_one_sided_one() {
+        let t = 1e-9;
+        let check = |f: &dyn Fn(Dual) -> Dual, x: f64| {
+            for dx in [2.0, -2.0, 0.0] {
+                let exact = f(Dual::new(x, dx));
+                let forward = (f(Dual::from(x + t * dx)).re - f(Dual::from(x)).re) / t;
+                assert!(
+                    (exact.du - forward).abs() <= 1e-6,
+                    "at {x} along {dx}: {} exact, {forward} forward",
+                    exact.du
+                );
+                assert_eq!(exact.re.to_bits(), f(Dual::from(x)).re.to_bits());
+            }
+        };
+        check(&|x| Scalar::max(x, 1.0), 1.0);
+        check(&|x| Scalar::min(x, 1.0), 1.0);
+        check(&|x| Scalar::clamp_safe(x, -1.0, 1.0), -1.0);
+        check(&|x| Scalar::clamp_safe(x, -1.0, 1.0), 1.0);
+        // Bounds that move with x at half its rate, tying with it at -1 and 1.
+        check(&|x| x.clamp_safe_to(x * 0.5 - 0.5, x * 0.5 + 0.5), 1.0);
+        check(&|x| x.clamp_safe_to(x * 0.5 - 0.5, x * 0.5 + 0.5), -1.0);
+        check(&|x| x.max_of(x * 0.5 + 0.5), 1.0);
+        check(&|x| x.abs(), 0.0);
+        check(&|x| x.copysign(-1.0), 0.0);
+        check(&|x| x.hypot(x * 3.0), 0.0);
+        check(&|x| x.norm(x * -3.0), 0.0);
+        assert_eq!(Dual::new(0.0, -1.0).sign_ahead(), -1.0);
+        assert_eq!(Dual::new(0.0, 0.0).sign_ahead(), 0.0);
+        assert_eq!(Dual::new(-1.0, 5.0).sign_ahead(), -1.0);
+        assert!(Dual::new(f64::NAN, 5.0).sign_ahead().is_nan());
     }
 }

@@ -55,9 +55,10 @@ impl<P> Dugoff<P> {
 
 impl<P: Scalar> Tyre<P> for Dugoff<P> {
     /// Non-smooth points (`docs/vehicle.md`, "Derivatives at the non-smooth points"): the
-    /// sliding speed's `|vx_wheel|` and `hypot` have the right derivative and zero at zero
-    /// slip; the clamps `kappa >= -1` and `mu_eff >= 0`, the switch at `lambda = 1` and the
-    /// `grip <= 1` limit pass the derivative of the branch taken.
+    /// sliding speed's `|vx_wheel|` and `hypot` have their forward one-sided derivatives at
+    /// zero (`|dx|`, the norm of the derivatives); the clamps `kappa >= -1` and
+    /// `mu_eff >= 0`, the switch at `lambda = 1` and the `grip <= 1` limit pass the
+    /// derivative of the branch taken, at a tie the one the seed goes into.
     fn forces<S: Over<P>>(&self, input: &TyreInput<S>) -> TyreForces<S> {
         if !carries_load(input) {
             return TyreForces::default();

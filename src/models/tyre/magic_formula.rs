@@ -192,8 +192,10 @@ impl<P: Scalar> Tyre<P> for MagicFormula<P> {
     ///
     /// Non-smooth points (`docs/vehicle.md`, "Derivatives at the non-smooth points"): below
     /// `rho = 1e-9` the linear branch is taken in both evaluations (its derivative is the
-    /// slip stiffness, the limit of the curve's); the norm `rho` has derivative zero at zero
-    /// slip, where only the trail uses it; the `grip <= 1` limit passes the branch taken.
+    /// slip stiffness, the limit of the curve's); the norms `rho` and `|F|` have the norm of
+    /// their arguments' derivatives at zero slip (the forward one-sided derivative: `grip`
+    /// grows at that rate in every direction, the trail multiplies a zero `Fy`); the
+    /// `grip <= 1` limit passes the branch taken.
     fn forces<S: Over<P>>(&self, input: &TyreInput<S>) -> TyreForces<S> {
         if !carries_load(input) {
             return TyreForces::default();
@@ -210,7 +212,7 @@ impl<P: Scalar> Tyre<P> for MagicFormula<P> {
         let kappa = input.kappa + s.sh_x;
         let rho_x = kappa * kx * inv_d * self.inv_cu_x;
         let rho_y = alpha * ky * inv_d * self.inv_cu_y;
-        let rho = (rho_x * rho_x + rho_y * rho_y).sqrt();
+        let rho = rho_x.norm(rho_y);
         let (fx, fy) = if rho.value() > 1e-9 {
             let inv_rho = S::from(1.0) / rho;
             let one = S::from(1.0);
@@ -228,7 +230,7 @@ impl<P: Scalar> Tyre<P> for MagicFormula<P> {
             fx,
             fy,
             mz: self.aligning.moment(fx, fy, trail),
-            grip: ((fx * fx + fy * fy).sqrt() * inv_d).min(1.0),
+            grip: (fx.norm(fy) * inv_d).min(1.0),
         }
     }
 }

@@ -425,8 +425,9 @@ impl Mf61 {
     /// Non-smooth points (`docs/vehicle.md`, "Derivatives at the non-smooth points"): the
     /// signs `sgn(κx)`, `sgn(αy)`, `sgn(Kyα)`, `sgn(α)` are constants of the branch; the
     /// `min(1)` of the curvatures and the `max(0)` of the peaks and weights pass the
-    /// derivative of the branch taken; the norm of the equivalent slip has derivative zero
-    /// at zero, where the curves it enters (cosine versions) have zero slope anyway.
+    /// derivative of the branch taken; the norm of the equivalent slip enters the cosine
+    /// versions of the curves, which have zero slope at zero, so its derivative there
+    /// (zero) is theirs; `grip` is the norm of the shares of the peaks ([`Scalar::norm`]).
     pub fn iso_forces<S: Scalar>(&self, alpha: S, kappa: S, fz: S, mu: S) -> IsoForces<S> {
         let c = &self.c;
         let alpha_s = self.alpha_star(alpha);
@@ -539,7 +540,7 @@ impl Tyre for Mf61 {
                 S::default()
             }
         };
-        let grip = (share(f.fx, f.dx).powi(2) + share(f.fy, f.dy).powi(2)).sqrt();
+        let grip = share(f.fx, f.dx).norm(share(f.fy, f.dy));
         TyreForces {
             fx: f.fx,
             fy: f.fy * side,

@@ -169,13 +169,66 @@ pub enum AnyTyre<P = f64> {
     Mf61(mf61::Mf61),
 }
 
-impl<P: Scalar> Tyre<P> for AnyTyre<P> {
-    fn forces<S: Over<P>>(&self, input: &TyreInput<S>) -> TyreForces<S> {
+impl<P: Scalar> AnyTyre<P> {
+    fn model_forces<S: Over<P>>(&self, input: &TyreInput<S>) -> TyreForces<S> {
         match self {
             AnyTyre::MagicFormula(t) => t.forces(input),
             AnyTyre::Dugoff(t) => t.forces(input),
             AnyTyre::Mf61(t) => t.forces(input),
         }
+    }
+
+    /// The forces where the load or the friction is zero and grows along the derivative's
+    /// direction (a wheel touching down, a road starting to grip): zero, with the forward
+    /// one-sided derivative. Every model's forces grow from zero in proportion to the load
+    /// and to the friction, `F ~ x F(x = e) / e` for the one growing from zero, so that
+    /// derivative is `dx F(e) / e` at a vanishing `e` ([`VANISHING`]); both growing at once,
+    /// it is zero (second order). The friction share `grip` jumps from zero to its value
+    /// under any load, so it stays zero.
+    fn growing_from_zero<S: Over<P>>(
+        &self,
+        input: &TyreInput<S>,
+        load: bool,
+        friction: bool,
+    ) -> TyreForces<S> {
+        let mut at = *input;
+        let mut factor = S::from(1.0);
+        if load {
+            at.fz = S::from(VANISHING);
+            factor = factor * input.fz / VANISHING;
+        }
+        if friction {
+            at.mu = S::from(VANISHING);
+            factor = factor * input.mu / VANISHING;
+        }
+        let f = self.model_forces(&at);
+        // `0 + x`: the value is +0 as the model's own zero forces, whatever the sign of x.
+        let grown = |x: S| S::default() + x * factor;
+        TyreForces {
+            fx: grown(f.fx),
+            fy: grown(f.fy),
+            mz: grown(f.mz),
+            grip: S::default(),
+        }
+    }
+}
+
+/// A load [N] or friction coefficient small enough to stand for zero approached from
+/// above (its relative effect on a force per unit load is below rounding), large enough
+/// that the squares and products of the forces it gives stay normal numbers.
+const VANISHING: f64 = 1e-100;
+
+impl<P: Scalar> Tyre<P> for AnyTyre<P> {
+    /// The model's forces; at zero load or friction growing along the derivative's
+    /// direction, [`AnyTyre::growing_from_zero`] (on `f64` this never happens: the
+    /// model's own `carries_load` branch).
+    fn forces<S: Over<P>>(&self, input: &TyreInput<S>) -> TyreForces<S> {
+        let growing = |x: S| x.value() == 0.0 && x.sign_ahead() > 0.0;
+        let (load, friction) = (growing(input.fz), growing(input.mu));
+        if (load || friction) && input.fz.sign_ahead() > 0.0 && input.mu.sign_ahead() > 0.0 {
+            return self.growing_from_zero(input, load, friction);
+        }
+        self.model_forces(input)
     }
 }
 

@@ -22,8 +22,8 @@
 //! it except through the wheel loads. Sums over the wheels are taken as
 //! `(fl + fr) + (rl + rr)` so that a mirrored manoeuvre gives bit-for-bit mirrored results.
 //!
-//! Written once over the scalar (`models::dual`): the drag's `|vx|` has the right
-//! derivative at zero, where the product `vx |vx|` has derivative zero either way
+//! Written once over the scalar (`models::dual`): the drag's `|vx|` has the forward
+//! one-sided derivative at zero, where the product `vx |vx|` has derivative zero either way
 //! (`docs/vehicle.md`, "Derivatives at the non-smooth points").
 
 use super::VehicleInputs;

@@ -39,8 +39,9 @@
 //!
 //! Derivatives (`docs/vehicle.md`, "Derivatives at the non-smooth points"): a capped
 //! transfer has the derivative of its cap (a lifted wheel's load stays zero), the moment
-//! moved to the other axle that of the excess; at the cap itself the uncapped branch is
-//! taken.
+//! moved to the other axle that of the excess; at the cap itself the branch the seed goes
+//! into (capped where it lifts the wheel, [`Scalar::sign_ahead`]), so the derivative is the
+//! forward one-sided one.
 
 use super::params::{GRAVITY, Geometry, VehicleParams};
 use crate::models::dual::{Over, Scalar};
@@ -102,8 +103,8 @@ pub fn vertical_loads<P: Scalar, S: Over<P>>(
     for (from, to) in [(0, 1), (1, 0)] {
         let cap = axle[from] * 0.5;
         let excess = lat[from].abs() - cap;
-        if excess.value() > 0.0 {
-            let side = lat[from].value();
+        if excess.sign_ahead() > 0.0 {
+            let side = lat[from].sign_ahead();
             lat[to] = lat[to] + (excess * track[from] / track[to]).copysign(side);
             lat[from] = cap.copysign(side);
         }

@@ -26,9 +26,10 @@
 //! 1 ms step of Co-Simulation (see `docs/vehicle.md`).
 //!
 //! Derivatives (`docs/vehicle.md`, "Derivatives at the non-smooth points"): the floor
-//! `max(|vx_w|, v_eps)` passes the derivative of `|vx_w|` where `|vx_w| >= v_eps` (at the
-//! floor itself the one-sided derivative from above) and zero below, where the floor is
-//! active (the viscous branch); the kink of `|vx_w|` at zero lies below the floor, so its
+//! `max(|vx_w|, v_eps)` passes the derivative of `|vx_w|` where `|vx_w| > v_eps` and zero
+//! below, where the floor is active (the viscous branch); at the floor itself, the forward
+//! one-sided derivative along the seed (that of `|vx_w|` where the seed raises it, zero
+//! where it lowers it); the kink of `|vx_w|` at zero lies below the floor, so its
 //! derivative there is never used.
 
 use super::params::{Geometry, VehicleParams};

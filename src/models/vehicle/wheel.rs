@@ -15,8 +15,10 @@
 //! 3000 N m per wheel (see `docs/vehicle.md`). Reverse driving is not modelled.
 //!
 //! Derivatives (`docs/vehicle.md`, "Derivatives at the non-smooth points"): at `T = 0` the
-//! drive branch is taken, so `d/dT` there is 1, the right derivative; `max(Fz, 0)` passes
-//! the load's derivative where the wheel touches the road (`Fz >= 0`).
+//! branch the seed goes into ([`Scalar::sign_ahead`]): the drive branch, `d/dT = 1`, where it
+//! raises `T` or leaves it, the brake branch where it lowers it; `max(Fz, 0)` passes the
+//! load's derivative where the wheel touches the road, and where `Fz = 0` its forward
+//! one-sided derivative.
 
 use super::params::VehicleParams;
 use crate::models::dual::{Over, Scalar};
@@ -30,7 +32,7 @@ pub fn wheel_torque<P: Scalar, S: Over<P>>(
     fz: S,
 ) -> S {
     let friction_sign = (omega / params.omega_eps).tanh();
-    let applied = if torque.value() >= 0.0 {
+    let applied = if torque.sign_ahead() >= 0.0 {
         torque
     } else {
         torque * friction_sign
