@@ -275,11 +275,13 @@ impl DriverParams {
             ("tau_rate", self.tau_rate),
             ("tau_reaction", self.tau_reaction),
             ("preview_time", self.preview_time),
-            ("understeer_gradient", self.understeer_gradient),
             ("ki_path", self.ki_path),
         ])?;
+        // An oversteering car has a negative understeer gradient: its steering law holds
+        // below its critical speed `sqrt(L / -K_us)` as an understeering car's does.
         for (name, v) in [
             ("amplitude", self.amplitude),
+            ("understeer_gradient", self.understeer_gradient),
             ("v_ramp", self.v_ramp),
             ("course_x0", self.course_x0),
             ("course_y0", self.course_y0),
