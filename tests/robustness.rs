@@ -371,6 +371,12 @@ impl Offsets {
     fn state_code(&self) -> usize {
         self.payload + 8
     }
+    fn last_successful_time(&self) -> usize {
+        self.payload + 16
+    }
+    fn samples_taken(&self) -> usize {
+        self.payload + 32
+    }
     fn real(&self, vr: u32) -> usize {
         self.payload + 40 + 8 * vr as usize
     }
@@ -394,6 +400,8 @@ enum Field {
     Integer(&'static str),
     Time,
     StateCode,
+    LastSuccessfulTime,
+    SamplesTaken,
 }
 
 impl Field {
@@ -403,6 +411,8 @@ impl Field {
             Field::Integer(name) => o.integer(vr(f, name)),
             Field::Time => o.time(),
             Field::StateCode => o.state_code(),
+            Field::LastSuccessfulTime => o.last_successful_time(),
+            Field::SamplesTaken => o.samples_taken(),
         }
     }
 }
@@ -440,6 +450,23 @@ fn crafted_states_with_impossible_content_are_refused() {
         ("Driver", Integer("max_substeps"), int(0), "max_substeps"),
         ("SteerByWire", StateCode, word(99), "state code"),
         ("SteerByWire", StateCode, word(2), "EventMode"),
+        // After one step of 0.01 s the time and the last successful time are both 0.01: a
+        // time before the last successful one is reached by no step.
+        (
+            "SteerByWire",
+            Time,
+            real(0.005),
+            "before the last successful time",
+        ),
+        (
+            "Vehicle4WS",
+            LastSuccessfulTime,
+            real(0.02),
+            "before the last successful time",
+        ),
+        // Only a model with a sample period takes samples.
+        ("Vehicle4WS", SamplesTaken, word(3), "has no sample period"),
+        ("SteerByWire", SamplesTaken, word(1), "has no sample period"),
     ];
     for (id, field, value, named) in cases {
         let f = fmu(id);
@@ -448,12 +475,50 @@ fn crafted_states_with_impossible_content_are_refused() {
         let bytes = i.serialized_state();
         let offsets = Offsets::of(&bytes);
         let forged = forge(&bytes, field.offset(&offsets, f), &value);
+        let before = i.serialized_state();
+        i.clear_log();
         assert_eq!(deserialize(&i, &forged), ERROR, "{id}: {named} accepted");
         let m = i.last_message();
         assert!(m.contains(named), "{id}: {named}: {m}");
+        assert_eq!(
+            i.messages().len(),
+            1,
+            "{id}: {named}: one line: {:?}",
+            i.messages()
+        );
+        assert_eq!(
+            i.serialized_state(),
+            before,
+            "{id}: {named}: the instance changed"
+        );
         assert_eq!(deserialize(&i, &bytes), OK, "{id}: the honest buffer");
         assert_eq!(i.step(0.01, 0.01), OK, "{id}: usable after the refusal");
     }
+}
+
+/// In Model Exchange the importer sets the time (`fmi2SetTime`, back to before the end of
+/// initialization if it likes), so a state whose time lies before its last successful time
+/// is one it can reach and restore; a Co-Simulation instance refuses the same buffer.
+#[test]
+fn a_model_exchange_time_before_the_last_successful_time_is_restored() {
+    let f = fmu("Vehicle4WS");
+    let me = Instance::initialized(f, MODEL_EXCHANGE);
+    // SAFETY: a live instance in event mode.
+    assert_eq!(unsafe { (f.api.fmi2SetTime)(me.c, -1.0) }, OK);
+    let bytes = me.serialized_state();
+    assert_eq!(me.restore(&bytes), OK, "{:?}", me.messages());
+    let cs = Instance::initialized(f, CO_SIMULATION);
+    // The state code of Event Mode does not exist in Co-Simulation; Terminated does.
+    // SAFETY: a live instance in event mode.
+    assert_eq!(unsafe { (f.api.fmi2Terminate)(me.c) }, OK);
+    let terminated = me.serialized_state();
+    assert_eq!(deserialize(&cs, &terminated), ERROR);
+    assert!(
+        cs.last_message()
+            .contains("before the last successful time"),
+        "{}",
+        cs.last_message()
+    );
 }
 
 /// Parameters each inside their range but inconsistent together are refused by the
@@ -464,8 +529,8 @@ fn crafted_states_failing_the_models_validation_are_refused() {
     let i = Instance::initialized(f, CO_SIMULATION);
     let bytes = i.serialized_state();
     let o = Offsets::of(&bytes);
-    // C_alpha_f = 0 lies inside the XML range [0, inf) but no tyre can corner with it.
-    let forged = forge(&bytes, o.real(vr(f, "C_alpha_f")), &0.0f64.to_le_bytes());
+    // m_us_f = 1600 kg lies inside the XML range [0, inf) but outweighs the whole car.
+    let forged = forge(&bytes, o.real(vr(f, "m_us_f")), &1600.0f64.to_le_bytes());
     assert_eq!(deserialize(&i, &forged), ERROR, "{:?}", i.messages());
     assert!(
         i.last_message().contains("refused as a whole"),

@@ -4,7 +4,9 @@
 //! Reals finite and inside the XML's `[min, max]`, Integers inside theirs, Enumerations one
 //! of their items, Strings at most [`MAX_STRING_BYTES`] long, the model's own check of each parameter and input, and, for a state past
 //! initialization, the model's validation of all parameters together (FMI 2.0 sections
-//! 2.1.7 and 2.1.8).
+//! 2.1.7 and 2.1.8); and a restored clock the loop can reach: no samples taken by a model
+//! without a sample period, and, where only steps move the time, no time before the last
+//! successful one.
 
 use super::model::Model;
 use super::snapshot::Snapshot;
@@ -69,8 +71,15 @@ pub fn integer_allowed(v: &VariableInfo, value: i32) -> Result<(), String> {
 /// Everything a deserialized snapshot holds is something the instance could have reached
 /// through its setters and steps; the first thing that is not is named. `initialized`: the
 /// snapshot was taken after initialization, so the parameters must also pass the model's
-/// validation and a sampled model's clock must be running.
-pub fn restored_content<M: Model>(snapshot: &Snapshot<M>, initialized: bool) -> Result<(), String> {
+/// validation and a sampled model's clock must be running. `stepped`: the instance's time
+/// moves only by its steps (Co-Simulation; a Model Exchange importer sets the time with
+/// `fmi2SetTime`, to any value), each of which ends at a successful time, so the time cannot
+/// lie before the last successful one.
+pub fn restored_content<M: Model>(
+    snapshot: &Snapshot<M>,
+    initialized: bool,
+    stepped: bool,
+) -> Result<(), String> {
     let clock = &snapshot.clock;
     for (name, t) in [
         ("time", clock.time),
@@ -81,7 +90,20 @@ pub fn restored_content<M: Model>(snapshot: &Snapshot<M>, initialized: bool) -> 
             return Err(format!("{name} = {t} is not finite"));
         }
     }
+    if stepped && clock.time < clock.last_successful_time {
+        return Err(format!(
+            "the time {} lies before the last successful time {}, which no step reaches",
+            clock.time, clock.last_successful_time
+        ));
+    }
     let model = &snapshot.model;
+    if model.sample_period().is_none() && clock.samples_taken != 0 {
+        return Err(format!(
+            "{} samples taken, but {} has no sample period",
+            clock.samples_taken,
+            M::DESCRIPTION.identifier
+        ));
+    }
     for v in M::DESCRIPTION.variables {
         let vr = v.value_reference;
         let known = matches!(v.causality, Causality::Parameter | Causality::Input)

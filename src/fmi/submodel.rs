@@ -94,7 +94,7 @@ impl<M: Model> Submodel for Simulation<M> {
             clock: self.clock,
             state_code: 0,
         };
-        restored_content(&snapshot, started)
+        restored_content(&snapshot, started, true)
     }
     fn start(&mut self, time: f64) {
         self.clock = Clock {

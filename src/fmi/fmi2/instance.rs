@@ -708,5 +708,5 @@ fn restorable<M: Model>(interface: Interface, snapshot: &Snapshot<M>) -> Result<
         state,
         ModelState::Instantiated | ModelState::InitializationMode
     );
-    checks::restored_content(snapshot, initialized)
+    checks::restored_content(snapshot, initialized, interface == Interface::CoSimulation)
 }
