@@ -2,7 +2,9 @@
 //! Vehicle4WS.fmu (FMI 2.0 section 2.1.7 for `fmi2GetString`/`fmi2SetString`, 2.1.5 for
 //! `fmuResourceLocation`): every refused call is `fmi2Error` with one log line and leaves
 //! the instance usable; tyre files resolve relative to the resources folder (with
-//! `%`-escapes decoded) or as absolute paths, and FMU states carry the names.
+//! `%`-escapes decoded) or as absolute paths, and FMU states carry the names; what is no
+//! tyre's file (not a regular file, larger than 1 MiB, coefficients whose forces are not
+//! finite) is refused in one line naming the file and the key at fault.
 
 mod common;
 
@@ -338,4 +340,106 @@ fn fmu_states_carry_the_tyre_files_and_their_tyres() {
     assert!(lines[0].contains("tyres/paper_front.tir"), "{}", lines[0]);
     assert_eq!(c.string("tyre_file_front"), (OK, String::new()));
     assert_eq!(c.step(0.0, 0.01), OK);
+}
+
+/// A copy of the repository's `paper_rear.tir` in the temp folder, edited by `edit`.
+fn edited_tyre_file(tag: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(repo_resources().join("tyres/paper_rear.tir")).unwrap();
+    let edited = edit(&text);
+    assert_ne!(edited, text, "{tag}: the edit changed nothing");
+    let path = std::env::temp_dir().join(format!("sbw4ws-{tag}-{}.tir", std::process::id()));
+    std::fs::write(&path, edited).unwrap();
+    path
+}
+
+/// Files that are no tyre's: not regular files (`/dev/zero`, `/dev/urandom`, a folder),
+/// one larger than the 1 MiB bound, and finite but absurd coefficients (`LMUX = -1e308`,
+/// `RHY1 = -1e308`, whose forces overflow to NaN at the first evaluation). Each is refused
+/// by `fmi2ExitInitializationMode` at once, in one log line naming the file (and the key at
+/// fault); the instance stays in Initialization Mode, and a valid file is then accepted and
+/// runs.
+#[test]
+fn files_that_are_no_tyres_are_refused_in_one_line_and_a_valid_one_then_accepted() {
+    let large = edited_tyre_file("large", |t| {
+        let mut t = t.to_string();
+        while t.len() <= 1 << 20 {
+            t.push_str("! padding of a tyre property file larger than the bound\n");
+        }
+        t
+    });
+    let lmux = edited_tyre_file("lmux", |t| t.replace("LMUX = 1\n", "LMUX = -1e308\n"));
+    let rhy1 = edited_tyre_file("rhy1", |t| {
+        t.replace(
+            "[LATERAL_COEFFICIENTS]\n",
+            "[LATERAL_COEFFICIENTS]\nRHY1 = -1e308\n",
+        )
+    });
+    let folder = std::env::temp_dir();
+    let name = |p: &Path| p.to_str().unwrap().to_string();
+    let cases = [
+        ("/dev/zero".to_string(), "not a regular file", None),
+        ("/dev/urandom".to_string(), "not a regular file", None),
+        (name(&folder), "a directory", None),
+        (name(&large), "larger than the 1048576 bytes", None),
+        (name(&lmux), "non-finite", Some("SCALING_COEFFICIENTS.LMUX")),
+        (name(&rhy1), "non-finite", Some("LATERAL_COEFFICIENTS.RHY1")),
+    ];
+    let valid = repo_resources().join("tyres/paper_rear.tir");
+    for (file, why, key) in &cases {
+        let i = vehicle_at(None);
+        enter_initialization(&i);
+        assert_eq!(i.set_string("tyre_file_rear", file), OK);
+        let started = std::time::Instant::now();
+        let (status, lines) = new_lines(&i, || leave_initialization(&i));
+        assert!(
+            started.elapsed().as_secs_f64() < 1.0,
+            "{file}: took {:?}",
+            started.elapsed()
+        );
+        assert_eq!(status, ERROR, "{file}: {lines:?}");
+        assert_eq!(lines.len(), 1, "{file}: {lines:?}");
+        let line = &lines[0];
+        eprintln!("{line}");
+        assert!(
+            line.contains(&format!("tyre file {file}")) && line.contains(why),
+            "{file}: {line}"
+        );
+        if let Some(key) = key {
+            assert!(line.contains(&format!("key {key}")), "{file}: {line}");
+        }
+        // Still in Initialization Mode: another file is accepted and the car runs.
+        assert_eq!(i.set_string("tyre_file_rear", valid.to_str().unwrap()), OK);
+        assert_eq!(leave_initialization(&i), OK, "{file}: {:?}", i.messages());
+        assert_eq!(i.step(0.0, 0.01), OK, "{file}");
+        let (status, ay) = i.try_real("Fy_rl");
+        assert!(status == OK && ay.is_finite(), "{file}: {status} {ay}");
+    }
+    for p in [large, lmux, rhy1] {
+        std::fs::remove_file(p).unwrap();
+    }
+}
+
+/// The whole car reads its vehicle's tyre files the same way: `vehicle.tyre_file_rear`
+/// naming `/dev/zero` is refused in one line, and a valid file is then accepted.
+#[test]
+fn the_whole_car_refuses_a_device_as_a_tyre_file() {
+    let f = fmu("SbwVehicle");
+    let i = Instance::new(f, CO_SIMULATION);
+    enter_initialization(&i);
+    assert_eq!(i.set_string("vehicle.tyre_file_rear", "/dev/zero"), OK);
+    let (status, lines) = new_lines(&i, || leave_initialization(&i));
+    assert_eq!(status, ERROR, "{lines:?}");
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    assert!(
+        lines[0].contains("tyre file /dev/zero") && lines[0].contains("not a regular file"),
+        "{}",
+        lines[0]
+    );
+    let valid = repo_resources().join("tyres/paper_rear.tir");
+    assert_eq!(
+        i.set_string("vehicle.tyre_file_rear", valid.to_str().unwrap()),
+        OK
+    );
+    assert_eq!(leave_initialization(&i), OK, "{:?}", i.messages());
+    assert_eq!(i.step(0.0, 0.01), OK);
 }

@@ -26,7 +26,7 @@
 use super::magic_formula::magic_formula;
 use super::tir::{MfVersion, TirError, TirFile};
 use super::{Tyre, TyreForces, TyreInput, carries_load};
-use crate::models::dual::{Over, Scalar};
+use crate::models::dual::{Dual, Over, Scalar};
 use std::f64::consts::FRAC_2_PI;
 
 /// Guards of the divisions `B = K / (C D + ε)` and `K'yα = Kyα + ε` (Pacejka's ε).
@@ -49,6 +49,11 @@ macro_rules! coefficients {
 
             fn read(file: &TirFile) -> Result<Self, TirError> {
                 Ok(Self { $($field: file.optional($section, $key, $default)?,)* })
+            }
+
+            /// The coefficient of `KEYS[index]`.
+            fn field_mut(&mut self, index: usize) -> Option<&mut f64> {
+                [$(&mut self.$field),*].into_iter().nth(index)
             }
         }
     };
@@ -209,6 +214,35 @@ pub struct Mf61 {
     pub mirrored: bool,
 }
 
+/// Loads, in multiples of `FNOMIN`, at which a tyre read is checked to give finite forces
+/// (with `FZMAX` where the file gives a larger one); zero load carries no force.
+const CHECKED_LOADS: [f64; 6] = [0.01, 0.25, 0.5, 1.0, 1.5, 2.0];
+/// Slip angles of the check [rad]: the vehicle's `atan(vy_w / vx_w)` lies within ±pi/2.
+const CHECKED_ALPHA: [f64; 9] = [-1.5, -0.5, -0.15, -0.03, 0.0, 0.03, 0.15, 0.5, 1.5];
+/// Longitudinal slips of the check, from a locked wheel to one spinning at twice its
+/// rolling speed.
+const CHECKED_KAPPA: [f64; 7] = [-1.0, -0.3, -0.05, 0.0, 0.05, 0.3, 1.0];
+/// Road frictions of the check (the vehicle's inputs `mu_*` lie in `[0, 2]`).
+const CHECKED_MU: [f64; 3] = [0.1, 1.0, 2.0];
+
+/// `x` for a message: plain where that is short, in exponent form where it is not.
+fn short(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e6).contains(&x.abs()) {
+        x.to_string()
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// One point of the check of a tyre read.
+#[derive(Debug, Clone, Copy)]
+struct Probe {
+    fz: f64,
+    alpha: f64,
+    kappa: f64,
+    mu: f64,
+}
+
 /// Intermediate values of one evaluation, shared by the forces and the moments.
 struct Pure<S> {
     dfz: S,
@@ -299,11 +333,136 @@ impl Mf61 {
                 ));
             }
         };
-        Ok(Self {
+        let tyre = Self {
             c,
             version,
             tyre_side,
             mirrored: false,
+        };
+        tyre.check_forces(file)?;
+        Ok(tyre)
+    }
+
+    /// The loads [N] the tyre is checked at: `CHECKED_LOADS` of its `FNOMIN`, and the
+    /// file's `FZMAX` where it gives a larger one (up to ten times `FNOMIN`).
+    fn checked_loads(&self, file: &TirFile) -> Vec<f64> {
+        let mut loads: Vec<f64> = CHECKED_LOADS.iter().map(|f| f * self.c.fnomin).collect();
+        if let Ok(Some(fzmax)) = file.real("VERTICAL", "FZMAX")
+            && fzmax > 2.0 * self.c.fnomin
+            && fzmax <= 10.0 * self.c.fnomin
+        {
+            loads.push(fzmax);
+        }
+        loads
+    }
+
+    /// The first point of the check's grid (loads `loads`, the slips and frictions of
+    /// `CHECKED_ALPHA`, `CHECKED_KAPPA`, `CHECKED_MU`, camber zero), on either side of the
+    /// car, where a force, the moment or their derivative is not finite; and which.
+    fn first_non_finite(&self, loads: &[f64]) -> Option<(Probe, &'static str)> {
+        for side in [Side::Left, Side::Right] {
+            let tyre = self.mounted(side);
+            for &fz in loads {
+                for mu in CHECKED_MU {
+                    for alpha in CHECKED_ALPHA {
+                        for kappa in CHECKED_KAPPA {
+                            let at = Probe {
+                                fz,
+                                alpha,
+                                kappa,
+                                mu,
+                            };
+                            if let Some(what) = tyre.non_finite_at(&at) {
+                                return Some((at, what));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// Which of the forces, the moment and their derivative (along slip angle, slip and
+    /// load at once) is not finite at `at`, if one is.
+    fn non_finite_at(&self, at: &Probe) -> Option<&'static str> {
+        let f = self.forces(&TyreInput {
+            alpha: Dual::new(at.alpha, 1.0),
+            kappa: Dual::new(at.kappa, 1.0),
+            fz: Dual::new(at.fz, at.fz),
+            mu: Dual::from(at.mu),
+            vx_wheel: Dual::from(20.0),
+        });
+        for (what, v) in [
+            ("the longitudinal force", f.fx),
+            ("the lateral force", f.fy),
+            ("the aligning moment", f.mz),
+        ] {
+            if !v.re.is_finite() {
+                return Some(what);
+            }
+            if !v.du.is_finite() {
+                return Some(match what {
+                    "the longitudinal force" => "the derivative of the longitudinal force",
+                    "the lateral force" => "the derivative of the lateral force",
+                    _ => "the derivative of the aligning moment",
+                });
+            }
+        }
+        None
+    }
+
+    /// Refuses a tyre whose coefficients, each finite, give a force, moment or derivative
+    /// that is not finite somewhere over its loads, the slips the vehicle can produce and
+    /// the road frictions of its inputs (a `LMUX = -1e308` that overflows the peak). The
+    /// error names the key at fault, at its line: of the coefficients that, put back at
+    /// their default (1 for a required one), make the failing point finite, the one
+    /// farthest from its default (relative to the default's magnitude, at least 1).
+    fn check_forces(&self, file: &TirFile) -> Result<(), TirError> {
+        let Some((at, what)) = self.first_non_finite(&self.checked_loads(file)) else {
+            return Ok(());
+        };
+        let point = format!(
+            "at Fz = {} N, alpha = {} rad, kappa = {}, mu = {}",
+            at.fz, at.alpha, at.kappa, at.mu
+        );
+        let mut suspects: Vec<(f64, usize, f64, f64)> = (0..Coefficients::KEYS.len())
+            .filter_map(|index| {
+                let default = Coefficients::KEYS[index].2;
+                let reset = if default.is_nan() { 1.0 } else { default };
+                let mut c = self.c;
+                let value = *c.field_mut(index)?;
+                let distance = (value - reset).abs() / reset.abs().max(1.0);
+                (value != reset).then_some((distance, index, value, reset))
+            })
+            .collect();
+        suspects.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let fault = suspects.into_iter().find_map(|(_, index, value, reset)| {
+            let mut trial = *self;
+            *trial.c.field_mut(index)? = reset;
+            let fixed = [Side::Left, Side::Right]
+                .iter()
+                .all(|&side| trial.mounted(side).non_finite_at(&at).is_none());
+            let (section, key, _) = Coefficients::KEYS[index];
+            fixed.then_some((section, key, value, reset))
+        });
+        Err(match fault {
+            Some((section, key, value, reset)) => file.invalid(
+                section,
+                key,
+                format!(
+                    "{} makes {what} non-finite {point} (finite with {key} = {reset}): \
+                     not a tyre",
+                    short(value)
+                ),
+            ),
+            None => file.error(
+                None,
+                format!(
+                    "its coefficients make {what} non-finite {point}, and no single \
+                     coefficient put back at its default makes it finite: not a tyre"
+                ),
+            ),
         })
     }
 

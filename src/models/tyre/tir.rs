@@ -222,16 +222,54 @@ pub struct TirFile {
     units: Units,
 }
 
+/// The largest tyre property file read, in bytes (1 MiB): a `.tir` is a few tens of
+/// kilobytes; anything larger, or anything that is not a regular file (a directory, a
+/// device such as `/dev/zero`, a pipe), is refused before it is read.
+pub const MAX_TIR_BYTES: u64 = 1 << 20;
+
 impl TirFile {
-    /// Reads and parses the file at `path`.
+    /// Reads and parses the file at `path`: a regular file of at most [`MAX_TIR_BYTES`].
     pub fn read(path: &Path) -> Result<Self, TirError> {
+        use std::io::Read;
         let name = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| TirError {
+        let fail = |message: String| TirError {
             file: name.clone(),
             line: None,
             key: None,
-            message: format!("cannot be read: {e}"),
-        })?;
+            message,
+        };
+        let unreadable = |e: std::io::Error| fail(format!("cannot be read: {e}"));
+        // The kind first, without opening: opening a pipe would wait for a writer.
+        let kind = std::fs::metadata(path).map_err(unreadable)?.file_type();
+        if !kind.is_file() {
+            let what = if kind.is_dir() {
+                "a directory"
+            } else {
+                "a device, pipe or socket"
+            };
+            return Err(fail(format!(
+                "is {what}, not a regular file: a tyre property file is a regular file"
+            )));
+        }
+        let file = std::fs::File::open(path).map_err(unreadable)?;
+        let too_large = |size: u64| {
+            fail(format!(
+                "is {size} bytes, larger than the {MAX_TIR_BYTES} bytes (1 MiB) a tyre \
+                 property file may have"
+            ))
+        };
+        let size = file.metadata().map_err(unreadable)?.len();
+        if size > MAX_TIR_BYTES {
+            return Err(too_large(size));
+        }
+        // Read no more than the bound even if the file grows meanwhile.
+        let mut bytes = Vec::with_capacity(size as usize);
+        file.take(MAX_TIR_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(unreadable)?;
+        if bytes.len() as u64 > MAX_TIR_BYTES {
+            return Err(too_large(bytes.len() as u64));
+        }
         let text = String::from_utf8_lossy(&bytes);
         Self::parse(&name, &text)
     }
