@@ -299,25 +299,14 @@ impl Scalar for Dual {
     }
     #[inline]
     fn max(self, lo: f64) -> Self {
-        let du = if self.re > lo {
-            self.du
-        } else if self.re < lo || self.du < 0.0 {
-            0.0
-        } else {
-            self.du
-        };
-        Self::new(self.re.max(lo), du)
+        // At the tie the argument's derivative unless it falls below the limit's (zero).
+        let passes = self.re > lo || (self.re == lo && !(self.du < 0.0));
+        Self::new(self.re.max(lo), if passes { self.du } else { 0.0 })
     }
     #[inline]
     fn min(self, hi: f64) -> Self {
-        let du = if self.re < hi {
-            self.du
-        } else if self.re > hi || self.du > 0.0 {
-            0.0
-        } else {
-            self.du
-        };
-        Self::new(self.re.min(hi), du)
+        let passes = self.re < hi || (self.re == hi && !(self.du > 0.0));
+        Self::new(self.re.min(hi), if passes { self.du } else { 0.0 })
     }
     #[inline]
     fn abs(self) -> Self {

@@ -694,28 +694,26 @@ def pbh_uncontrollable_at_one(A: np.ndarray, B: np.ndarray) -> bool:
 
 
 def test_design_that_cannot_exist_is_refused_and_the_instance_recovers(lqg: Importer) -> None:
-    """``Kt1 = 0`` (allowed by the XML: min 0): the feedback motor gives no torque, so the
-    free hand wheel (K1 = B1 = 0, a double integrator at z = 1) is not stabilisable (PBH
-    test on the docs' regulator model) and no stabilising DARE solution exists.
-    fmi2ExitInitializationMode returns fmi2Error with a log line naming the LQR Riccati
-    equation; the instance stays in initialization mode, takes ``Kt1`` back, initializes
-    and runs bit-identically to a clean one."""
+    """``Kt1 = 0``: the feedback motor gives no torque, so the free hand wheel (K1 = B1 = 0,
+    a double integrator at z = 1) is not stabilisable (PBH test on the docs' regulator
+    model) and no stabilising DARE solution exists: the design refuses it. The XML's range
+    says so (``Kt1`` min 0.001: a motor without torque constant cannot be controlled), so
+    fmi2SetReal returns fmi2Error with a log line naming ``Kt1`` and its minimum; the
+    instance keeps its ``Kt1``, initializes and runs bit-identically to a clean one."""
     p = parameters(("Kt1=0",))
     Ad, Bd = zoh(*continuous_plant(p), p["Ts"])
     Ar, Br, _, _ = regulator_problem(p, Ad, Bd)
     assert pbh_uncontrollable_at_one(Ar, Br)
     assert run_design("Kt1=0").returncode == 1
     inst = lqg.instantiate("CoSimulation", "kt1")
-    set_value(inst, "Kt1", 0.0)
-    inst.fmu.setupExperiment(startTime=0.0)
-    inst.fmu.enterInitializationMode()
     with pytest.raises(FMICallException) as caught:
-        inst.fmu.exitInitializationMode()
+        set_value(inst, "Kt1", 0.0)
     assert caught.value.status == fmi2Error
     errors = inst.errors()
     print(f"Kt1 = 0: {errors[-1]}")
-    assert errors and "fmi2ExitInitializationMode" in errors[-1] and "LQR DARE" in errors[-1], errors
-    set_value(inst, "Kt1", xml_defaults()["Kt1"])
+    assert errors and "Kt1" in errors[-1] and "below its minimum" in errors[-1], errors
+    inst.fmu.setupExperiment(startTime=0.0)
+    inst.fmu.enterInitializationMode()
     inst.fmu.exitInitializationMode()
     assert run_alone(inst).tobytes() == clean_run(lqg).tobytes()
     lqg.free(inst)
@@ -773,15 +771,16 @@ def test_a_design_with_a_pole_on_the_unit_circle_is_refused(lqg: Importer, args:
     eigenvalue: the three variants here are structurally the same. The test asks that a
     design is refused, or accepted only with ``rho <= 1 - 1e-9``. The design refuses
     ``rho >= 1 - 1e-9`` (``riccati::STABILITY_MARGIN``), so all three are refused (before that
-    margin, ``K2=0`` at rho = 1 - 7.3e-15 and ``K2=0 B2=0`` at 1 - 5.8e-15 were accepted)."""
+    margin, ``K2=0`` at rho = 1 - 7.3e-15 and ``K2=0 B2=0`` at 1 - 5.8e-15 were accepted).
+    The FMU's XML now keeps ``K2`` at 0.01 or more, so its setter refuses ``K2 = 0`` first."""
     done = run_design(*args)
     inst = lqg.instantiate("CoSimulation", "marginal")
-    for arg in args:
-        name, value = arg.split("=")
-        set_value(inst, name, float(value))
-    inst.fmu.setupExperiment(startTime=0.0)
-    inst.fmu.enterInitializationMode()
     try:
+        for arg in args:
+            name, value = arg.split("=")
+            set_value(inst, name, float(value))
+        inst.fmu.setupExperiment(startTime=0.0)
+        inst.fmu.enterInitializationMode()
         inst.fmu.exitInitializationMode()
         accepted = True
     except FMICallException:
