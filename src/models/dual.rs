@@ -300,12 +300,12 @@ impl Scalar for Dual {
     #[inline]
     fn max(self, lo: f64) -> Self {
         // At the tie the argument's derivative unless it falls below the limit's (zero).
-        let passes = self.re > lo || (self.re == lo && !(self.du < 0.0));
+        let passes = self.re > lo || (self.re == lo && (self.du >= 0.0 || self.du.is_nan()));
         Self::new(self.re.max(lo), if passes { self.du } else { 0.0 })
     }
     #[inline]
     fn min(self, hi: f64) -> Self {
-        let passes = self.re < hi || (self.re == hi && !(self.du > 0.0));
+        let passes = self.re < hi || (self.re == hi && (self.du <= 0.0 || self.du.is_nan()));
         Self::new(self.re.min(hi), if passes { self.du } else { 0.0 })
     }
     #[inline]
