@@ -710,7 +710,7 @@ fn restorable<M: Model>(interface: Interface, snapshot: &Snapshot<M>) -> Result<
         state,
         ModelState::Instantiated | ModelState::InitializationMode
     );
-    checks::restored_content(snapshot, initialized)
+    checks::restored_content(snapshot, initialized, interface == Interface::CoSimulation)
 }
 
 /// A variable type with its indefinite article: "a Real", "an Integer".
