@@ -202,13 +202,7 @@ impl LaneChangeCourse {
 
     /// Whether a rectangle of `half_length` x `half_width` centred at `(s, eta)` with
     /// heading `psi` lies wholly between the boundaries of `lane`, touching neither.
-    pub fn body_inside(
-        lane: &Lane,
-        eta: f64,
-        psi: f64,
-        half_length: f64,
-        half_width: f64,
-    ) -> bool {
+    pub fn body_inside(lane: &Lane, eta: f64, psi: f64, half_length: f64, half_width: f64) -> bool {
         let half_eta = half_length * psi.sin().abs() + half_width * psi.cos().abs();
         eta - half_eta > lane.eta_right && eta + half_eta < lane.eta_left
     }

@@ -237,7 +237,11 @@ impl Driver {
         visitor.flag(&mut self.has_prev);
         visitor.flag(&mut self.on_circle);
         visitor.flag(&mut self.cone_hit);
-        for flag in self.gate_through.iter_mut().chain(self.gate_missed.iter_mut()) {
+        for flag in self
+            .gate_through
+            .iter_mut()
+            .chain(self.gate_missed.iter_mut())
+        {
             visitor.flag(flag);
         }
     }

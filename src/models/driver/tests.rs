@@ -1295,7 +1295,10 @@ fn gates_after(points: &[(f64, f64)]) -> (i32, i32) {
         };
         out = d.step(k as f64 * p.ts, &m);
     }
-    assert_eq!((out.gate_missed, out.gates_passed), (d.gate_missed(), d.gates_passed()));
+    assert_eq!(
+        (out.gate_missed, out.gates_passed),
+        (d.gate_missed(), d.gates_passed())
+    );
     (out.gate_missed, out.gates_passed)
 }
 
@@ -1340,7 +1343,11 @@ fn a_gate_is_missed_only_once_the_cg_has_left_its_section() {
     // Wide of section 3 by 2 m, back on the path after it: missed once past s = 70 m.
     let wide = |s: f64| if (40.0..=72.0).contains(&s) { 2.0 } else { 0.0 };
     let points = along_course(wide);
-    let before_end: Vec<_> = points.iter().copied().take_while(|&(s, _)| s <= 70.0).collect();
+    let before_end: Vec<_> = points
+        .iter()
+        .copied()
+        .take_while(|&(s, _)| s <= 70.0)
+        .collect();
     assert_eq!(gates_after(&before_end), (0, 1));
     assert_eq!(gates_after(&points), (3, 2));
     // Missing the first gate is reported even if a later one is missed too.
