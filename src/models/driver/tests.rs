@@ -1351,7 +1351,7 @@ fn a_gate_is_missed_only_once_the_cg_has_left_its_section() {
     assert_eq!(gates_after(&before_end), (0, 1));
     assert_eq!(gates_after(&points), (3, 2));
     // Missing the first gate is reported even if a later one is missed too.
-    let off = |s: f64| if s < 20.0 || s > 90.0 { 1.5 } else { 0.0 };
+    let off = |s: f64| if (20.0..=90.0).contains(&s) { 0.0 } else { 1.5 };
     assert_eq!(gates_after(&along_course(off)), (1, 1));
 }
 
