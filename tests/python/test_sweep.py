@@ -121,7 +121,7 @@ def test_a_refused_parameter_is_a_failed_row_with_the_fmu_log(tmp_path: Path, ca
     assert rows[1573.0]["status"] == "ok"
     failed = rows[-5.0]
     assert failed["status"] == "failed"
-    assert "m = -5 refused: below its minimum 1" in failed["log"]
+    assert "m = -5 refused: below its minimum 300" in failed["log"]
     assert failed["peak_yaw_rate_degps"] is None
     assert "1 failed" in capsys.readouterr().out
     csv_text = (tmp_path / "results.csv").read_text()

@@ -1280,9 +1280,9 @@ fn reset_returns_to_a_new_driver() {
 
 // ---------------------------------------------------------------- ISO 3888-1 gates
 
-/// The driver's gate outputs after feeding it CG positions `(s, eta)` along the course,
-/// heading straight ahead.
-fn gates_after(points: &[(f64, f64)]) -> (i32, i32) {
+/// A lane-change driver fed CG positions `(s, eta)` along the course, heading straight
+/// ahead, one sample each; the outputs of its last sample.
+fn fed(points: &[(f64, f64)]) -> (Driver, DriverOutput) {
     let p = dlc_params(20.0);
     let mut d = Driver::new(p);
     let mut out = DriverOutput::default();
@@ -1295,6 +1295,12 @@ fn gates_after(points: &[(f64, f64)]) -> (i32, i32) {
         };
         out = d.step(k as f64 * p.ts, &m);
     }
+    (d, out)
+}
+
+/// The driver's gate outputs after [`fed`] `points`.
+fn gates_after(points: &[(f64, f64)]) -> (i32, i32) {
+    let (d, out) = fed(points);
     assert_eq!(
         (out.gate_missed, out.gates_passed),
         (d.gate_missed(), d.gates_passed())
@@ -1323,17 +1329,7 @@ fn a_car_that_goes_straight_on_misses_the_second_gate_without_touching_a_cone() 
     // Straight along the entry line: it never touches section 3's cones (they lie wholly to
     // its left) but is never between them either.
     let straight: Vec<(f64, f64)> = (0..=280).map(|k| (-5.0 + 0.5 * k as f64, 0.0)).collect();
-    let p = dlc_params(20.0);
-    let mut d = Driver::new(p);
-    for (k, &(s, eta)) in straight.iter().enumerate() {
-        let m = DriverInputs {
-            x: p.course_x0 + s,
-            y: eta,
-            vx: 20.0,
-            ..Default::default()
-        };
-        d.step(k as f64 * p.ts, &m);
-    }
+    let (d, _) = fed(&straight);
     assert!(!d.cone_hit(), "no cone line is crossed");
     assert_eq!((d.gate_missed(), d.gates_passed()), (3, 2));
 }
@@ -1357,17 +1353,8 @@ fn a_gate_is_missed_only_once_the_cg_has_left_its_section() {
 
 #[test]
 fn the_gates_are_part_of_the_memory_and_cleared_by_reset() {
-    let p = dlc_params(20.0);
-    let mut d = Driver::new(p);
-    for (k, &(s, eta)) in along_course(|_| 0.0).iter().take(60).enumerate() {
-        let m = DriverInputs {
-            x: p.course_x0 + s,
-            y: eta,
-            vx: 20.0,
-            ..Default::default()
-        };
-        d.step(k as f64 * p.ts, &m);
-    }
+    let first: Vec<_> = along_course(|_| 0.0).into_iter().take(60).collect();
+    let (mut d, _) = fed(&first);
     assert_eq!(d.gates_passed(), 1);
     d.reset();
     assert_eq!((d.gate_missed(), d.gates_passed()), (0, 0));
