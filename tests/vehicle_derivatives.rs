@@ -370,6 +370,31 @@ fn set_states(i: &Instance, x: &[f64]) {
     assert_eq!(status, OK, "{:?}", i.messages());
 }
 
+/// What `read` gives with known `c` (a state below `N_STATES`, else an input) moved by
+/// `to` from the states `x` and inputs `u`; the instance is put back at `x` and `u`.
+fn moved_along(
+    me: &Instance,
+    x: &[f64],
+    u: &[f64],
+    c: usize,
+    to: f64,
+    read: impl Fn(&Instance) -> Vec<f64>,
+) -> Vec<f64> {
+    if c < N_STATES {
+        let mut moved = x.to_vec();
+        moved[c] += to;
+        set_states(me, &moved);
+    } else {
+        assert_eq!(me.set_real(INPUTS[c - N_STATES], u[c - N_STATES] + to), OK);
+    }
+    let v = read(me);
+    set_states(me, x);
+    if c >= N_STATES {
+        assert_eq!(me.set_real(INPUTS[c - N_STATES], u[c - N_STATES]), OK);
+    }
+    v
+}
+
 /// A Co-Simulation run into a steady left turn under drive torque, and a Model Exchange
 /// instance put at its states and inputs: their directional derivatives agree bit for
 /// bit, and the Model Exchange ones agree with central differences of the FMU's own
@@ -423,24 +448,7 @@ fn the_packaged_fmu_gives_the_same_derivatives_in_me_and_cs_and_they_are_exact()
         let differences: Vec<Vec<f64>> = (0..knowns.len())
             .map(|c| {
                 let h = 1e-6 * NOMINALS[c];
-                let at = |to: f64| {
-                    if c < N_STATES {
-                        let mut moved = x.clone();
-                        moved[c] += to;
-                        set_states(&me, &moved);
-                    } else {
-                        assert_eq!(
-                            me.set_real(INPUTS[c - N_STATES], inputs[c - N_STATES] + to),
-                            OK
-                        );
-                    }
-                    let v = unknown_values(&me);
-                    set_states(&me, &x);
-                    if c >= N_STATES {
-                        assert_eq!(me.set_real(INPUTS[c - N_STATES], inputs[c - N_STATES]), OK);
-                    }
-                    v
-                };
+                let at = |to: f64| moved_along(&me, &x, &inputs, c, to, unknown_values);
                 let (plus, minus) = (at(h), at(-h));
                 plus.iter()
                     .zip(&minus)
@@ -671,21 +679,7 @@ fn the_packaged_fmu_at_its_start_state_gives_one_sided_derivatives() {
         let exact: Vec<Vec<f64>> = knowns.iter().map(|&k| column(&me, &unknowns, k)).collect();
         let one_sided = |c: usize, side: f64| -> Vec<f64> {
             let h = side * ONE_SIDED_STEP * NOMINALS[c];
-            let at = |to: f64| {
-                if c < N_STATES {
-                    let mut moved = x.clone();
-                    moved[c] += to;
-                    set_states(&me, &moved);
-                } else {
-                    assert_eq!(me.set_real(INPUTS[c - N_STATES], u[c - N_STATES] + to), OK);
-                }
-                let v = values(&me);
-                set_states(&me, &x);
-                if c >= N_STATES {
-                    assert_eq!(me.set_real(INPUTS[c - N_STATES], u[c - N_STATES]), OK);
-                }
-                v
-            };
+            let at = |to: f64| moved_along(&me, &x, &u, c, to, values);
             let (f0, f1, f2) = (at(0.0), at(h), at(2.0 * h));
             (0..f0.len())
                 .map(|i| (4.0 * f1[i] - f2[i] - 3.0 * f0[i]) / (2.0 * h))
