@@ -8,6 +8,7 @@ skipping the tests that need it.
 from __future__ import annotations
 
 import shutil
+import signal
 import zipfile
 from pathlib import Path
 
@@ -17,6 +18,13 @@ from fmpy.model_description import ModelDescription
 
 #: The repository root: this file is ``<root>/tests/python/conftest.py``.
 REPO_ROOT: Path = Path(__file__).resolve().parents[2]
+
+
+def interruptible() -> None:
+    """A ``preexec_fn`` for a child that a test interrupts with SIGINT: the signal's default
+    disposition, whatever this process inherited (a shell starts background jobs with SIGINT
+    ignored, and a child Python then keeps ignoring it)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def _require_file(path: Path, how: str) -> Path:

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import REPO_ROOT
+from conftest import REPO_ROOT, interruptible
 
 from sbw4ws_sim import InputError, Scenario, run, setup
 from sbw4ws_sim.car.runner import car_ties
@@ -185,6 +185,7 @@ def test_ctrl_c_says_interrupted_and_leaves_nothing_that_looks_finished(tmp_path
     process = subprocess.Popen(
         [sys.executable, "-m", "sbw4ws_sim", "--backend", "fmus", "--duration", "60", "--out", str(out)],
         stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, cwd=tmp_path, env={**os.environ, "TMPDIR": str(temporary)},
+        preexec_fn=interruptible,
     )  # fmt: skip
     assert process.stderr is not None
     first = process.stderr.readline()

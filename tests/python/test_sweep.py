@@ -18,7 +18,7 @@ from pathlib import Path
 import psutil
 import pyarrow.parquet as pq
 import pytest
-from conftest import REPO_ROOT
+from conftest import REPO_ROOT, interruptible
 
 sys.path.insert(0, str(REPO_ROOT))
 
@@ -160,7 +160,7 @@ def test_an_interrupted_sweep_resumes_with_only_the_missing_cases(tmp_path: Path
                "5", "--speeds", "40:130:5", "--out", str(tmp_path), "--no-figures"]
     env = {**os.environ, "PYTHONPATH": str(REPO_ROOT)}
     process = subprocess.Popen(command, cwd=REPO_ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               start_new_session=True)
+                               start_new_session=True, preexec_fn=interruptible)
     journal = tmp_path / "journal.jsonl"
     deadline = time.monotonic() + 120
     while not (journal.is_file() and len(journal.read_text().splitlines()) >= 2):
