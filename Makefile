@@ -69,7 +69,7 @@ run: fmus $(VENV)/.installed
 lint: $(VENV)/.installed
 	cargo fmt --check
 	cargo clippy --all-targets -- -D warnings
-	$(VENV)/bin/ruff check sbw4ws_sim tests/python examples
+	$(VENV)/bin/ruff check sbw4ws_sim tests/python examples tools
 	$(VENV)/bin/mypy
 
 rust-test: fmus
