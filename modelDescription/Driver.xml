@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="Driver"
   guid="{e2b84f16-7c3a-4d59-8a0e-3f6d1c9b2a05}"
-  description="Driver: the standard manoeuvres (step steer, sine, sine with dwell, ISO 3888-1 double lane change, ISO 4138 constant radius, straight), the arm as an impedance on the hand wheel, and a speed controller on the wheel torques"
+  description="Driver: the standard manoeuvres (step steer, sine, sine with dwell, ISO 3888-1 double lane change, ISO 4138 constant radius, straight, ISO 3888-2 obstacle avoidance), the arm as an impedance on the hand wheel, and a speed controller on the wheel torques"
   author="sbw4ws developers"
   version="0.1.0"
   generationTool="sbw4ws"
@@ -49,6 +49,7 @@
         <Item name="DoubleLaneChange" value="4" description="ISO 3888-1 course, closed-loop path following with preview"/>
         <Item name="ConstantRadius" value="5" description="ISO 4138 circle of radius, closed loop"/>
         <Item name="Straight" value="6" description="hand wheel held at zero"/>
+        <Item name="ObstacleAvoidance" value="7" description="ISO 3888-2 course, closed-loop path following with preview; the drive released once the CG has passed section 1's end"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="DriveLayout">
@@ -114,7 +115,7 @@
     <!-- 35 --><ScalarVariable name="radius" valueReference="34" causality="parameter" variability="fixed" description="radius of the ConstantRadius circle (ISO 4138)"><Real unit="m" start="40" min="1"/></ScalarVariable>
     <!-- 36 --><ScalarVariable name="course_x0" valueReference="35" causality="parameter" variability="fixed" description="global X where the course starts"><Real unit="m" start="30"/></ScalarVariable>
     <!-- 37 --><ScalarVariable name="course_y0" valueReference="36" causality="parameter" variability="fixed" description="global Y of the entry line"><Real unit="m" start="0"/></ScalarVariable>
-    <!-- 38 --><ScalarVariable name="vehicle_width" valueReference="37" causality="parameter" variability="fixed" description="vehicle width: ISO 3888-1 lane widths and the body for the cone check"><Real unit="m" start="1.8" min="0.1"/></ScalarVariable>
+    <!-- 38 --><ScalarVariable name="vehicle_width" valueReference="37" causality="parameter" variability="fixed" description="vehicle width: the courses' lane widths and the body for the cone check"><Real unit="m" start="1.8" min="0.1"/></ScalarVariable>
     <!-- 39 --><ScalarVariable name="vehicle_length" valueReference="38" causality="parameter" variability="fixed" description="vehicle length, the body for the cone check"><Real unit="m" start="4.6" min="0.1"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="lane_offset" valueReference="39" causality="parameter" variability="fixed" description="ISO 3888-1 lateral offset of section 3 from section 1, measured as lane_offset_reading says"><Real unit="m" start="3.5"/></ScalarVariable>
     <!-- 41 --><ScalarVariable name="Ts" valueReference="40" causality="parameter" variability="fixed" description="sample period"><Real unit="s" start="0.001" min="1e-5" max="0.1"/></ScalarVariable>
@@ -132,13 +133,13 @@
     <!-- 53 --><ScalarVariable name="T_rr" valueReference="52" causality="output" variability="discrete" initial="calculated" description="drive (+) or brake (-) torque at wheel rr"><Real unit="N.m"/></ScalarVariable>
     <!-- 54 --><ScalarVariable name="theta1_target" valueReference="53" causality="output" variability="discrete" initial="calculated" description="hand-wheel target angle"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
     <!-- 55 --><ScalarVariable name="delta_target" valueReference="54" causality="output" variability="discrete" initial="calculated" description="road-wheel target angle"><Real unit="rad" displayUnit="deg"/></ScalarVariable>
-    <!-- 56 --><ScalarVariable name="lateral_error" valueReference="55" causality="output" variability="discrete" initial="calculated" description="distance of the CG from the lane centre (DoubleLaneChange) or the circle (ConstantRadius)"><Real unit="m"/></ScalarVariable>
-    <!-- 57 --><ScalarVariable name="cone_hit" valueReference="56" causality="output" variability="discrete" initial="calculated" description="the body has touched a lane boundary of the ISO 3888-1 course (latched)"><Boolean/></ScalarVariable>
+    <!-- 56 --><ScalarVariable name="lateral_error" valueReference="55" causality="output" variability="discrete" initial="calculated" description="distance of the CG from the lane centre (DoubleLaneChange, ObstacleAvoidance) or the circle (ConstantRadius)"><Real unit="m"/></ScalarVariable>
+    <!-- 57 --><ScalarVariable name="cone_hit" valueReference="56" causality="output" variability="discrete" initial="calculated" description="the body has touched a lane boundary of the course, ISO 3888-1 or ISO 3888-2 (latched)"><Boolean/></ScalarVariable>
     <!-- 58 --><ScalarVariable name="v_ref" valueReference="57" causality="output" variability="discrete" initial="calculated" description="speed reference of the speed controller"><Real unit="m/s" displayUnit="km/h"/></ScalarVariable>
     <!-- 59 --><ScalarVariable name="max_substeps" valueReference="58" causality="parameter" variability="tunable" description="largest number of solver sub-steps plus samples that one fmi2DoStep may take; a longer step is refused with fmi2Error before any work (like CVODE's mxstep)"><Integer start="100000" min="1"/></ScalarVariable>
     <!-- 60 --><ScalarVariable name="lane_offset_reading" valueReference="59" causality="parameter" variability="fixed" description="where the ISO 3888-1 lane_offset is measured from and to"><Enumeration declaredType="LaneOffsetReading" start="1"/></ScalarVariable>
-    <!-- 61 --><ScalarVariable name="gate_missed" valueReference="60" causality="output" variability="discrete" initial="calculated" description="ISO 3888-1: the section (1, 3 or 5) of the first gate the car missed (its CG left the section without the whole body having been between that section's cones), 0 while none is (latched)"><Integer/></ScalarVariable>
-    <!-- 62 --><ScalarVariable name="gates_passed" valueReference="61" causality="output" variability="discrete" initial="calculated" description="ISO 3888-1: how many of the three gates (sections 1, 3, 5) the whole body has been between the cones of while the CG was in the section"><Integer/></ScalarVariable>
+    <!-- 61 --><ScalarVariable name="gate_missed" valueReference="60" causality="output" variability="discrete" initial="calculated" description="ISO 3888-1 and ISO 3888-2: the section (1, 3 or 5) of the first gate the car missed (its CG left the section without the whole body having been between that section's cones), 0 while none is (latched)"><Integer/></ScalarVariable>
+    <!-- 62 --><ScalarVariable name="gates_passed" valueReference="61" causality="output" variability="discrete" initial="calculated" description="ISO 3888-1 and ISO 3888-2: how many of the three gates (sections 1, 3, 5) the whole body has been between the cones of while the CG was in the section"><Integer/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

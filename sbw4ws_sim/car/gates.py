@@ -1,8 +1,9 @@
-"""How close a recorded run's body came to the cones of each ISO 3888-1 gate: the body is a
-rectangle of ``driver.vehicle_length`` x ``driver.vehicle_width`` centred on the recorded
-centre of gravity, at the recorded heading ``vehicle.psi`` (else the path's tangent); each
-gate is one bounded lane of :func:`sbw4ws_sim.car.course.lanes` (sections 1, 3 and 5–6), its
-cone lines the lane's two edges, taken as continuous rows of cones over the lane's length
+"""How close a recorded run's body came to the cones of each gate of its course (ISO 3888-1
+or ISO 3888-2): the body is a rectangle of ``driver.vehicle_length`` x ``driver.vehicle_width``
+centred on the recorded centre of gravity, at the recorded heading ``vehicle.psi`` (else the
+path's tangent); each gate is one bounded lane of :func:`sbw4ws_sim.car.course.lanes`
+(sections 1, 3 and 5, or 5–6 in ISO 3888-1; :func:`sbw4ws_sim.car.course.gates_of`), its cone
+lines the lane's two edges, taken as continuous rows of cones over the lane's length
 as the Driver's cone check takes them.
 
 The clearance at a sample is the lateral gap between the part of the body outline inside
@@ -19,11 +20,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .course import Lane, lanes
-
-#: The ISO 3888-1 section each lane of :func:`sbw4ws_sim.car.course.lanes` is the gate of, as
-#: ``driver.gate_missed`` numbers them, and how the figure names it.
-GATE_SECTIONS = (1, 3, 5)
-GATE_NAMES = ("1", "3", "5–6")
 
 
 @dataclass(frozen=True)
@@ -96,12 +92,13 @@ def approach(lane: Lane, x: np.ndarray, y: np.ndarray, psi: np.ndarray, length: 
     return Approach(i, float(x[i]), float(y[i]), float(psi[i]), float(gap[k]), side, (float(px[i, column]), float(py[i, column])))
 
 
-def approaches(data: np.ndarray, parameter: Mapping[str, float]) -> list[Approach | None]:
-    """The closest approach of a run's body to each gate of its course, in course order."""
+def approaches(data: np.ndarray, parameter: Mapping[str, float], maneuver: str) -> list[Approach | None]:
+    """The closest approach of a run's body to each gate of its course (that of the course
+    manoeuvre ``maneuver``), in course order."""
     x, y = np.asarray(data["vehicle.x"], dtype=float), np.asarray(data["vehicle.y"], dtype=float)
     psi = heading(data)
     length, width = float(parameter["driver.vehicle_length"]), float(parameter["driver.vehicle_width"])
-    return [approach(lane, x, y, psi, length, width) for lane in lanes(parameter)]
+    return [approach(lane, x, y, psi, length, width) for lane in lanes(parameter, maneuver)]
 
 
 def missed_gate(data: np.ndarray) -> int:

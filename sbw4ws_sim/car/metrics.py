@@ -6,12 +6,12 @@ and a sweep's rows alike, computed from the recorded signals and the values the 
   :func:`sbw4ws_sim.car.course.course_end_x`);
 - ``gate_missed``: the Driver's ``gate_missed`` output at the end, 0 when every gate so far
   was driven through, else the section (1, 3 or 5) of the first gate the car's body was
-  never between the cones of (ISO 3888-1 counts that as a failed run); ``gates_passed``
+  never between the cones of (ISO 3888-1 and ISO 3888-2 count that as a failed run); ``gates_passed``
   how many of the three were; None when the FMU has no such output;
 - ``cone_hit``: whether the body touched a cone line (the Driver's latched ``cone_hit``:
   yes or no, not a count);
 - ``path_error_m``: the largest distance of the CG from the driver's path, for the
-  manoeuvres that follow one (the lane change, the circle, ``Straight``'s entry line);
+  manoeuvres that follow one (the two courses, the circle, ``Straight``'s entry line);
 - the peaks of sideslip, yaw rate and lateral acceleration, the final position and speed,
   the samples in which the 4WS guard cut a wheel back;
 - for the FMVSS 126 sine with dwell, the yaw-rate ratios 1.00 s and 1.75 s after the
@@ -94,13 +94,14 @@ def yaw_ratios(t: np.ndarray, r: np.ndarray, values: Mapping[str, float]) -> tup
     return at[0], at[1]
 
 
-def finished_note(data: np.ndarray, values: Mapping[str, float], course: bool) -> tuple[bool, str]:
-    """Whether the run finished, and if not, why."""
+def finished_note(data: np.ndarray, values: Mapping[str, float], maneuver: str, course: bool) -> tuple[bool, str]:
+    """Whether the run of ``maneuver`` finished (on a course: its body past the last cones of
+    that manoeuvre's course), and if not, why."""
     x = data["vehicle.x"]
     if not np.all(np.isfinite(x)):
         return False, "the trajectory is not finite"
     if course:
-        end = course_end_x(values)
+        end = course_end_x(values, maneuver)
         if x[-1] < end:
             return False, (f"not finished: at t = {data['time'][-1]:g} s the car is at X = {x[-1]:.1f} m, "
                            f"the course ends at X = {end:.1f} m")
@@ -110,7 +111,7 @@ def finished_note(data: np.ndarray, values: Mapping[str, float], course: bool) -
 def measure(data: np.ndarray, values: Mapping[str, float], maneuver: str, course: bool, closed_loop: bool) -> Metrics:
     """The metrics of the records ``data`` of a run of ``maneuver`` with the values
     ``values`` (``component.parameter`` -> value)."""
-    finished, _ = finished_note(data, values, course)
+    finished, _ = finished_note(data, values, maneuver, course)
     ratios = yaw_ratios(data["time"], data["vehicle.yaw_rate"], values) if maneuver == "SineWithDwell" else (None, None)
     names = data.dtype.names or ()
     return Metrics(

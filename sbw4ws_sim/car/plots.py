@@ -1,9 +1,9 @@
 """The figure of a command's runs (matplotlib, Agg backend), one for the set of steering
 systems that ran:
 
-- the path of the centre of gravity on the ISO 3888-1 course (cones and lane edges), its
-  lateral axis stretched by a stated factor so the paths can be told apart;
-- one panel per gate (the three coned sections 1, 3 and 5–6 of
+- the path of the centre of gravity on the course (ISO 3888-1 or ISO 3888-2: cones and lane
+  edges), its lateral axis stretched by a stated factor so the paths can be told apart;
+- one panel per gate (the three coned sections 1, 3 and 5 or 5–6 of
   :func:`sbw4ws_sim.car.course.lanes`) at true scale: each run's body outline at its closest
   approach to a cone line and the clearance in cm (:mod:`sbw4ws_sim.car.gates`); a gate the
   Driver reports missed (``driver.gate_missed``, when recorded) is marked;
@@ -35,8 +35,8 @@ from matplotlib.gridspec import SubplotSpec  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.typing import LineStyleType  # noqa: E402
 
-from .course import CONE_SPACING, Lane, lanes  # noqa: E402
-from .gates import GATE_NAMES, GATE_SECTIONS, Approach, approaches, missed_gate, outline  # noqa: E402
+from .course import CONE_SPACING, Lane, gates_of, lanes  # noqa: E402
+from .gates import Approach, approaches, missed_gate, outline  # noqa: E402
 from .results import Result, twins  # noqa: E402
 from .scenarios import WHEELS  # noqa: E402
 
@@ -172,7 +172,7 @@ def stretch_factor(x_span: float, y_span: float, box: tuple[float, float]) -> in
     return max(1, math.floor((box[1] / y_span) / (box[0] / x_span)))
 
 
-def _path(ax: Axes, results: list[Result], looks: list[Style], courses: list[Lane], box: tuple[float, float]) -> None:
+def _path(ax: Axes, results: list[Result], looks: list[Style], courses: list[Lane], names: list[str], box: tuple[float, float]) -> None:
     """The paths of the centre of gravity over the course, the lateral axis stretched."""
     for lane in courses:
         _cones(ax, lane)
@@ -182,7 +182,7 @@ def _path(ax: Axes, results: list[Result], looks: list[Style], courses: list[Lan
     y = np.concatenate([r.data["vehicle.y"] for r in results] + [[lane.y_right, lane.y_left] for lane in courses])
     x, y = x[np.isfinite(x)], y[np.isfinite(y)]
     low, high = float(np.min(y)) - 0.6, float(np.max(y)) + 0.9
-    for name, lane in zip(GATE_NAMES, courses):
+    for name, lane in zip(names, courses):
         ax.text(0.5 * (lane.x_start + lane.x_end), lane.y_left + 0.25, f"gate {name}", ha="center", va="bottom", fontsize=8)
     k = stretch_factor(float(np.ptp(x)) + 4.0, high - low, box)
     ax.set_xlim(float(np.min(x)) - 2.0, float(np.max(x)) + 2.0)
@@ -253,11 +253,12 @@ def _gate_span(lane: Lane, results: list[Result], near: list[Approach | None]) -
     return low, high
 
 
-def _gate(fig: Figure, cell: SubplotSpec, n: int, lane: Lane, results: list[Result], looks: list[Style], near: list[Approach | None],
-          box: tuple[float, float]) -> list[Axes]:
-    """One gate at true scale: its cones, every run's body at its closest approach with the
-    clearance, stretches of the gate side by side when the approaches lie apart."""
-    section, name = GATE_SECTIONS[n], GATE_NAMES[n]
+def _gate(fig: Figure, cell: SubplotSpec, gate: tuple[int, str], lane: Lane, results: list[Result], looks: list[Style],
+          near: list[Approach | None], box: tuple[float, float]) -> list[Axes]:
+    """One gate (its section and name) at true scale: its cones, every run's body at its
+    closest approach with the clearance, stretches of the gate side by side when the
+    approaches lie apart."""
+    section, name = gate
     length = max(float(r.values["driver.vehicle_length"]) for r in results)
     parts = windows([(i, at.x) for i, at in enumerate(near) if at is not None], lane, length)
     texts = [gate_text(r, at, section) for r, at in zip(results, near)]
@@ -327,14 +328,16 @@ def figure(results: list[Result]) -> Figure:
     grid = fig.add_gridspec(len(rows), 3, height_ratios=list(rows), left=left / size[0], right=1 - right / size[0],
                             top=1 - top / size[1], bottom=bottom / size[1], hspace=0.42, wspace=0.22)
     path = fig.add_subplot(grid[0, :])
-    courses = lanes(results[0].values) if course else []
-    _path(path, results, looks, courses, _inches(fig, grid[0, :]))
+    maneuver = results[0].scenario.maneuver
+    courses = lanes(results[0].values, maneuver) if course else []
+    named = gates_of(maneuver) if course else ()
+    _path(path, results, looks, courses, [name for _, name in named], _inches(fig, grid[0, :]))
     path.grid(True, alpha=0.3)
     first = 1
     if course:
-        near = [approaches(r.data, r.values) for r in results]
-        for n, lane in enumerate(courses):
-            _gate(fig, grid[1, n], n, lane, results, looks, [runs[n] for runs in near], _inches(fig, grid[1, n]))
+        near = [approaches(r.data, r.values, maneuver) for r in results]
+        for n, (gate, lane) in enumerate(zip(named, courses)):
+            _gate(fig, grid[1, n], gate, lane, results, looks, [runs[n] for runs in near], _inches(fig, grid[1, n]))
         first = 2
     axes = [fig.add_subplot(grid[first + i // 3, i % 3]) for i in range(3 * (len(rows) - first))]
     for ax, panel in zip(axes, _PANELS):

@@ -40,7 +40,7 @@ class Result:
 
     def judge(self) -> None:
         """Sets ``finished`` and ``note`` from the recorded trajectory."""
-        self.finished, self.note = finished_note(self.data, self.values, self.scenario.is_course)
+        self.finished, self.note = finished_note(self.data, self.values, self.scenario.maneuver, self.scenario.is_course)
 
     @property
     def metrics(self) -> Metrics:

@@ -6,9 +6,11 @@ mode and any further parameter, checked and turned into FMU parameters by compon
 
 The names of manoeuvres, architectures and modes are the items of the FMUs' own
 enumerations (:mod:`sbw4ws_sim.fmu.enumerations`); a scenario keeps the name and the FMUs give the
-number. A course manoeuvre (the ISO 3888-1 double lane change) runs until the car's body
-has left the course: without an explicit duration, the run lasts the time to the course end
-at the target speed plus :data:`RUN_OUT`.
+number. A course manoeuvre (the ISO 3888-1 double lane change, the ISO 3888-2 obstacle
+avoidance) runs until the car's body has left its course: without an explicit duration, the
+run lasts the time to that course's end at the target speed plus :data:`RUN_OUT` (the
+obstacle avoidance coasts after its section 1, a little slower than the target speed: its
+run-out covers that).
 
 What ran is what the parameters say: a parameter given as an override (``--set``,
 ``--params``, a sweep's ``component.parameter`` axis) wins over the scenario's own value,
@@ -27,18 +29,18 @@ from dataclasses import dataclass, fields, replace
 from ..errors import InputError
 from ..fmu.enumerations import ARCHITECTURE, MANEUVER, MODE, Enumerations
 from ..ssp.ssv import Parameters, Value
-from .course import course_end_x
+from .course import COURSES, course_end_x
 from .roads import MU_RANGE, ROADS, check_mu, road
 
 WHEELS = ("fl", "fr", "rl", "rr")
 #: The friction inputs of the road, per wheel.
 FRICTION = tuple(f"vehicle.mu_{w}" for w in WHEELS)
 #: Manoeuvres on a course of finite length, run until the course is done.
-COURSE_MANEUVERS = frozenset({"DoubleLaneChange"})
+COURSE_MANEUVERS = frozenset(COURSES)
 #: Manoeuvres whose driver follows a path, so that a path error means something: the lane
 #: centre of the course, the circle, and the entry line ``y = course_y0`` that ``Straight``
 #: holds (docs/driver.md, ``lateral_error``).
-CLOSED_LOOP_MANEUVERS = frozenset({"DoubleLaneChange", "ConstantRadius", "Straight"})
+CLOSED_LOOP_MANEUVERS = frozenset({"DoubleLaneChange", "ObstacleAvoidance", "ConstantRadius", "Straight"})
 
 #: Speeds a scenario accepts [km/h].
 SPEED_RANGE = (0.0, 300.0)
@@ -242,7 +244,7 @@ class Scenario:
         speed = float(values["driver.v_target"])
         if not speed > 0.0:
             raise InputError("a course run at a target speed of 0 needs an explicit duration")
-        distance = course_end_x(values) - float(values.get("vehicle.x0", 0.0))
+        distance = course_end_x(values, self.maneuver) - float(values.get("vehicle.x0", 0.0))
         time = math.ceil(10.0 * (distance / speed + RUN_OUT)) / 10.0
         if time > MAX_DURATION:
             raise InputError(f"the course takes {time:g} s at {3.6 * speed:g} km/h, more than the {MAX_DURATION:g} s a run may last")

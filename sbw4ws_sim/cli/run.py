@@ -24,6 +24,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 
+from ..car.course import STANDARDS
 from ..car.results import Result, table, twins
 from ..car.roads import ROADS, road
 from ..car.runner import BACKENDS, Car, setup
@@ -253,7 +254,7 @@ def _run_all(args: argparse.Namespace) -> int:
     missed = [r for r in results if r.metrics.gate_missed]
     for r in missed:
         print(f"{r.scenario.mode}: missed the gate of section {r.metrics.gate_missed}: the body was never between its cones "
-              f"while the car was in it (ISO 3888-1: a failed run)")
+              f"while the car was in it ({STANDARDS.get(r.scenario.maneuver, 'the standard')}: a failed run)")
     for i, j in twins(results).items():
         print(f"{results[i].scenario.mode} coincides with {results[j].scenario.mode}: every recorded signal is equal")
     print(f"\nwritten to {args.out}/:")

@@ -51,8 +51,15 @@ def limit_speed(rows: Sequence[Row]) -> float | None:
     return best
 
 
+#: The course manoeuvres that get a limit map: its file name's stem and the course's name.
+LIMIT_MAPS = {
+    "DoubleLaneChange": ("limit_map", "ISO 3888-1 lane change"),
+    "ObstacleAvoidance": ("limit_map_ObstacleAvoidance", "ISO 3888-2 obstacle avoidance"),
+}
+
+
 def limits(rows: Sequence[Row]) -> dict[tuple[str, str], float | None]:
-    """(road, mode) -> limit speed, for the lane-change rows of one architecture."""
+    """(road, mode) -> limit speed, for the course rows of one manoeuvre and architecture."""
     groups: dict[tuple[str, str], list[Row]] = defaultdict(list)
     for row in rows:
         groups[(road_label(row), str(row["mode"]))].append(row)
@@ -122,9 +129,10 @@ def write_figures(rows: Sequence[Row], out: Path) -> list[Path]:
         groups[(str(row["architecture"]), str(row["maneuver"]))].append(row)
     for (architecture, maneuver), group in sorted(groups.items()):
         suffix = f"{maneuver}_{architecture}"
-        if maneuver == "DoubleLaneChange":
-            path = out / f"limit_map_{architecture}.png"
-            limit_map(group, path, f"ISO 3888-1 lane change: limit speed per road ({architecture})")
+        if maneuver in LIMIT_MAPS:
+            name, course = LIMIT_MAPS[maneuver]
+            path = out / f"{name}_{architecture}.png"
+            limit_map(group, path, f"{course}: limit speed per road ({architecture})")
             written.append(path)
         if len({r["speed_kmh"] for r in group}) >= 2 and len({friction(r) for r in group}) >= 2:
             for metric, label, name in HEAT:

@@ -1,7 +1,8 @@
 //! Binds the driver (`models::driver`) to `modelDescription/Driver.xml`: a sampled
 //! Co-Simulation FMU that every `Ts` reads the vehicle's position, heading and speed and the
 //! hand-wheel angle and speed, and puts out the arm torque on the hand wheel, the four wheel
-//! torques, its targets, the lateral error, the cone-hit flag and the ISO 3888-1 gates.
+//! torques, its targets, the lateral error, the cone-hit flag and the gates of the ISO 3888-1
+//! and ISO 3888-2 courses.
 
 use super::MemoryAdapter;
 use crate::fmi::values::ValueStore;
@@ -30,6 +31,7 @@ fn maneuver(value: i32) -> Maneuver {
         SINE_WITH_DWELL => Maneuver::SineWithDwell,
         DOUBLE_LANE_CHANGE => Maneuver::DoubleLaneChange,
         CONSTANT_RADIUS => Maneuver::ConstantRadius,
+        OBSTACLE_AVOIDANCE => Maneuver::ObstacleAvoidance,
         _ => Maneuver::Straight,
     }
 }

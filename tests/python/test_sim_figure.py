@@ -17,8 +17,8 @@ from matplotlib.figure import Figure
 from numpy.lib import recfunctions
 
 from sbw4ws_sim.car import plots
-from sbw4ws_sim.car.course import Lane, lanes
-from sbw4ws_sim.car.gates import GATE_NAMES, approach, approaches
+from sbw4ws_sim.car.course import Lane, gates_of, lanes
+from sbw4ws_sim.car.gates import approach, approaches
 from sbw4ws_sim.car.plots import windows
 from sbw4ws_sim.car.results import Result
 from sbw4ws_sim.cli import run as cli
@@ -70,10 +70,10 @@ def test_the_figure_is_written_with_one_gate_panel_per_coned_section(main_job: t
     (png,) = out.glob("*.png")
     assert png.name == "DoubleLaneChange_60kmh_dry_asphalt_SteerByWire.png"
     assert png.read_bytes()[:4] == b"\x89PNG"
-    gates = _gate_axes(figure)
-    assert len(lanes(results[0].values)) == 3
-    assert sorted(gates) == sorted(f"gate {name}" for name in GATE_NAMES)
-    for name, axes in gates.items():
+    panels = _gate_axes(figure)
+    assert len(lanes(results[0].values, "DoubleLaneChange")) == 3
+    assert sorted(panels) == sorted(f"gate {name}" for _, name in gates_of("DoubleLaneChange"))
+    for name, axes in panels.items():
         assert "true scale" in axes[0].get_title(loc="left"), name
         assert all(ax.get_aspect() == 1.0 for ax in axes), name  # equal scales
         texts = [t.get_text() for ax in axes for t in ax.texts]
@@ -186,7 +186,7 @@ def test_the_main_jobs_clearances_agree_with_its_cone_check(main_job: tuple[Path
     figure's clearances say a body reached over a line exactly then (to 1 cm: the record
     is every 10 ms)."""
     for r in main_job[1]:
-        worst = min(a.clearance for a in approaches(r.data, r.values) if a is not None)
+        worst = min(a.clearance for a in approaches(r.data, r.values, r.scenario.maneuver) if a is not None)
         hit = bool(np.max(r.data["driver.cone_hit"]))
         assert (worst < 0.01) if hit else (worst > -0.01), (r.scenario.mode, worst, hit)
 

@@ -1,9 +1,13 @@
-//! The paths the driver follows, the ISO 3888-1 cone check and its gates, in course
-//! coordinates: `s` along the entry line from the course start (`s = X - course_x0`), `eta`
-//! to its left (`eta = Y - course_y0`, negated when the manoeuvre is mirrored).
+//! The courses the driver follows, their cone check and their gates, and the ISO 4138 circle,
+//! in course coordinates: `s` along the entry line from the course start
+//! (`s = X - course_x0`), `eta` to its left (`eta = Y - course_y0`, negated when the
+//! manoeuvre is mirrored).
 //!
-//! ISO 3888-1 double lane change, vehicle width `b` (`docs/driver.md`, "The ISO 3888-1
-//! course", gives the source of every number):
+//! A course is three coned lanes with free stretches between them ([`Course`], built from a
+//! [`CourseDefinition`]); ISO 3888-1 and ISO 3888-2 are two definitions of it.
+//! `docs/driver.md` (sections 3.4 and 3.4b) gives the source of every number.
+//!
+//! ISO 3888-1 double lane change ([`CourseDefinition::iso_3888_1`]), vehicle width `b`:
 //!
 //! | section | length | lane width | lane |
 //! |---|---|---|---|
@@ -14,20 +18,41 @@
 //! | 5 | 15 m | `1.3 b + 0.25` | exit, its right boundary on section 1's |
 //! | 6 | 15 m | `1.3 b + 0.25` | exit continued |
 //!
-//! The lane-centre path is straight in sections 1, 3, 5–6 and a half cosine in 2 and 4
-//! (continuous value and slope; the curvature jumps at the section ends).
+//! ISO 3888-2 obstacle avoidance ([`CourseDefinition::iso_3888_2`]):
 //!
-//! A gate (the coned lane of section 1, 3 or 5–6) is driven through when, at some sample
-//! while the CG is in the lane's stretch of the course, the whole body lies between the
-//! lane's boundaries ([`LaneChangeCourse::body_inside`]); a car whose CG leaves the stretch
-//! without that has missed the gate, which ISO 3888-1 counts as a failed run whether or not
-//! a cone was touched.
+//! | section | length | lane width | lane |
+//! |---|---|---|---|
+//! | 1 | 12 m | `1.1 b + 0.25` | entry, centred on the entry line |
+//! | 2 | 13.5 m | — | lane change, no cones |
+//! | 3 | 11 m | `b + 1` | side lane, its right boundary 1 m left of section 1's left boundary |
+//! | 4 | 12.5 m | — | lane change back, no cones |
+//! | 5 | 12 m | 3 m | exit, its right boundary on section 1's |
+//!
+//! The lane-centre path is straight along each lane and a half cosine between two lanes
+//! (continuous value and slope; the curvature jumps at the lane ends).
+//!
+//! A gate (a coned lane) is driven through when, at some sample while the CG is in the
+//! lane's stretch of the course, the whole body lies between the lane's boundaries
+//! ([`Course::body_inside`]); a car whose CG leaves the stretch without that has missed the
+//! gate, which both standards count as a failed run whether or not a cone was touched.
 
 /// Section lengths of ISO 3888-1 [m], sections 1 to 6.
 pub const SECTION_LENGTHS: [f64; 6] = [15.0, 30.0, 25.0, 25.0, 15.0, 15.0];
 
-/// Start `s` of each section and the course end [m]: 0, 15, 45, 70, 95, 110, 125.
+/// Start `s` of each section of ISO 3888-1 and the course end [m]: 0, 15, 45, 70, 95, 110, 125.
 pub const SECTION_STARTS: [f64; 7] = [0.0, 15.0, 45.0, 70.0, 95.0, 110.0, 125.0];
+
+/// Section lengths of ISO 3888-2 [m], sections 1 to 5 (61 m in all).
+pub const ISO_3888_2_SECTION_LENGTHS: [f64; 5] = [12.0, 13.5, 11.0, 12.5, 12.0];
+
+/// ISO 3888-2: the lateral gap between section 1's left boundary and section 3's right one [m].
+pub const ISO_3888_2_LATERAL_GAP: f64 = 1.0;
+
+/// How many coned lanes (gates) a course has.
+pub const GATES: usize = 3;
+
+/// The section number of each gate (the coned lanes of [`Course::lanes`]), in both courses.
+pub const GATE_SECTIONS: [i32; GATES] = [1, 3, 5];
 
 /// One bounded lane of the course, in course coordinates [m].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,9 +74,6 @@ impl Lane {
         0.5 * (self.eta_left + self.eta_right)
     }
 }
-
-/// The section number of each gate (the coned lanes of [`LaneChangeCourse::lanes`]).
-pub const GATE_SECTIONS: [i32; 3] = [1, 3, 5];
 
 /// Where the lateral offset of section 3 (3.5 m in ISO 3888-1) is measured from and to.
 /// The published implementations differ (`docs/driver.md`); FMI enumeration codes are
@@ -87,92 +109,222 @@ impl LaneOffsetReading {
     }
 }
 
-/// The ISO 3888-1 course for a vehicle of a given width.
+/// The width of a coned lane for a vehicle width `b`: `per_b b + plus` [m].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LaneChangeCourse {
-    /// Section 1, section 3, sections 5–6 (one lane of 30 m).
-    pub lanes: [Lane; 3],
+pub struct Width {
+    pub per_b: f64,
+    pub plus: f64,
 }
 
-impl LaneChangeCourse {
-    /// The course for vehicle width `b` and the offset of section 3 (3.5 m in the standard)
-    /// in the given reading.
-    pub fn new(b: f64, lane_offset: f64, reading: LaneOffsetReading) -> Self {
-        let w1 = 1.1 * b + 0.25;
-        let w3 = 1.2 * b + 0.25;
-        let w5 = 1.3 * b + 0.25;
-        let right1 = -0.5 * w1;
-        let right3 = reading.section_3_right(w1, w3, lane_offset);
-        let s = SECTION_STARTS;
+impl Width {
+    pub fn of(self, b: f64) -> f64 {
+        self.per_b * b + self.plus
+    }
+}
+
+/// Where a coned lane lies across the course.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Placement {
+    /// Centred on the entry line (`eta = 0`).
+    Centred,
+    /// ISO 3888-1's side lane: `offset` to the left of the first lane, measured as the
+    /// reading says.
+    Offset(f64, LaneOffsetReading),
+    /// Its right-hand boundary this far to the left of the previous lane's left-hand one.
+    GapLeftOfPrevious(f64),
+    /// Its right-hand boundary on the first lane's.
+    RightOnFirst,
+}
+
+/// One coned lane of a course definition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LaneDefinition {
+    /// Free stretch before the lane: from the previous lane's end, or from the course start
+    /// for the first lane [m].
+    pub gap_before: f64,
+    /// Length of the lane [m].
+    pub length: f64,
+    pub width: Width,
+    pub placement: Placement,
+}
+
+/// A course: its coned lanes in course order, the free stretches between them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CourseDefinition {
+    pub lanes: [LaneDefinition; GATES],
+}
+
+impl CourseDefinition {
+    /// ISO 3888-1 double lane change: sections 1, 3 and 5–6 (one lane of 30 m), the offset of
+    /// section 3 (3.5 m in the standard) in the given reading.
+    pub fn iso_3888_1(lane_offset: f64, reading: LaneOffsetReading) -> Self {
+        let l = SECTION_LENGTHS;
         Self {
             lanes: [
-                Lane {
-                    s_start: s[0],
-                    s_end: s[1],
-                    eta_right: right1,
-                    eta_left: right1 + w1,
+                LaneDefinition {
+                    gap_before: 0.0,
+                    length: l[0],
+                    width: Width {
+                        per_b: 1.1,
+                        plus: 0.25,
+                    },
+                    placement: Placement::Centred,
                 },
-                Lane {
-                    s_start: s[2],
-                    s_end: s[3],
-                    eta_right: right3,
-                    eta_left: right3 + w3,
+                LaneDefinition {
+                    gap_before: l[1],
+                    length: l[2],
+                    width: Width {
+                        per_b: 1.2,
+                        plus: 0.25,
+                    },
+                    placement: Placement::Offset(lane_offset, reading),
                 },
-                Lane {
-                    s_start: s[4],
-                    s_end: s[6],
-                    eta_right: right1,
-                    eta_left: right1 + w5,
+                LaneDefinition {
+                    gap_before: l[3],
+                    length: l[4] + l[5],
+                    width: Width {
+                        per_b: 1.3,
+                        plus: 0.25,
+                    },
+                    placement: Placement::RightOnFirst,
                 },
             ],
         }
     }
 
-    /// Lane-centre path `eta(s)` and its slope `d eta / d s`. Before the course it is the
-    /// entry line, after it the centre of the exit lane.
-    pub fn centre(&self, s: f64) -> (f64, f64) {
-        let [c1, c3, c5] = self.lanes.map(|l| l.centre());
-        let st = SECTION_STARTS;
-        let blend = |a: f64, b: f64, s0: f64, s1: f64| {
-            let len = s1 - s0;
-            let u = (s - s0) / len;
-            let (sin, cos) = (std::f64::consts::PI * u).sin_cos();
-            (
-                a + 0.5 * (b - a) * (1.0 - cos),
-                0.5 * (b - a) * std::f64::consts::PI * sin / len,
-            )
-        };
-        if s <= st[1] {
-            (c1, 0.0)
-        } else if s < st[2] {
-            blend(c1, c3, st[1], st[2])
-        } else if s <= st[3] {
-            (c3, 0.0)
-        } else if s < st[4] {
-            blend(c3, c5, st[3], st[4])
-        } else {
-            (c5, 0.0)
+    /// ISO 3888-2 obstacle avoidance: sections 1, 3 and 5.
+    pub fn iso_3888_2() -> Self {
+        let l = ISO_3888_2_SECTION_LENGTHS;
+        Self {
+            lanes: [
+                LaneDefinition {
+                    gap_before: 0.0,
+                    length: l[0],
+                    width: Width {
+                        per_b: 1.1,
+                        plus: 0.25,
+                    },
+                    placement: Placement::Centred,
+                },
+                LaneDefinition {
+                    gap_before: l[1],
+                    length: l[2],
+                    width: Width {
+                        per_b: 1.0,
+                        plus: 1.0,
+                    },
+                    placement: Placement::GapLeftOfPrevious(ISO_3888_2_LATERAL_GAP),
+                },
+                LaneDefinition {
+                    gap_before: l[3],
+                    length: l[4],
+                    width: Width {
+                        per_b: 0.0,
+                        plus: 3.0,
+                    },
+                    placement: Placement::RightOnFirst,
+                },
+            ],
         }
+    }
+}
+
+/// A course for a vehicle of a given width: ISO 3888-1's double lane change or ISO 3888-2's
+/// obstacle avoidance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Course {
+    /// The coned lanes in course order, one gate each (sections [`GATE_SECTIONS`]).
+    pub lanes: [Lane; GATES],
+}
+
+impl Course {
+    /// The course of `definition` for vehicle width `b`.
+    pub fn new(definition: &CourseDefinition, b: f64) -> Self {
+        let mut lanes = [Lane {
+            s_start: 0.0,
+            s_end: 0.0,
+            eta_right: 0.0,
+            eta_left: 0.0,
+        }; GATES];
+        let mut s = 0.0;
+        for (k, d) in definition.lanes.iter().enumerate() {
+            let w = d.width.of(b);
+            let right = match d.placement {
+                Placement::Centred => -0.5 * w,
+                Placement::Offset(offset, reading) => {
+                    reading.section_3_right(definition.lanes[0].width.of(b), w, offset)
+                }
+                Placement::GapLeftOfPrevious(gap) => lanes[k.saturating_sub(1)].eta_left + gap,
+                Placement::RightOnFirst => lanes[0].eta_right,
+            };
+            let s_start = s + d.gap_before;
+            s = s_start + d.length;
+            lanes[k] = Lane {
+                s_start,
+                s_end: s,
+                eta_right: right,
+                eta_left: right + w,
+            };
+        }
+        Self { lanes }
+    }
+
+    /// The ISO 3888-1 course for vehicle width `b` and the offset of section 3 (3.5 m in the
+    /// standard) in the given reading.
+    pub fn iso_3888_1(b: f64, lane_offset: f64, reading: LaneOffsetReading) -> Self {
+        Self::new(&CourseDefinition::iso_3888_1(lane_offset, reading), b)
+    }
+
+    /// The ISO 3888-2 course for vehicle width `b`.
+    pub fn iso_3888_2(b: f64) -> Self {
+        Self::new(&CourseDefinition::iso_3888_2(), b)
+    }
+
+    /// Where the course ends: the last lane's end [m].
+    pub fn length(&self) -> f64 {
+        self.lanes[GATES - 1].s_end
+    }
+
+    /// Lane-centre path `eta(s)` and its slope `d eta / d s`. Before the course it is the
+    /// entry lane's centre, after it the centre of the exit lane.
+    pub fn centre(&self, s: f64) -> (f64, f64) {
+        let first = &self.lanes[0];
+        if s <= first.s_end {
+            return (first.centre(), 0.0);
+        }
+        for pair in self.lanes.windows(2) {
+            let (from, to) = (&pair[0], &pair[1]);
+            if s < to.s_start {
+                let (a, b) = (from.centre(), to.centre());
+                let len = to.s_start - from.s_end;
+                let u = (s - from.s_end) / len;
+                let (sin, cos) = (std::f64::consts::PI * u).sin_cos();
+                return (
+                    a + 0.5 * (b - a) * (1.0 - cos),
+                    0.5 * (b - a) * std::f64::consts::PI * sin / len,
+                );
+            }
+            if s <= to.s_end {
+                return (to.centre(), 0.0);
+            }
+        }
+        (self.lanes[GATES - 1].centre(), 0.0)
     }
 
     /// Curvature of the lane-centre path at `s` [1/m], positive turning left.
     pub fn curvature(&self, s: f64) -> f64 {
-        let [c1, c3, c5] = self.lanes.map(|l| l.centre());
-        let st = SECTION_STARTS;
-        let bend = |a: f64, b: f64, s0: f64, s1: f64| {
-            let k = std::f64::consts::PI / (s1 - s0);
-            let (sin, cos) = (k * (s - s0)).sin_cos();
-            let slope = 0.5 * (b - a) * k * sin;
-            let second = 0.5 * (b - a) * k * k * cos;
-            second / (1.0 + slope * slope).powf(1.5)
-        };
-        if s > st[1] && s < st[2] {
-            bend(c1, c3, st[1], st[2])
-        } else if s > st[3] && s < st[4] {
-            bend(c3, c5, st[3], st[4])
-        } else {
-            0.0
+        for pair in self.lanes.windows(2) {
+            let (from, to) = (&pair[0], &pair[1]);
+            if s > from.s_end && s < to.s_start {
+                let (a, b) = (from.centre(), to.centre());
+                let k = std::f64::consts::PI / (to.s_start - from.s_end);
+                let (sin, cos) = (k * (s - from.s_end)).sin_cos();
+                let slope = 0.5 * (b - a) * k * sin;
+                let second = 0.5 * (b - a) * k * k * cos;
+                return second / (1.0 + slope * slope).powf(1.5);
+            }
         }
+        0.0
     }
 
     /// Signed distance from a point to the lane-centre path, positive when the path lies to

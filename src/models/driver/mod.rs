@@ -5,7 +5,8 @@
 //!
 //! 1. **Steering target** `delta_t` at the road wheel, in course coordinates (mirrored when
 //!    `mirror` is set): a time profile for the open-loop manoeuvres ([`open_loop_target`]),
-//!    or path following with preview for `DoubleLaneChange` and `ConstantRadius`: the
+//!    or path following with preview for `DoubleLaneChange`, `ObstacleAvoidance` and
+//!    `ConstantRadius`: the
 //!    preview point `P` lies `L_p = max(vx t_p, L_p,min)` ahead along the heading, `d` is
 //!    its signed distance to the path (positive when the path is to its left), and
 //!
@@ -30,13 +31,15 @@
 //!    `j_hand (omega1_k - omega1_k-1) / Ts - T_hum,k-1`. With `arm_rate_ff = false`,
 //!    `Ki_arm = 0` and `reaction_ff = 0` it is the plain impedance
 //!    `K_arm (theta1_t - theta1) - B_arm omega1`.
-//! 3. **Speed**: a PI on `v_ref - vx` gives a total wheel torque, clipped to
+//! 3. **Cones and gates** (`DoubleLaneChange`, `ObstacleAvoidance`): the body rectangle
+//!    against the lane boundaries, latched; and for each coned section whether the whole
+//!    body was between its cones while the CG was in it (driven through) or the CG left it
+//!    without that (missed, latched).
+//! 4. **Speed**: a PI on `v_ref - vx` gives a total wheel torque, clipped to
 //!    `[-brake_torque_max, drive_torque_max]`, with conditional integration; positive goes to
 //!    the driven wheels (`drive_layout`), negative brakes all four (`brake_front_share`).
-//! 4. **Cones and gates** (`DoubleLaneChange`): the body rectangle against the lane
-//!    boundaries, latched; and for each coned section whether the whole body was between
-//!    its cones while the CG was in it (driven through) or the CG left it without that
-//!    (missed, latched).
+//!    The drive is released (zero torque, integrator held) from `t_start` with `coast`, and
+//!    in `ObstacleAvoidance` once the CG has passed section 1's end.
 //!
 //! `docs/driver.md` gives the manoeuvres' definitions, the standards' numbers used and the
 //! assumptions.
@@ -48,8 +51,9 @@ pub mod params;
 mod tests;
 
 pub use course::{
-    Circle, GATE_SECTIONS, Lane, LaneChangeCourse, LaneOffsetReading, SECTION_LENGTHS,
-    SECTION_STARTS,
+    Circle, Course, CourseDefinition, GATE_SECTIONS, GATES, ISO_3888_2_LATERAL_GAP,
+    ISO_3888_2_SECTION_LENGTHS, Lane, LaneDefinition, LaneOffsetReading, Placement,
+    SECTION_LENGTHS, SECTION_STARTS, Width,
 };
 pub use params::{DriveLayout, DriverParams, Maneuver};
 
@@ -86,10 +90,11 @@ pub struct DriverOutput {
     /// Road-wheel target [rad].
     pub delta_target: f64,
     /// Signed distance of the CG from the intended path [m], positive when the vehicle is
-    /// to the left of it: the lane centre (`DoubleLaneChange`), the circle
-    /// (`ConstantRadius`), the entry line (`Straight`); 0 for the other open-loop manoeuvres.
+    /// to the left of it: the lane centre (`DoubleLaneChange`, `ObstacleAvoidance`), the
+    /// circle (`ConstantRadius`), the entry line (`Straight`); 0 for the other open-loop
+    /// manoeuvres.
     pub lateral_error: f64,
-    /// Whether the body has touched a lane boundary of the ISO 3888-1 course (latched).
+    /// Whether the body has touched a lane boundary of the course (latched).
     pub cone_hit: bool,
     /// The section (1, 3 or 5) of the first gate the car has missed, 0 while none is.
     pub gate_missed: i32,
@@ -140,7 +145,10 @@ pub fn open_loop_target(p: &DriverParams, t: f64) -> (f64, f64) {
                 (0.0, 0.0)
             }
         }
-        Maneuver::DoubleLaneChange | Maneuver::ConstantRadius | Maneuver::Straight => (0.0, 0.0),
+        Maneuver::DoubleLaneChange
+        | Maneuver::ConstantRadius
+        | Maneuver::Straight
+        | Maneuver::ObstacleAvoidance => (0.0, 0.0),
     }
 }
 
@@ -189,7 +197,7 @@ pub struct Driver {
     on_circle: bool,
     /// A cone has been hit.
     cone_hit: bool,
-    /// Each gate (sections 1, 3, 5) has been driven through.
+    /// Each gate (sections 1, 3, 5 of the course) has been driven through.
     gate_through: [bool; 3],
     /// The CG has left each gate's stretch without driving through it.
     gate_missed: [bool; 3],
@@ -265,13 +273,25 @@ impl Driver {
         self.gate_through.iter().filter(|&&through| through).count() as i32
     }
 
-    /// The lane-change course of these parameters (course coordinates).
-    pub fn course(&self) -> LaneChangeCourse {
-        LaneChangeCourse::new(
-            self.params.vehicle_width,
-            self.params.lane_offset,
-            self.params.lane_offset_reading,
-        )
+    /// The course of these parameters (course coordinates): ISO 3888-2's for
+    /// `ObstacleAvoidance`, ISO 3888-1's otherwise.
+    pub fn course(&self) -> Course {
+        let p = &self.params;
+        let definition = match p.maneuver {
+            Maneuver::ObstacleAvoidance => CourseDefinition::iso_3888_2(),
+            _ => CourseDefinition::iso_3888_1(p.lane_offset, p.lane_offset_reading),
+        };
+        Course::new(&definition, p.vehicle_width)
+    }
+
+    /// Whether the drive is released at `time` with the CG at `s`: from `t_start` with
+    /// `coast`, and in `ObstacleAvoidance` once the CG has passed section 1's end (the
+    /// standard's throttle release; a function of the position, so it holds for as long as
+    /// the car goes on forward).
+    pub fn coasting(&self, time: f64, s: f64) -> bool {
+        let p = &self.params;
+        (p.coast && time >= p.t_start)
+            || (p.maneuver == Maneuver::ObstacleAvoidance && s >= self.course().lanes[0].s_end)
     }
 
     /// Updates the gates for the CG at `(s, eta)` with heading `psi`.
@@ -284,7 +304,7 @@ impl Driver {
             }
             if s > lane.s_end {
                 self.gate_missed[k] = true;
-            } else if s >= lane.s_start && LaneChangeCourse::body_inside(lane, eta, psi, a, b) {
+            } else if s >= lane.s_start && Course::body_inside(lane, eta, psi, a, b) {
                 self.gate_through[k] = true;
             }
         }
@@ -359,7 +379,7 @@ impl Driver {
         }
 
         // 3. Cones and gates.
-        if p.maneuver == Maneuver::DoubleLaneChange {
+        if p.maneuver.has_course() {
             if !self.cone_hit {
                 self.cone_hit = self.course().body_hits(
                     s,
@@ -373,7 +393,8 @@ impl Driver {
         }
 
         // 4. Speed.
-        let (total, v_ref) = self.speed_control(time, inputs.vx);
+        let coasting = self.coasting(time, s);
+        let (total, v_ref) = self.speed_control(time, inputs.vx, coasting);
 
         DriverOutput {
             t_hum: sign * t_hum,
@@ -428,12 +449,13 @@ impl Driver {
         (delta, error)
     }
 
-    /// Speed PI: `(total wheel torque, v_ref)`.
-    fn speed_control(&mut self, time: f64, vx: f64) -> (f64, f64) {
+    /// Speed PI: `(total wheel torque, v_ref)`; no torque, the integrator held, while
+    /// `coasting`.
+    fn speed_control(&mut self, time: f64, vx: f64, coasting: bool) -> (f64, f64) {
         let p = self.params;
         let since = (time - p.t_start).max(0.0);
         let v_ref = (p.v_target + p.v_ramp * since).max(0.0);
-        if p.coast && time >= p.t_start {
+        if coasting {
             return (0.0, v_ref);
         }
         let error = v_ref - vx;

@@ -22,25 +22,29 @@ pub enum Maneuver {
     ConstantRadius,
     /// Hands on the wheel at zero (open loop); speed hold only.
     Straight,
+    /// ISO 3888-2 obstacle avoidance, closed-loop path following with preview; the drive is
+    /// released once the CG has passed section 1's end and the car coasts.
+    ObstacleAvoidance,
 }
 
 impl Maneuver {
     /// Every manoeuvre in code order.
-    pub const ALL: [Maneuver; 6] = [
+    pub const ALL: [Maneuver; 7] = [
         Maneuver::StepSteer,
         Maneuver::Sine,
         Maneuver::SineWithDwell,
         Maneuver::DoubleLaneChange,
         Maneuver::ConstantRadius,
         Maneuver::Straight,
+        Maneuver::ObstacleAvoidance,
     ];
 
-    /// The 1-based enumeration code (StepSteer = 1 ... Straight = 6).
+    /// The 1-based enumeration code (StepSteer = 1 ... ObstacleAvoidance = 7).
     pub fn code(self) -> i32 {
         Self::ALL.iter().position(|&m| m == self).unwrap_or(0) as i32 + 1
     }
 
-    /// The manoeuvre of a 1-based code, `None` outside 1..=6.
+    /// The manoeuvre of a 1-based code, `None` outside 1..=7.
     pub fn from_code(code: i32) -> Option<Maneuver> {
         usize::try_from(code - 1)
             .ok()
@@ -49,7 +53,18 @@ impl Maneuver {
 
     /// Whether the steering target comes from path following (true) or a time profile.
     pub fn is_closed_loop(self) -> bool {
-        matches!(self, Maneuver::DoubleLaneChange | Maneuver::ConstantRadius)
+        matches!(
+            self,
+            Maneuver::DoubleLaneChange | Maneuver::ConstantRadius | Maneuver::ObstacleAvoidance
+        )
+    }
+
+    /// Whether the manoeuvre is run on a coned course (cones and gates judged).
+    pub fn has_course(self) -> bool {
+        matches!(
+            self,
+            Maneuver::DoubleLaneChange | Maneuver::ObstacleAvoidance
+        )
     }
 }
 
@@ -174,12 +189,12 @@ pub struct DriverParams {
     pub radius: f64,
 
     // --- course ---
-    /// Global X where the course starts (section 1 of the lane change, the tangent point of
-    /// the circle) [m].
+    /// Global X where the course starts (section 1 of the lane change or of the obstacle
+    /// avoidance, the tangent point of the circle) [m].
     pub course_x0: f64,
     /// Global Y of the entry line (centre of section 1, tangent point of the circle) [m].
     pub course_y0: f64,
-    /// Vehicle width, sets the ISO 3888-1 lane widths and the body for the cone check [m].
+    /// Vehicle width, sets the lane widths of the courses and the body for the cone check [m].
     pub vehicle_width: f64,
     /// Vehicle length, the body for the cone check, centred on the CG [m].
     pub vehicle_length: f64,

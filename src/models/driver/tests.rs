@@ -161,6 +161,13 @@ struct RunStats {
     max_error_in_lanes: f64,
     /// Largest |T_hum| [N m].
     max_abs_t_hum: f64,
+    /// The gate outputs of the last sample.
+    gate_missed: i32,
+    gates_passed: i32,
+    /// Largest total wheel torque once the CG has passed the first lane's end [N m].
+    max_torque_after_lane_1: f64,
+    /// Smallest total wheel torque before it [N m].
+    min_torque_before_lane_1: f64,
 }
 
 /// Drives `plant` with `driver` for `duration` at 1 ms, RK4 with the inputs held.
@@ -168,7 +175,11 @@ fn drive<P: Plant>(driver: &mut Driver, plant: &mut P, duration: f64) -> RunStat
     let ts = driver.params.ts;
     let steps = (duration / ts).round() as usize;
     let mut rk4 = Rk4::new(plant.dimension());
-    let mut stats = RunStats::default();
+    let mut stats = RunStats {
+        min_torque_before_lane_1: f64::INFINITY,
+        ..Default::default()
+    };
+    let lane_1_end = driver.course().lanes[0].s_end;
     let mut x = plant.state().to_vec();
     for k in 0..steps {
         let t = k as f64 * ts;
@@ -184,7 +195,14 @@ fn drive<P: Plant>(driver: &mut Driver, plant: &mut P, duration: f64) -> RunStat
         stats.cone_hit = out.cone_hit;
         stats.final_error = out.lateral_error;
         stats.max_abs_t_hum = stats.max_abs_t_hum.max(out.t_hum.abs());
+        (stats.gate_missed, stats.gates_passed) = (out.gate_missed, out.gates_passed);
         let s = plant.measure().x - driver.params.course_x0;
+        let total: f64 = out.torque.iter().sum();
+        if s >= lane_1_end {
+            stats.max_torque_after_lane_1 = stats.max_torque_after_lane_1.max(total);
+        } else {
+            stats.min_torque_before_lane_1 = stats.min_torque_before_lane_1.min(total);
+        }
         if driver
             .course()
             .lanes
@@ -502,7 +520,7 @@ fn lane_change_course_has_the_iso_3888_1_geometry() {
             SECTION_LENGTHS[i]
         );
     }
-    let c = LaneChangeCourse::new(1.8, 3.5, LaneOffsetReading::CentreToNearEdge);
+    let c = Course::iso_3888_1(1.8, 3.5, LaneOffsetReading::CentreToNearEdge);
     let [l1, l3, l5] = c.lanes;
     // 1.1 b + 0.25, 1.2 b + 0.25, 1.3 b + 0.25 for b = 1.8 m.
     assert!((l1.width() - 2.23).abs() < 1e-12);
@@ -548,7 +566,7 @@ fn lane_change_course_has_the_iso_3888_1_geometry() {
 
 #[test]
 fn the_three_readings_of_the_lane_offset_place_section_3() {
-    let lane3 = |reading| LaneChangeCourse::new(1.8, 3.5, reading).lanes[1];
+    let lane3 = |reading| Course::iso_3888_1(1.8, 3.5, reading).lanes[1];
     // Chrono: section 1's centre line to section 3's near edge.
     let chrono = lane3(LaneOffsetReading::CentreToNearEdge);
     assert_eq!(chrono.eta_right, 3.5);
@@ -568,7 +586,7 @@ fn the_three_readings_of_the_lane_offset_place_section_3() {
 
 #[test]
 fn the_body_rectangle_touches_the_boundaries_where_it_should() {
-    let c = LaneChangeCourse::new(1.8, 3.5, LaneOffsetReading::CentreToNearEdge);
+    let c = Course::iso_3888_1(1.8, 3.5, LaneOffsetReading::CentreToNearEdge);
     let (a, b) = (2.3, 0.9);
     // Centred in each lane: free (0.215 m of margin in section 1).
     assert!(!c.body_hits(7.5, 0.0, 0.0, a, b));
@@ -1193,7 +1211,8 @@ fn enumeration_codes_round_trip() {
         assert_eq!(Maneuver::from_code(m.code()), Some(m));
     }
     assert_eq!(Maneuver::from_code(0), None);
-    assert_eq!(Maneuver::from_code(7), None);
+    assert_eq!(Maneuver::from_code(7), Some(Maneuver::ObstacleAvoidance));
+    assert_eq!(Maneuver::from_code(8), None);
     for l in DriveLayout::ALL {
         assert_eq!(DriveLayout::from_code(l.code()), Some(l));
     }
@@ -1230,7 +1249,11 @@ impl crate::models::memory::MemoryVisitor for Tape {
 
 #[test]
 fn memory_snapshot_restores_the_driver_exactly() {
-    for maneuver in [Maneuver::DoubleLaneChange, Maneuver::ConstantRadius] {
+    for maneuver in [
+        Maneuver::DoubleLaneChange,
+        Maneuver::ConstantRadius,
+        Maneuver::ObstacleAvoidance,
+    ] {
         let v = 15.0;
         let p = DriverParams {
             maneuver,
@@ -1310,7 +1333,7 @@ fn gates_after(points: &[(f64, f64)]) -> (i32, i32) {
 
 /// CG positions every 0.5 m from s = -5 to 135 m on the lane-centre path, shifted by `f(s)`.
 fn along_course(shift: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
-    let c = LaneChangeCourse::new(1.8, 3.5, LaneOffsetReading::CentreToNearEdge);
+    let c = Course::iso_3888_1(1.8, 3.5, LaneOffsetReading::CentreToNearEdge);
     (0..=280)
         .map(|k| {
             let s = -5.0 + 0.5 * k as f64;
@@ -1358,4 +1381,205 @@ fn the_gates_are_part_of_the_memory_and_cleared_by_reset() {
     assert_eq!(d.gates_passed(), 1);
     d.reset();
     assert_eq!((d.gate_missed(), d.gates_passed()), (0, 0));
+}
+
+// ---------------------------------------------------------------- ISO 3888-2 course
+
+fn oa_params(v: f64) -> DriverParams {
+    DriverParams {
+        maneuver: Maneuver::ObstacleAvoidance,
+        v_target: v,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn obstacle_avoidance_course_has_the_iso_3888_2_geometry() {
+    assert_eq!(ISO_3888_2_SECTION_LENGTHS.iter().sum::<f64>(), 61.0);
+    let c = Course::iso_3888_2(1.8);
+    assert_eq!(c, Course::new(&CourseDefinition::iso_3888_2(), 1.8));
+    let [l1, l3, l5] = c.lanes;
+    // 1.1 b + 0.25, b + 1 and 3 m for b = 1.8 m.
+    assert!((l1.width() - 2.23).abs() < 1e-12);
+    assert!((l3.width() - 2.8).abs() < 1e-12);
+    assert!((l5.width() - 3.0).abs() < 1e-12);
+    // 12 / 13.5 / 11 / 12.5 / 12 m.
+    assert_eq!((l1.s_start, l1.s_end), (0.0, 12.0));
+    assert_eq!((l3.s_start, l3.s_end), (25.5, 36.5));
+    assert_eq!((l5.s_start, l5.s_end), (49.0, 61.0));
+    assert_eq!(c.length(), 61.0);
+    // Section 1 centred; section 3 1 m left of section 1's left boundary; section 5's right
+    // boundary on section 1's.
+    assert_eq!(l1.centre(), 0.0);
+    assert!((l1.eta_right + 1.115).abs() < 1e-12);
+    assert!((l3.eta_right - l1.eta_left - 1.0).abs() < 1e-12);
+    assert!((l3.eta_right - 2.115).abs() < 1e-12);
+    assert!((l3.centre() - 3.515).abs() < 1e-12);
+    assert_eq!(l5.eta_right, l1.eta_right);
+    assert!((l5.centre() - 0.385).abs() < 1e-12);
+    // For another width the formulas hold (b = 2.0: 2.45, 3.0, 3.0).
+    let [w1, w3, w5] = Course::iso_3888_2(2.0).lanes.map(|l| l.width());
+    assert!((w1 - 2.45).abs() < 1e-12 && (w3 - 3.0).abs() < 1e-12 && w5 == 3.0);
+    // The path: continuous value and slope, slope = derivative, on each lane's centre.
+    for s in [12.0, 25.5, 36.5, 49.0] {
+        let (a, sa) = c.centre(s - 1e-9);
+        let (b, sb) = c.centre(s + 1e-9);
+        assert!((a - b).abs() < 1e-8, "value jump at {s}");
+        assert!((sa - sb).abs() < 1e-8, "slope jump at {s}");
+    }
+    for k in 0..700 {
+        let s = -5.0 + 0.1 * k as f64;
+        let h = 1e-6;
+        let numeric = (c.centre(s + h).0 - c.centre(s - h).0) / (2.0 * h);
+        assert!((numeric - c.centre(s).1).abs() < 1e-6, "slope at {s}");
+    }
+    for lane in c.lanes {
+        for k in 0..=10 {
+            let s = lane.s_start + (lane.s_end - lane.s_start) * k as f64 / 10.0;
+            assert_eq!(c.centre(s), (lane.centre(), 0.0));
+        }
+    }
+    // Steepest point of the first change: pi/2 * 3.515 / 13.5; its curvature at the ends
+    // pi^2/2 * 3.515 / 13.5^2 (0.095 1/m).
+    let (_, slope) = c.centre(12.0 + 6.75);
+    assert!((slope - std::f64::consts::FRAC_PI_2 * 3.515 / 13.5).abs() < 1e-12);
+    let k = c.curvature(12.0 + 1e-9);
+    assert!((k - std::f64::consts::PI.powi(2) / 2.0 * 3.515 / 13.5f64.powi(2)).abs() < 1e-9);
+    assert_eq!(c.curvature(30.0), 0.0);
+    // The driver lays this course for ObstacleAvoidance, whatever lane_offset says.
+    let d = Driver::new(DriverParams {
+        lane_offset: 2.0,
+        lane_offset_reading: LaneOffsetReading::CentreLines,
+        ..oa_params(14.0)
+    });
+    assert_eq!(d.course(), c);
+    assert_eq!(
+        Driver::new(dlc_params(14.0)).course(),
+        Course::iso_3888_1(1.8, 3.5, LaneOffsetReading::CentreToNearEdge)
+    );
+}
+
+#[test]
+fn obstacle_avoidance_cones_and_gates() {
+    let c = Course::iso_3888_2(1.8);
+    let (a, b) = (2.3, 0.9);
+    // Centred in each lane: free (0.215, 0.5 and 0.6 m of margin).
+    assert!(!c.body_hits(6.0, 0.0, 0.0, a, b));
+    assert!(!c.body_hits(31.0, 3.515, 0.0, a, b));
+    assert!(!c.body_hits(55.0, 0.385, 0.0, a, b));
+    assert!(c.body_hits(31.0, 3.515 - 0.51, 0.0, a, b));
+    assert!(!c.body_hits(31.0, 3.515 - 0.49, 0.0, a, b));
+    // The lane-centre path itself brushes section 1's last left cone with a 4.6 m body held
+    // straight: CG at 14.2 m, rear at 11.9 m, left edge at 1.125 m > 1.115 m.
+    assert!(c.body_hits(14.2, c.centre(14.2).0, 0.0, a, b));
+    assert!(!c.body_hits(14.0, c.centre(14.0).0, 0.0, a, b));
+    // A car fed along the lane-centre path (every 0.1 m) drives through every gate, touching
+    // that cone; one that goes straight on misses section 3's without a cone.
+    let run = |shift: &dyn Fn(f64) -> f64| {
+        let p = oa_params(14.0);
+        let mut d = Driver::new(p);
+        let mut out = DriverOutput::default();
+        for k in 0..=750 {
+            let s = -5.0 + 0.1 * k as f64;
+            let m = DriverInputs {
+                x: p.course_x0 + s,
+                y: c.centre(s).0 + shift(s),
+                vx: 14.0,
+                ..Default::default()
+            };
+            out = d.step(k as f64 * p.ts, &m);
+        }
+        (out.cone_hit, out.gate_missed, out.gates_passed)
+    };
+    assert_eq!(run(&|_| 0.0), (true, 0, 3));
+    assert_eq!(run(&|s| -c.centre(s).0), (false, 3, 2));
+}
+
+#[test]
+fn obstacle_avoidance_releases_the_drive_at_the_end_of_section_1() {
+    let p = oa_params(14.0);
+    let at = |s: f64| DriverInputs {
+        x: p.course_x0 + s,
+        vx: 13.0,
+        ..Default::default()
+    };
+    let mut d = Driver::new(p);
+    // Before the course and in section 1 the speed is held (1 m/s short: drive) ...
+    for s in [-20.0, 0.0, 11.99] {
+        assert!(d.step(0.0, &at(s)).torque[0] > 0.0, "{s}");
+        assert!(!d.coasting(0.0, s));
+    }
+    // ... from section 1's end on, no torque at all, and the reference stays the test speed.
+    for s in [12.0, 30.0, 80.0] {
+        let out = d.step(0.0, &at(s));
+        assert_eq!(out.torque, [0.0; 4], "{s}");
+        assert_eq!(out.v_ref, 14.0);
+        assert!(d.coasting(0.0, s));
+    }
+    // The double lane change holds its speed through its course.
+    let mut dlc = Driver::new(dlc_params(14.0));
+    assert!(dlc.step(0.0, &at(30.0)).torque[0] > 0.0);
+}
+
+#[test]
+fn obstacle_avoidance_closed_loop_drives_every_gate_and_coasts_after_section_1() {
+    // (plant, speed, must be clean)
+    for v_kmh in [50.0, 60.0] {
+        let v = v_kmh * KMH;
+        let mut d = Driver::new(DriverParams {
+            understeer_gradient: 0.0,
+            ..oa_params(v)
+        });
+        let mut car = kinematic(v);
+        let k = drive(&mut d, &mut car, 110.0 / v);
+        let mut d = Driver::new(DriverParams {
+            understeer_gradient: SingleTrack::understeer_gradient(),
+            ..oa_params(v)
+        });
+        let mut car = SingleTrack::new(v);
+        let st = drive(&mut d, &mut car, 110.0 / v);
+        for (name, s) in [("kinematic", k), ("single track", st)] {
+            eprintln!(
+                "ISO 3888-2 {name} {v_kmh} km/h: gates {} (missed {}), cone {}, |e| max {:.3} m, \
+                 in lanes {:.3} m, |delta| max {:.3} rad, torque before/after section 1 {:.0}/{:.0} N m",
+                s.gates_passed,
+                s.gate_missed,
+                s.cone_hit,
+                s.max_abs_error,
+                s.max_error_in_lanes,
+                s.max_abs_delta,
+                s.min_torque_before_lane_1,
+                s.max_torque_after_lane_1
+            );
+            assert_eq!(
+                (s.gate_missed, s.gates_passed),
+                (0, 3),
+                "{name} {v_kmh}: {s:?}"
+            );
+            assert_eq!(s.max_torque_after_lane_1, 0.0, "{name} {v_kmh}: coasting");
+        }
+    }
+}
+
+#[test]
+fn obstacle_avoidance_at_50_kmh_with_the_full_vehicle_coasts_through() {
+    let v = 50.0 * KMH;
+    let mut d = Driver::new(oa_params(v));
+    let mut car = Full::new(v);
+    let s = drive(&mut d, &mut car, 110.0 / v);
+    let vx_end = car.x[crate::models::vehicle::VX];
+    eprintln!(
+        "ISO 3888-2 Vehicle4WS 2WS 50 km/h: gates {} (missed {}), cone {}, |e| max {:.3} m, \
+         in lanes {:.3} m, |T_hum| max {:.1} N m, vx end {:.2} km/h",
+        s.gates_passed,
+        s.gate_missed,
+        s.cone_hit,
+        s.max_abs_error,
+        s.max_error_in_lanes,
+        s.max_abs_t_hum,
+        vx_end / KMH
+    );
+    assert_eq!((s.gate_missed, s.gates_passed), (0, 3), "{s:?}");
+    assert_eq!(s.max_torque_after_lane_1, 0.0);
+    assert!(vx_end < v, "the car slowed down coasting");
 }
