@@ -166,8 +166,10 @@ struct RunStats {
     gates_passed: i32,
     /// Largest total wheel torque once the CG has passed the first lane's end [N m].
     max_torque_after_lane_1: f64,
-    /// Smallest total wheel torque before it [N m].
-    min_torque_before_lane_1: f64,
+    /// Largest total wheel torque before it [N m].
+    max_torque_before_lane_1: f64,
+    /// Where the CG was (`s`, `eta`) when the body first touched a cone line.
+    first_cone: Option<(f64, f64)>,
 }
 
 /// Drives `plant` with `driver` for `duration` at 1 ms, RK4 with the inputs held.
@@ -175,10 +177,7 @@ fn drive<P: Plant>(driver: &mut Driver, plant: &mut P, duration: f64) -> RunStat
     let ts = driver.params.ts;
     let steps = (duration / ts).round() as usize;
     let mut rk4 = Rk4::new(plant.dimension());
-    let mut stats = RunStats {
-        min_torque_before_lane_1: f64::INFINITY,
-        ..Default::default()
-    };
+    let mut stats = RunStats::default();
     let lane_1_end = driver.course().lanes[0].s_end;
     let mut x = plant.state().to_vec();
     for k in 0..steps {
@@ -201,7 +200,11 @@ fn drive<P: Plant>(driver: &mut Driver, plant: &mut P, duration: f64) -> RunStat
         if s >= lane_1_end {
             stats.max_torque_after_lane_1 = stats.max_torque_after_lane_1.max(total);
         } else {
-            stats.min_torque_before_lane_1 = stats.min_torque_before_lane_1.min(total);
+            stats.max_torque_before_lane_1 = stats.max_torque_before_lane_1.max(total);
+        }
+        if out.cone_hit && stats.first_cone.is_none() {
+            let eta = plant.measure().y - driver.params.course_y0;
+            stats.first_cone = Some((s, eta));
         }
         if driver
             .course()
@@ -1523,38 +1526,44 @@ fn obstacle_avoidance_releases_the_drive_at_the_end_of_section_1() {
 
 #[test]
 fn obstacle_avoidance_closed_loop_drives_every_gate_and_coasts_after_section_1() {
-    // (plant, speed, must be clean)
+    // The plants hold their speed; a driver that aims 1 m/s higher pushes until it releases.
     for v_kmh in [50.0, 60.0] {
         let v = v_kmh * KMH;
         let mut d = Driver::new(DriverParams {
             understeer_gradient: 0.0,
-            ..oa_params(v)
+            ..oa_params(v + 1.0)
         });
         let mut car = kinematic(v);
         let k = drive(&mut d, &mut car, 110.0 / v);
         let mut d = Driver::new(DriverParams {
             understeer_gradient: SingleTrack::understeer_gradient(),
-            ..oa_params(v)
+            ..oa_params(v + 1.0)
         });
         let mut car = SingleTrack::new(v);
         let st = drive(&mut d, &mut car, 110.0 / v);
         for (name, s) in [("kinematic", k), ("single track", st)] {
             eprintln!(
                 "ISO 3888-2 {name} {v_kmh} km/h: gates {} (missed {}), cone {}, |e| max {:.3} m, \
-                 in lanes {:.3} m, |delta| max {:.3} rad, torque before/after section 1 {:.0}/{:.0} N m",
+                 in lanes {:.3} m, |delta| max {:.3} rad, first cone at {:?}, torque before/after \
+                 section 1 {:.0}/{:.0} N m",
                 s.gates_passed,
                 s.gate_missed,
                 s.cone_hit,
                 s.max_abs_error,
                 s.max_error_in_lanes,
                 s.max_abs_delta,
-                s.min_torque_before_lane_1,
+                s.first_cone,
+                s.max_torque_before_lane_1,
                 s.max_torque_after_lane_1
             );
             assert_eq!(
                 (s.gate_missed, s.gates_passed),
                 (0, 3),
                 "{name} {v_kmh}: {s:?}"
+            );
+            assert!(
+                s.max_torque_before_lane_1 > 0.0,
+                "{name} {v_kmh}: drive before"
             );
             assert_eq!(s.max_torque_after_lane_1, 0.0, "{name} {v_kmh}: coasting");
         }
@@ -1570,12 +1579,13 @@ fn obstacle_avoidance_at_50_kmh_with_the_full_vehicle_coasts_through() {
     let vx_end = car.x[crate::models::vehicle::VX];
     eprintln!(
         "ISO 3888-2 Vehicle4WS 2WS 50 km/h: gates {} (missed {}), cone {}, |e| max {:.3} m, \
-         in lanes {:.3} m, |T_hum| max {:.1} N m, vx end {:.2} km/h",
+         in lanes {:.3} m, first cone at {:?}, |T_hum| max {:.1} N m, vx end {:.2} km/h",
         s.gates_passed,
         s.gate_missed,
         s.cone_hit,
         s.max_abs_error,
         s.max_error_in_lanes,
+        s.first_cone,
         s.max_abs_t_hum,
         vx_end / KMH
     );
