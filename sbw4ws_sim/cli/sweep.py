@@ -41,7 +41,7 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
     grid.add_argument("--amplitudes", metavar="DEG", help="road-wheel amplitude of open-loop manoeuvres [deg]")
     grid.add_argument("--seeds", metavar="INTS", help="LQG sensor-noise seeds")
     grid.add_argument("--duration", metavar="S", type=float,
-                      help="simulated time [s] (default: a lane change runs past the course's end, others 10 s)")
+                      help="simulated time [s] (default: a course manoeuvre runs past the course's end, others 10 s)")
     grid.add_argument("--axis", action="append", default=[], metavar="COMPONENT.PARAM=VALUES",
                       help="any parameter by structured name, e.g. vehicle.m=1400,1573,1800, an enumeration's by item name "
                       "too, e.g. sbw.architecture=Mechanical,SteerByWire (repeatable)")

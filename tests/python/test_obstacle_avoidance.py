@@ -70,3 +70,17 @@ def test_frontonly_at_50_kmh_drives_through_every_gate_coasting(tmp_path: Path, 
     drive = sum(data[f"driver.T_{w}"] for w in ("fl", "fr", "rl", "rr"))
     assert np.all(drive[past] == 0.0)
     assert data["vehicle.vx"][-1] < data["vehicle.vx"][entry]
+
+
+def test_a_sweep_gives_the_obstacle_avoidance_its_own_limit_map(tmp_path: Path) -> None:
+    from sbw4ws_sim.__main__ import main
+
+    out = tmp_path / "sweep"
+    args = ["sweep", "--maneuvers", "ObstacleAvoidance", "--speeds", "30,40", "--roads", "dry_asphalt", "--modes", "FrontOnly", "--serial", "--out", str(out)]
+    assert main(args) == 0
+    assert (out / "limit_map_ObstacleAvoidance_SteerByWire.png").is_file()
+    assert not (out / "limit_map_SteerByWire.png").exists()  # the ISO 3888-1 map's name
+    with (out / "results.csv").open() as f:
+        rows = {float(r["speed_kmh"]): r for r in csv.DictReader(f)}
+    assert all(r["gates_passed"] in ("3", "3.0") and r["status"] == "ok" for r in rows.values())
+    assert rows[30.0]["cone_hit"] == "False"  # clean at 30 km/h; the lane-centre driver touches a cone at 40
