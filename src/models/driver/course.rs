@@ -148,6 +148,24 @@ pub struct LaneDefinition {
     pub placement: Placement,
 }
 
+impl LaneDefinition {
+    /// A lane `length` long after `gap_before`, `per_b b + plus` wide, placed as `placement`.
+    const fn new(
+        gap_before: f64,
+        length: f64,
+        per_b: f64,
+        plus: f64,
+        placement: Placement,
+    ) -> Self {
+        Self {
+            gap_before,
+            length,
+            width: Width { per_b, plus },
+            placement,
+        }
+    }
+}
+
 /// A course: its coned lanes in course order, the free stretches between them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CourseDefinition {
@@ -161,33 +179,15 @@ impl CourseDefinition {
         let l = SECTION_LENGTHS;
         Self {
             lanes: [
-                LaneDefinition {
-                    gap_before: 0.0,
-                    length: l[0],
-                    width: Width {
-                        per_b: 1.1,
-                        plus: 0.25,
-                    },
-                    placement: Placement::Centred,
-                },
-                LaneDefinition {
-                    gap_before: l[1],
-                    length: l[2],
-                    width: Width {
-                        per_b: 1.2,
-                        plus: 0.25,
-                    },
-                    placement: Placement::Offset(lane_offset, reading),
-                },
-                LaneDefinition {
-                    gap_before: l[3],
-                    length: l[4] + l[5],
-                    width: Width {
-                        per_b: 1.3,
-                        plus: 0.25,
-                    },
-                    placement: Placement::RightOnFirst,
-                },
+                LaneDefinition::new(0.0, l[0], 1.1, 0.25, Placement::Centred),
+                LaneDefinition::new(
+                    l[1],
+                    l[2],
+                    1.2,
+                    0.25,
+                    Placement::Offset(lane_offset, reading),
+                ),
+                LaneDefinition::new(l[3], l[4] + l[5], 1.3, 0.25, Placement::RightOnFirst),
             ],
         }
     }
@@ -195,35 +195,12 @@ impl CourseDefinition {
     /// ISO 3888-2 obstacle avoidance: sections 1, 3 and 5.
     pub fn iso_3888_2() -> Self {
         let l = ISO_3888_2_SECTION_LENGTHS;
+        let gap = Placement::GapLeftOfPrevious(ISO_3888_2_LATERAL_GAP);
         Self {
             lanes: [
-                LaneDefinition {
-                    gap_before: 0.0,
-                    length: l[0],
-                    width: Width {
-                        per_b: 1.1,
-                        plus: 0.25,
-                    },
-                    placement: Placement::Centred,
-                },
-                LaneDefinition {
-                    gap_before: l[1],
-                    length: l[2],
-                    width: Width {
-                        per_b: 1.0,
-                        plus: 1.0,
-                    },
-                    placement: Placement::GapLeftOfPrevious(ISO_3888_2_LATERAL_GAP),
-                },
-                LaneDefinition {
-                    gap_before: l[3],
-                    length: l[4],
-                    width: Width {
-                        per_b: 0.0,
-                        plus: 3.0,
-                    },
-                    placement: Placement::RightOnFirst,
-                },
+                LaneDefinition::new(0.0, l[0], 1.1, 0.25, Placement::Centred),
+                LaneDefinition::new(l[1], l[2], 1.0, 1.0, gap),
+                LaneDefinition::new(l[3], l[4], 0.0, 3.0, Placement::RightOnFirst),
             ],
         }
     }

@@ -514,6 +514,31 @@ fn mirrored_lane_change_gives_exactly_mirrored_outputs() {
 
 // ---------------------------------------------------------------- ISO 3888-1 course
 
+/// The lane-centre path of `c`: continuous with a continuous slope at every section end in
+/// `joints`, its slope the derivative of its value from s = -5 m to `s_end`, and on each
+/// lane's centre along the whole lane.
+fn assert_smooth_centre_path(c: &Course, joints: &[f64], s_end: f64) {
+    for &s in joints {
+        let (a, sa) = c.centre(s - 1e-9);
+        let (b, sb) = c.centre(s + 1e-9);
+        assert!((a - b).abs() < 1e-8, "value jump at {s}");
+        assert!((sa - sb).abs() < 1e-8, "slope jump at {s}");
+    }
+    let steps = ((s_end + 5.0) / 0.1).round() as usize;
+    for k in 0..steps {
+        let s = -5.0 + 0.1 * k as f64;
+        let h = 1e-6;
+        let numeric = (c.centre(s + h).0 - c.centre(s - h).0) / (2.0 * h);
+        assert!((numeric - c.centre(s).1).abs() < 1e-6, "slope at {s}");
+    }
+    for lane in c.lanes {
+        for k in 0..=10 {
+            let s = lane.s_start + (lane.s_end - lane.s_start) * k as f64 / 10.0;
+            assert_eq!(c.centre(s), (lane.centre(), 0.0));
+        }
+    }
+}
+
 #[test]
 fn lane_change_course_has_the_iso_3888_1_geometry() {
     assert_eq!(SECTION_LENGTHS.iter().sum::<f64>(), 125.0);
@@ -538,27 +563,7 @@ fn lane_change_course_has_the_iso_3888_1_geometry() {
     assert_eq!(l5.eta_right, l1.eta_right);
     assert!((l3.centre() - 4.705).abs() < 1e-12);
     assert!((l5.centre() - 0.18).abs() < 1e-12);
-    // The centre path is continuous with a continuous slope at every section end.
-    for s in [15.0, 45.0, 70.0, 95.0] {
-        let (a, sa) = c.centre(s - 1e-9);
-        let (b, sb) = c.centre(s + 1e-9);
-        assert!((a - b).abs() < 1e-8, "value jump at {s}");
-        assert!((sa - sb).abs() < 1e-8, "slope jump at {s}");
-    }
-    // ... and its slope is the derivative of its value.
-    for k in 0..1300 {
-        let s = -5.0 + 0.1 * k as f64;
-        let h = 1e-6;
-        let numeric = (c.centre(s + h).0 - c.centre(s - h).0) / (2.0 * h);
-        assert!((numeric - c.centre(s).1).abs() < 1e-6, "slope at {s}");
-    }
-    // It runs at each lane's centre along the whole lane.
-    for lane in c.lanes {
-        for k in 0..=10 {
-            let s = lane.s_start + (lane.s_end - lane.s_start) * k as f64 / 10.0;
-            assert_eq!(c.centre(s), (lane.centre(), 0.0));
-        }
-    }
+    assert_smooth_centre_path(&c, &[15.0, 45.0, 70.0, 95.0], 125.0);
     // Steepest point of the first change: pi/2 * 4.705 / 30.
     let (_, slope) = c.centre(30.0);
     assert!((slope - std::f64::consts::FRAC_PI_2 * 4.705 / 30.0).abs() < 1e-12);
@@ -1424,24 +1429,7 @@ fn obstacle_avoidance_course_has_the_iso_3888_2_geometry() {
     let [w1, w3, w5] = Course::iso_3888_2(2.0).lanes.map(|l| l.width());
     assert!((w1 - 2.45).abs() < 1e-12 && (w3 - 3.0).abs() < 1e-12 && w5 == 3.0);
     // The path: continuous value and slope, slope = derivative, on each lane's centre.
-    for s in [12.0, 25.5, 36.5, 49.0] {
-        let (a, sa) = c.centre(s - 1e-9);
-        let (b, sb) = c.centre(s + 1e-9);
-        assert!((a - b).abs() < 1e-8, "value jump at {s}");
-        assert!((sa - sb).abs() < 1e-8, "slope jump at {s}");
-    }
-    for k in 0..700 {
-        let s = -5.0 + 0.1 * k as f64;
-        let h = 1e-6;
-        let numeric = (c.centre(s + h).0 - c.centre(s - h).0) / (2.0 * h);
-        assert!((numeric - c.centre(s).1).abs() < 1e-6, "slope at {s}");
-    }
-    for lane in c.lanes {
-        for k in 0..=10 {
-            let s = lane.s_start + (lane.s_end - lane.s_start) * k as f64 / 10.0;
-            assert_eq!(c.centre(s), (lane.centre(), 0.0));
-        }
-    }
+    assert_smooth_centre_path(&c, &[12.0, 25.5, 36.5, 49.0], 65.0);
     // Steepest point of the first change: pi/2 * 3.515 / 13.5; its curvature at the ends
     // pi^2/2 * 3.515 / 13.5^2 (0.095 1/m).
     let (_, slope) = c.centre(12.0 + 6.75);
