@@ -289,16 +289,21 @@ impl Driver {
     /// standard's throttle release; a function of the position, so it holds for as long as
     /// the car goes on forward).
     pub fn coasting(&self, time: f64, s: f64) -> bool {
-        let p = &self.params;
-        (p.coast && time >= p.t_start)
-            || (p.maneuver == Maneuver::ObstacleAvoidance && s >= self.course().lanes[0].s_end)
+        self.coasting_on(&self.course(), time, s)
     }
 
-    /// Updates the gates for the CG at `(s, eta)` with heading `psi`.
-    fn judge_gates(&mut self, s: f64, eta: f64, psi: f64) {
+    /// [`Driver::coasting`] on `course`, the course of these parameters.
+    fn coasting_on(&self, course: &Course, time: f64, s: f64) -> bool {
+        let p = &self.params;
+        (p.coast && time >= p.t_start)
+            || (p.maneuver == Maneuver::ObstacleAvoidance && s >= course.lanes[0].s_end)
+    }
+
+    /// Updates the gates of `course` for the CG at `(s, eta)` with heading `psi`.
+    fn judge_gates(&mut self, course: &Course, s: f64, eta: f64, psi: f64) {
         let p = self.params;
         let (a, b) = (0.5 * p.vehicle_length, 0.5 * p.vehicle_width);
-        for (k, lane) in self.course().lanes.iter().enumerate() {
+        for (k, lane) in course.lanes.iter().enumerate() {
             if self.gate_through[k] || self.gate_missed[k] {
                 continue;
             }
@@ -318,6 +323,8 @@ impl Driver {
     /// One sample at `time`.
     pub fn step(&mut self, time: f64, inputs: &DriverInputs) -> DriverOutput {
         let p = self.params;
+        // The course of these parameters, laid out once per sample.
+        let course = self.course();
         let sign = if p.mirror { -1.0 } else { 1.0 };
         // Course frame: the mirrored manoeuvre is computed as the plain one on mirrored inputs.
         let s = inputs.x - p.course_x0;
@@ -328,7 +335,7 @@ impl Driver {
 
         // 1. Steering target at the road wheel.
         let (delta_t, analytic_rate, lateral_error) = if p.maneuver.is_closed_loop() {
-            let (delta, error) = self.follow_path(s, eta, psi, inputs.vx);
+            let (delta, error) = self.follow_path(&course, s, eta, psi, inputs.vx);
             (delta, None, error)
         } else {
             let (delta, rate) = open_loop_target(&p, time);
@@ -381,19 +388,14 @@ impl Driver {
         // 3. Cones and gates.
         if p.maneuver.has_course() {
             if !self.cone_hit {
-                self.cone_hit = self.course().body_hits(
-                    s,
-                    eta,
-                    psi,
-                    0.5 * p.vehicle_length,
-                    0.5 * p.vehicle_width,
-                );
+                self.cone_hit =
+                    course.body_hits(s, eta, psi, 0.5 * p.vehicle_length, 0.5 * p.vehicle_width);
             }
-            self.judge_gates(s, eta, psi);
+            self.judge_gates(&course, s, eta, psi);
         }
 
         // 4. Speed.
-        let coasting = self.coasting(time, s);
+        let coasting = self.coasting_on(&course, time, s);
         let (total, v_ref) = self.speed_control(time, inputs.vx, coasting);
 
         DriverOutput {
@@ -409,8 +411,9 @@ impl Driver {
         }
     }
 
-    /// Path following in course coordinates: `(delta_target, lateral error of the CG)`.
-    fn follow_path(&mut self, s: f64, eta: f64, psi: f64, vx: f64) -> (f64, f64) {
+    /// Path following in course coordinates on `course` (the lane-change courses) or the
+    /// circle: `(delta_target, lateral error of the CG)`.
+    fn follow_path(&mut self, course: &Course, s: f64, eta: f64, psi: f64, vx: f64) -> (f64, f64) {
         let p = self.params;
         let lp = self.preview_distance(vx);
         let (sp, ep) = (s + lp * psi.cos(), eta + lp * psi.sin());
@@ -425,13 +428,10 @@ impl Driver {
                     circle.distance_to_path(s, eta, self.on_circle),
                 )
             }
-            _ => {
-                let course = self.course();
-                (
-                    course.distance_to_path(sp, ep),
-                    course.distance_to_path(s, eta),
-                )
-            }
+            _ => (
+                course.distance_to_path(sp, ep),
+                course.distance_to_path(s, eta),
+            ),
         };
         let error = -d_cg;
         let gain = p.wheelbase + p.understeer_gradient * vx * vx;
